@@ -1,0 +1,26 @@
+add_library(thermodem_core
+  geometry/sphero_polygon.cpp
+  specimen/tessellation.cpp
+  specimen/square_grid.cpp
+  specimen/gmsh_mesher.cpp
+  specimen/specimen_builder.cpp
+  specimen/grain_groups.cpp
+  dem/world.cpp
+  dem/laws/law_table.cpp
+  dem/broad_phase.cpp
+  dem/time_step.cpp
+  measure/measurements.cpp
+  io/scenario_reader.cpp
+  io/scenario.cpp
+  io/vtk_writer.cpp
+  io/output.cpp
+  app/simulation.cpp
+)
+target_include_directories(thermodem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
+target_link_libraries(thermodem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${GMSH_LIBRARY})
+target_compile_definitions(thermodem_core PUBLIC THERMODEM_TOOLS_DIR="${THERMODEM_TOOLS_DIR}"
+  THERMODEM_VERSION="${PROJECT_VERSION}")
+
+add_executable(thermodem app/main.cpp)
+target_link_libraries(thermodem PRIVATE thermodem_core CLI11::CLI11)

@@ -1,0 +1,56 @@
+// thermodem command line: run, check and figures.
+#include "app/simulation.hpp"
+#include "common/errors.hpp"
+#include "dem/time_step.hpp"
+#include "io/scenario.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+using namespace thermodem;
+
+int main(int argc, char** argv) {
+    CLI::App cli{"thermodem: thermo-mechanically coupled DEM of sphero-polygon grains"};
+    cli.require_subcommand(1);
+    cli.set_version_flag("--version", THERMODEM_VERSION);
+
+    std::string scenario_path, out_dir;
+    int threads = 0;
+    bool quiet = false, no_figures = false;
+    CLI::App* run = cli.add_subcommand("run", "run a scenario and write its results");
+    run->add_option("scenario", scenario_path, "scenario TOML file")->required();
+    run->add_option("-o,--output", out_dir, "output folder")->required();
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_flag("--quiet", quiet, "no progress lines");
+    run->add_flag("--no-figures", no_figures, "do not make the PNG figures");
+
+    CLI::App* check = cli.add_subcommand("check", "validate a scenario (build it, check the time step)");
+    check->add_option("scenario", scenario_path, "scenario TOML file")->required();
+
+    std::string figures_dir;
+    CLI::App* figures = cli.add_subcommand("figures", "make the PNG figures of a run folder");
+    figures->add_option("output", figures_dir, "run folder")->required();
+
+    CLI11_PARSE(cli, argc, argv);
+    try {
+        if (*figures) return app::make_figures(figures_dir);
+        const io::Scenario sc = io::load_scenario(scenario_path);
+        if (*check) {
+            const app::PreparedWorld p = app::prepare_world(sc);
+            fmt::print("{}: ok: {} grains, {} bonds, time step {:.4g} s (critical {:.4g} s), {} steps\n",
+                       scenario_path, p.world->grains().size(), p.world->bonds().size(),
+                       p.world->config().time_step, p.critical_time_step, sc.steps);
+            return 0;
+        }
+        return app::run_scenario(sc, {out_dir, threads, !quiet, !no_figures});
+    } catch (const InputError& e) {
+        fmt::print(stderr, "error: {}\n", e.what());
+        return 2;
+    } catch (const RunError& e) {
+        fmt::print(stderr, "run stopped: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "internal error: {}\n", e.what());
+        return 1;
+    }
+}

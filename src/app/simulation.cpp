@@ -1,0 +1,285 @@
+#include "app/simulation.hpp"
+
+#include "common/errors.hpp"
+#include "dem/time_step.hpp"
+#include "io/output.hpp"
+#include "measure/measurements.hpp"
+#include "specimen/gmsh_mesher.hpp"
+#include "specimen/square_grid.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <limits>
+#include <map>
+#include <omp.h>
+
+namespace thermodem::app {
+
+namespace {
+
+specimen::Tessellation make_tessellation(const io::SpecimenSpec& s) {
+    if (s.type == "square_grid") return specimen::square_grid(s.nx, s.ny, s.cell_size);
+    if (s.type == "mesh_file") return specimen::read_msh(s.mesh_path);
+    if (s.shape == "rectangle") return specimen::mesh_rectangle(s.width, s.height, s.element_size);
+    if (s.shape == "disc") return specimen::mesh_disc(s.radius, s.element_size);
+    return specimen::mesh_square_with_hole(s.side, s.hole_radius, s.element_size);
+}
+
+int material_index(const io::Scenario& sc, const std::string& name) {
+    for (std::size_t i = 0; i < sc.materials.size(); ++i)
+        if (sc.materials[i].name == name) return static_cast<int>(i);
+    throw InputError(fmt::format("{}: no [[material]] is named '{}'", sc.file, name));
+}
+
+dem::Platen make_platen(const io::PlatenSpec& p, const specimen::Specimen& spec,
+                        const dem::Material& m) {
+    dem::Platen pl;
+    pl.name = p.name;
+    const Vec2 size = spec.upper - spec.lower;
+    switch (p.side) {
+    case specimen::Side::bottom: pl.normal = {0, 1}, pl.point = spec.lower, pl.loaded_length = size.x(); break;
+    case specimen::Side::top: pl.normal = {0, -1}, pl.point = spec.upper, pl.loaded_length = size.x(); break;
+    case specimen::Side::left: pl.normal = {1, 0}, pl.point = spec.lower, pl.loaded_length = size.y(); break;
+    case specimen::Side::right: pl.normal = {-1, 0}, pl.point = spec.upper, pl.loaded_length = size.y(); break;
+    }
+    pl.velocity = p.speed * pl.normal;
+    pl.params = {p.normal_stiffness.value_or(m.contact_normal_stiffness),
+                 p.tangential_stiffness.value_or(m.contact_tangential_stiffness), p.friction,
+                 m.contact_damping_ratio};
+    return pl;
+}
+
+/// Runs f; an InputError it throws gains the scenario file and table as a prefix.
+template <class F> auto in_context(const std::string& context, F f) {
+    try {
+        return f();
+    } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}", context, e.what()));
+    }
+}
+
+} // namespace
+
+PreparedWorld prepare_world(const io::Scenario& sc) {
+    const specimen::Specimen spec = in_context(sc.file + ": [specimen]", [&] {
+        return specimen::build_specimen(make_tessellation(sc.specimen), sc.specimen.sweep_radius);
+    });
+    const int material = material_index(sc, sc.specimen.material);
+    dem::WorldConfig config;
+    config.thickness = sc.thickness;
+    config.verlet_skin = sc.verlet_skin;
+    config.local_damping = sc.local_damping;
+    config.contact_law = sc.contact_law;
+    config.bond_law = sc.bond_law;
+    auto world = std::make_unique<dem::World>(spec, std::vector<int>(spec.grains.size(), material),
+                                              sc.materials, config);
+
+    std::map<std::string, std::vector<int>> groups;
+    for (std::size_t i = 0; i < sc.groups.size(); ++i)
+        groups[sc.groups[i].name] = in_context(fmt::format("{}: [group[{}]]", sc.file, i),
+                                               [&] { return specimen::select_grains(spec, sc.groups[i]); });
+    for (const auto& b : sc.boundaries) {
+        std::uint8_t mask = 0;
+        if (b.velocity_x) mask |= dem::kPrescribeX;
+        if (b.velocity_y) mask |= dem::kPrescribeY;
+        if (b.angular_velocity) mask |= dem::kPrescribeRotation;
+        const Vec2 v(b.velocity_x.value_or(0.0), b.velocity_y.value_or(0.0));
+        for (int g : groups.at(b.group)) world->prescribe(g, mask, v, b.angular_velocity.value_or(0.0));
+    }
+    for (const auto& p : sc.platens) world->add_platen(make_platen(p, spec, sc.materials[material]));
+
+    const dem::TimeStepEstimate crit = dem::critical_time_step(*world);
+    const double limit = dem::kSafeTimeStepFraction * crit.critical;
+    double dt = sc.time_step_fraction * crit.critical;
+    if (sc.time_step) {
+        if (*sc.time_step > limit)
+            throw InputError(fmt::format(
+                "{}: [run] time_step_s: {:g} s exceeds the safe limit {:.4g} s ({} x the critical "
+                "step {:.4g} s set by grain {}); use at most {:.4g} s or omit the key",
+                sc.file, *sc.time_step, limit, dem::kSafeTimeStepFraction, crit.critical, crit.grain, limit));
+        dt = *sc.time_step;
+    }
+    world->set_time_step(dt);
+    return {std::move(world), spec.source, crit.critical, crit.grain};
+}
+
+namespace {
+
+/// Stress–strain record of a compression between the first two platens.
+struct CompressionCurve {
+    std::vector<double> strain, stress;
+    std::size_t peak = 0;
+
+    void add(double e, double s) {
+        strain.push_back(e);
+        stress.push_back(s);
+        if (s > stress[peak]) peak = stress.size() - 1;
+    }
+    double peak_stress() const { return stress.empty() ? 0.0 : stress[peak]; }
+    /// Least-squares slope of the pre-peak points with stress in [10%, 50%] of the peak.
+    double modulus() const {
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        int n = 0;
+        for (std::size_t i = 0; i <= peak && i < stress.size(); ++i) {
+            if (stress[i] < 0.1 * peak_stress() || stress[i] > 0.5 * peak_stress()) continue;
+            sx += strain[i], sy += stress[i], sxx += strain[i] * strain[i], sxy += strain[i] * stress[i];
+            ++n;
+        }
+        if (n < 3) return std::numeric_limits<double>::quiet_NaN();
+        return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    }
+};
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+std::vector<std::string> history_columns(const dem::World& w) {
+    std::vector<std::string> c = {"step", "time_s", "kinetic_energy_J", "unbalanced_force_ratio",
+                                  "contacts_touching", "bonds_intact", "cracks_tensile", "cracks_shear",
+                                  "stress_xx_Pa", "stress_yy_Pa", "stress_xy_Pa"};
+    for (const dem::Platen& p : w.platens()) {
+        c.push_back(fmt::format("platen_{}_force_N", p.name));
+        c.push_back(fmt::format("platen_{}_stress_Pa", p.name));
+        c.push_back(fmt::format("platen_{}_displacement_m", p.name));
+    }
+    if (w.platens().size() >= 2) {
+        c.push_back("axial_strain");
+        c.push_back("axial_stress_Pa");
+    }
+    return c;
+}
+
+std::vector<double> history_values(const measure::Snapshot& s) {
+    std::vector<double> v = {static_cast<double>(s.step), s.time, s.kinetic_energy, s.unbalanced_force_ratio,
+                             static_cast<double>(s.contacts_touching), static_cast<double>(s.bonds_intact),
+                             static_cast<double>(s.cracks_tensile), static_cast<double>(s.cracks_shear),
+                             s.mean_stress(0, 0), s.mean_stress(1, 1), s.mean_stress(0, 1)};
+    for (const auto& p : s.platens) {
+        v.push_back(p.normal_force);
+        v.push_back(p.stress);
+        v.push_back(p.displacement);
+    }
+    if (s.platens.size() >= 2) {
+        v.push_back(s.axial_strain);
+        v.push_back(0.5 * (s.platens[0].stress + s.platens[1].stress));
+    }
+    return v;
+}
+
+std::string duration(double seconds) {
+    if (seconds < 120) return fmt::format("{:.0f} s", seconds);
+    if (seconds < 7200) return fmt::format("{:.1f} min", seconds / 60);
+    return fmt::format("{:.1f} h", seconds / 3600);
+}
+
+} // namespace
+
+int run_scenario(const io::Scenario& sc, const RunOptions& options) {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    if (options.threads > 0) omp_set_num_threads(options.threads);
+    io::RunOutput out(options.out_dir);
+    out.log(fmt::format("thermodem {} run {} -> {}", THERMODEM_VERSION, sc.file, options.out_dir));
+    PreparedWorld prepared = prepare_world(sc);
+    dem::World& world = *prepared.world;
+    const int threads = omp_get_max_threads();
+    out.log(fmt::format("specimen: {} -> {} grains, {} bonds", prepared.specimen_source,
+                        world.grains().size(), world.bonds().size()));
+    out.log(fmt::format("time step {:.4g} s (critical estimate {:.4g} s, grain {}); {} threads",
+                        world.config().time_step, prepared.critical_time_step, prepared.critical_grain, threads));
+
+    out.history_header(history_columns(world));
+    CompressionCurve curve;
+    std::string stop_reason = "steps";
+    auto record = [&](const measure::Snapshot& s) {
+        out.history_row(history_values(s));
+        if (s.platens.size() >= 2) curve.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
+    };
+    world.step(); // the first step fills the contact lists; record the state it starts from
+    record(measure::snapshot(world));
+    if (sc.vtk_interval > 0) out.vtk(world);
+
+    auto last_progress = clock::now();
+    long done = 1;
+    for (long step = 2; step <= sc.steps; ++step) {
+        world.step();
+        done = step;
+        const bool output = step % sc.output_interval == 0 || step == sc.steps;
+        if (output) {
+            const measure::Snapshot s = measure::snapshot(world);
+            record(s);
+            if (sc.stop_after_peak_fraction && curve.peak + 1 < curve.stress.size() &&
+                curve.stress.back() < *sc.stop_after_peak_fraction * curve.peak_stress()) {
+                stop_reason = "after_peak_stress_fraction";
+            }
+            if (sc.stop_at_axial_strain && s.axial_strain >= *sc.stop_at_axial_strain) stop_reason = "axial_strain";
+        }
+        if (sc.vtk_interval > 0 && step % sc.vtk_interval == 0) out.vtk(world);
+        if (stop_reason != "steps") {
+            if (!output) record(measure::snapshot(world));
+            break;
+        }
+        const auto now = clock::now();
+        if (options.progress && now - last_progress > std::chrono::seconds(2)) {
+            const double elapsed = std::chrono::duration<double>(now - start).count();
+            const double rate = step / elapsed;
+            const std::string line = fmt::format("step {}/{} ({:.0f}%), t = {:.4g} s, {:.0f} steps/s, {} left",
+                                                 step, sc.steps, 100.0 * step / sc.steps, world.time(), rate,
+                                                 duration((sc.steps - step) / rate));
+            fmt::print(stderr, "{}\n", line);
+            out.log(line);
+            last_progress = now;
+        }
+    }
+    if (sc.vtk_interval > 0 && done % sc.vtk_interval != 0) out.vtk(world);
+
+    const double wall = std::chrono::duration<double>(clock::now() - start).count();
+    const measure::Snapshot last = measure::snapshot(world);
+    nlohmann::json summary = {
+        {"scenario", sc.file},
+        {"version", THERMODEM_VERSION},
+        {"grains", world.grains().size()},
+        {"bonds", world.bonds().size()},
+        {"bonds_broken", world.bonds().size() - world.bonds_intact()},
+        {"cracks_tensile", last.cracks_tensile},
+        {"cracks_shear", last.cracks_shear},
+        {"steps", world.step_count()},
+        {"stop_reason", stop_reason},
+        {"simulated_time_s", world.time()},
+        {"time_step_s", world.config().time_step},
+        {"critical_time_step_s", prepared.critical_time_step},
+        {"broad_phase_rebuilds", world.broad_phase_rebuilds()},
+        {"contact_candidates", world.contacts().size()},
+        {"threads", threads},
+        {"wall_time_s", wall},
+        {"us_per_grain_step", 1e6 * wall / (static_cast<double>(world.step_count()) * world.grains().size())},
+    };
+    if (world.platens().size() >= 2) {
+        summary["youngs_modulus_Pa"] = number_or_null(curve.modulus());
+        summary["peak_stress_Pa"] = curve.peak_stress();
+        summary["strain_at_peak"] = curve.strain.empty() ? nlohmann::json() : nlohmann::json(curve.strain[curve.peak]);
+    }
+    out.finish(world, summary);
+    out.log(fmt::format("done: {} steps in {} ({}), {} bonds broken", world.step_count(), duration(wall),
+                        stop_reason, world.bonds().size() - world.bonds_intact()));
+    if (options.progress)
+        fmt::print(stderr, "done: {} steps in {}, results in {}\n", world.step_count(), duration(wall), options.out_dir);
+    if (options.figures && sc.figures) {
+        const int rc = make_figures(options.out_dir);
+        if (rc != 0) {
+            out.log(fmt::format("warning: figures failed (exit {}); run `thermodem figures {}`", rc, options.out_dir));
+            fmt::print(stderr, "warning: making the figures failed; the results are complete\n");
+        }
+    }
+    return 0;
+}
+
+int make_figures(const std::string& out_dir) {
+    const char* python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = fmt::format("{} '{}/plot_run.py' '{}'", python, THERMODEM_TOOLS_DIR, out_dir);
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+}
+
+} // namespace thermodem::app

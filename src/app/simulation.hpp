@@ -1,0 +1,37 @@
+// From a scenario to a run: builds the specimen and the world, applies the boundary
+// conditions, checks the time step, runs the step loop with measurements and outputs.
+#pragma once
+
+#include "dem/world.hpp"
+#include "io/scenario.hpp"
+
+#include <memory>
+#include <string>
+
+namespace thermodem::app {
+
+struct PreparedWorld {
+    std::unique_ptr<dem::World> world;
+    std::string specimen_source;
+    double critical_time_step;
+    int critical_grain;
+};
+
+/// Builds everything the scenario describes; throws InputError for what cannot be built
+/// (bad mesh, empty group, unsafe time step, ...).
+PreparedWorld prepare_world(const io::Scenario& sc);
+
+struct RunOptions {
+    std::string out_dir;
+    int threads = 0;      ///< 0: OpenMP's default
+    bool progress = true; ///< progress lines on stderr
+    bool figures = true;  ///< run tools/plot_run.py at the end
+};
+
+/// Runs the scenario and writes the run folder. Returns the process exit code.
+int run_scenario(const io::Scenario& sc, const RunOptions& options);
+
+/// Makes the PNG figures of a run folder (tools/plot_run.py). Returns its exit code.
+int make_figures(const std::string& out_dir);
+
+} // namespace thermodem::app

@@ -1,0 +1,48 @@
+// Grain state as structure-of-arrays. Hot state (integrated every step) is kept apart from
+// cold per-grain constants and from the flat vertex arrays shared by all grains.
+#pragma once
+
+#include "common/vec.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace thermodem::dem {
+
+/// Which degrees of freedom of a grain follow a prescribed velocity instead of Newton's law.
+enum DofMask : std::uint8_t { kFree = 0, kPrescribeX = 1, kPrescribeY = 2, kPrescribeRotation = 4 };
+
+struct Grains {
+    // --- hot state: integrated every step --------------------------------------------------
+    std::vector<Vec2> position;         ///< mass centre x (m)
+    std::vector<Vec2> velocity;         ///< v (m/s)
+    std::vector<double> angle;          ///< θ (rad), rotation of the body frame
+    std::vector<double> angular_velocity; ///< ω (rad/s)
+    std::vector<Vec2> force;            ///< net interaction force of this step (N), undamped
+    std::vector<double> torque;         ///< net torque of this step (N m)
+    std::vector<double> radius;         ///< current sweep radius r (m)
+
+    // --- cold per-grain constants ------------------------------------------------------------
+    std::vector<double> mass;           ///< m = ρ t A (kg), constant under heating
+    std::vector<double> inertia;        ///< I = ρ t J (kg m²)
+    std::vector<double> radius0;        ///< r at the reference temperature (m)
+    std::vector<double> area;           ///< sphero-polygon area at r0 (m²)
+    std::vector<double> char_length;    ///< L_c = 2A/P of the uneroded cell (m)
+    std::vector<double> bound_radius;   ///< max distance of a core vertex from the centre (m)
+    std::vector<int> material;          ///< index into the materials table
+    std::vector<std::uint8_t> dof_mask; ///< DofMask bits
+    std::vector<Vec2> prescribed_velocity;
+    std::vector<double> prescribed_angular_velocity;
+
+    // --- vertices of all grains, flat -----------------------------------------------------
+    std::vector<int> vertex_begin{0};   ///< CSR offsets, size grains + 1
+    std::vector<Vec2> local_vertex;     ///< core vertices in the body frame (m)
+    std::vector<Vec2> world_vertex;     ///< core vertices in the world frame, updated each step
+
+    int size() const { return static_cast<int>(position.size()); }
+    int vertex_count(int g) const { return vertex_begin[g + 1] - vertex_begin[g]; }
+    /// Global index of the vertex after global vertex k of grain g (wrapping).
+    int next_vertex(int g, int k) const { return k + 1 < vertex_begin[g + 1] ? k + 1 : vertex_begin[g]; }
+};
+
+} // namespace thermodem::dem

@@ -1,0 +1,176 @@
+// The per-interaction force kernels of one DEM step, templated on the law so that the law
+// table (laws/law_table.cpp) instantiates one kernel per keyword. Each kernel writes the
+// result of every interaction into that interaction's slot (no accumulation, no atomics);
+// World::gather_forces then sums per grain in a fixed order, so results are bitwise identical
+// at any thread count.
+#pragma once
+
+#include "dem/bonds.hpp"
+#include "dem/broad_phase.hpp"
+#include "dem/contacts.hpp"
+#include "dem/grains.hpp"
+#include "dem/laws/contact_params.hpp"
+#include "dem/laws/linear_spring_contact.hpp"
+#include "dem/laws/strain_bond.hpp"
+#include "dem/platen.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace thermodem::dem {
+
+/// Velocity of grain g's material point at p (m/s).
+inline Vec2 point_velocity(const Grains& g, int i, const Vec2& p) {
+    return g.velocity[i] + cross(g.angular_velocity[i], p - g.position[i]);
+}
+
+/// A pair that does not touch: no force, no spring. Writes only when it touched before.
+inline void clear_contact(ContactList& c, int k) {
+    if (!c.touching[k]) return;
+    c.touching[k] = 0;
+    c.force[k] = Vec2::Zero();
+    c.normal_force[k] = 0.0;
+    c.torque_vertex[k] = c.torque_edge[k] = 0.0;
+    c.spring[k] = Vec2::Zero();
+}
+
+template <class Law>
+void contact_kernel(const Grains& grains, ContactList& c, const std::vector<ContactParams>& params,
+                    double dt) {
+    const int n = c.size();
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < n; ++k) {
+        const int i = c.vertex_grain[k], j = c.edge_grain[k];
+        const Vec2& p = grains.world_vertex[c.vertex[k]];
+        const double ri = grains.radius[i], rj = grains.radius[j];
+        // Cheap rejection: the vertex is farther from j's centre than j's core can reach.
+        const double reach = grains.bound_radius[j] + ri + rj;
+        if ((p - grains.position[j]).squaredNorm() >= reach * reach) {
+            clear_contact(c, k);
+            continue;
+        }
+        // Closest point of j's core. Fast path: if p projects inside the edge found last time
+        // and lies on its outer side, that projection is the closest point of the convex core.
+        Vec2 closest;
+        double s = 0.0;
+        int best_edge = c.edge[k];
+        const Vec2& a0 = grains.world_vertex[best_edge];
+        const Vec2& b0 = grains.world_vertex[grains.next_vertex(j, best_edge)];
+        double best2 = geometry::point_segment_squared(p, a0, b0, closest, s);
+        if (!(s > 0.0 && s < 1.0 && cross(b0 - a0, p - a0) < 0.0)) {
+            for (int e = grains.vertex_begin[j]; e < grains.vertex_begin[j + 1]; ++e) {
+                if (e == c.edge[k]) continue;
+                Vec2 q;
+                const double d2 = geometry::point_segment_squared(
+                    p, grains.world_vertex[e], grains.world_vertex[grains.next_vertex(j, e)], q, s);
+                if (d2 < best2) {
+                    best2 = d2;
+                    closest = q;
+                    best_edge = e;
+                }
+            }
+        }
+        const double best = std::sqrt(best2);
+        c.edge[k] = best_edge;
+        const double overlap = ri + rj - best;
+        if (overlap <= 0.0) {
+            clear_contact(c, k);
+            continue;
+        }
+        Vec2 normal;
+        if (best > 1e-14 * (ri + rj)) {
+            normal = (p - closest) / best;
+        } else { // vertex on the core edge: use the edge's outward normal
+            const Vec2 e = grains.world_vertex[grains.next_vertex(j, best_edge)] - grains.world_vertex[best_edge];
+            normal = Vec2(e.y(), -e.x()).normalized();
+        }
+        const Vec2 point = 0.5 * (p + closest) + 0.5 * (rj - ri) * normal;
+        const Vec2 vrel = point_velocity(grains, i, point) - point_velocity(grains, j, point);
+        const double mi = grains.mass[i], mj = grains.mass[j];
+        const ContactKinematics<2> kin{normal, overlap, vrel, mi * mj / (mi + mj), dt};
+        const auto out = Law::evaluate(kin, params[c.pair_params[k]], c.spring[k]);
+        c.touching[k] = 1;
+        c.force[k] = out.force;
+        c.point[k] = point;
+        c.normal_force[k] = out.normal_force;
+        c.torque_vertex[k] = cross(point - grains.position[i], out.force);
+        c.torque_edge[k] = cross(point - grains.position[j], -out.force);
+    }
+}
+
+template <class Law>
+void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector<Platen>& platens,
+                   double dt) {
+    const int n = c.size();
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < n; ++k) {
+        const int g = c.grain[k];
+        const Platen& pl = platens[c.platen[k]];
+        const Vec2& p = grains.world_vertex[c.vertex[k]];
+        const double overlap = grains.radius[g] - pl.distance(p);
+        if (overlap <= 0.0) {
+            c.touching[k] = 0;
+            c.force[k] = Vec2::Zero();
+            c.normal_force[k] = c.torque[k] = 0.0;
+            c.spring[k] = Vec2::Zero();
+            continue;
+        }
+        const Vec2 point = p - (grains.radius[g] - 0.5 * overlap) * pl.normal;
+        const Vec2 vrel = point_velocity(grains, g, point) - pl.velocity;
+        const ContactKinematics<2> kin{pl.normal, overlap, vrel, grains.mass[g], dt};
+        const auto out = Law::evaluate(kin, pl.params, c.spring[k]);
+        c.touching[k] = 1;
+        c.force[k] = out.force;
+        c.point[k] = point;
+        c.normal_force[k] = out.normal_force;
+        c.torque[k] = cross(point - grains.position[g], out.force);
+    }
+}
+
+/// Bond kernel: strains at the two Gauss points, tractions from the law, breakage flag.
+/// `just_broken[b]` is set to 1 for bonds that break in this step (their force is zero).
+template <class Law>
+void bond_kernel(const Grains& grains, Bonds& b, const std::vector<BondParams>& params,
+                 std::vector<std::uint8_t>& just_broken) {
+    const int n = b.size();
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < n; ++k) {
+        just_broken[k] = 0;
+        if (b.broken[k]) continue;
+        const int ia = b.grain_a[k], ib = b.grain_b[k];
+        const double ca = std::cos(grains.angle[ia]), sa = std::sin(grains.angle[ia]);
+        const double cb = std::cos(grains.angle[ib]), sb = std::sin(grains.angle[ib]);
+        const Vec2 normal = (rotate(b.normal_a[k], ca, sa) - rotate(b.normal_b[k], cb, sb)).normalized();
+        const Vec2 tangent = perp(normal);
+        const double rest_gap = grains.radius[ia] + grains.radius[ib];
+        const BondParams& p = params[b.pair_params[k]];
+        double criterion = 0.0;
+        double torque_a = 0.0, torque_b = 0.0;
+        for (int q = 0; q < 2; ++q) {
+            const Vec2 pa = grains.position[ia] + rotate(b.anchor_a[k][q], ca, sa);
+            const Vec2 pb = grains.position[ib] + rotate(b.anchor_b[k][q], cb, sb);
+            const Vec2 gap = pb - pa;
+            const double en = (gap.dot(normal) - rest_gap) / b.length0[k];
+            const double et = gap.dot(tangent) / b.length0[k];
+            const BondTraction t = Law::evaluate(en, et, p);
+            criterion = std::max(criterion, t.criterion);
+            const Vec2 f = -0.5 * b.area[k] * (t.normal * normal + t.tangential * tangent);
+            const Vec2 point = 0.5 * (pa + pb);
+            b.normal_strain[k][q] = en;
+            b.tangential_strain[k][q] = et;
+            b.point[k][q] = point;
+            b.force[k][q] = f;
+            torque_a += cross(point - grains.position[ia], -f);
+            torque_b += cross(point - grains.position[ib], f);
+        }
+        if (criterion > 1.0) {
+            just_broken[k] = 1;
+            b.force[k] = {Vec2::Zero(), Vec2::Zero()};
+            torque_a = torque_b = 0.0;
+        }
+        b.torque_a[k] = torque_a;
+        b.torque_b[k] = torque_b;
+    }
+}
+
+} // namespace thermodem::dem

@@ -1,0 +1,308 @@
+#include "dem/world.hpp"
+
+#include "common/errors.hpp"
+#include "dem/laws/local_damping.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+namespace thermodem::dem {
+
+namespace {
+
+ContactParams mixed_contact(const Material& a, const Material& b) {
+    return {0.5 * (a.contact_normal_stiffness + b.contact_normal_stiffness),
+            0.5 * (a.contact_tangential_stiffness + b.contact_tangential_stiffness),
+            0.5 * (a.friction_coefficient + b.friction_coefficient),
+            0.5 * (a.contact_damping_ratio + b.contact_damping_ratio)};
+}
+
+BondParams mixed_bond(const Material& a, const Material& b) {
+    return {0.5 * (a.bond_normal_modulus + b.bond_normal_modulus),
+            0.5 * (a.bond_tangential_modulus + b.bond_tangential_modulus),
+            0.5 * (a.bond_strain_threshold + b.bond_strain_threshold)};
+}
+
+enum GatherKind : std::int64_t { kContactVertex, kContactEdge, kPlaten, kBondA, kBondB };
+
+} // namespace
+
+World::World(const specimen::Specimen& spec, const std::vector<int>& grain_material,
+             std::vector<Material> materials, const WorldConfig& config)
+    : config_(config), materials_(std::move(materials)),
+      contact_law_(&contact_law(config.contact_law)), bond_law_(&bond_law(config.bond_law)),
+      broad_phase_(0.0) {
+    if (materials_.empty()) throw InputError("no material defined");
+    const int nm = static_cast<int>(materials_.size());
+    for (int a = 0; a < nm; ++a)
+        for (int b = 0; b < nm; ++b) {
+            contact_params_.push_back(mixed_contact(materials_[a], materials_[b]));
+            bond_params_.push_back(mixed_bond(materials_[a], materials_[b]));
+        }
+
+    const int n = static_cast<int>(spec.grains.size());
+    const double t = config_.thickness;
+    double mean_bound = 0.0, mean_radius = 0.0;
+    for (int g = 0; g < n; ++g) {
+        const specimen::GrainShape& s = spec.grains[g];
+        const Material& m = materials_.at(grain_material.at(g));
+        double bound = 0.0;
+        for (const Vec2& v : s.core) {
+            grains_.local_vertex.push_back(v);
+            bound = std::max(bound, v.norm());
+        }
+        grains_.vertex_begin.push_back(static_cast<int>(grains_.local_vertex.size()));
+        grains_.position.push_back(s.centroid);
+        grains_.velocity.push_back(Vec2::Zero());
+        grains_.angle.push_back(0.0);
+        grains_.angular_velocity.push_back(0.0);
+        grains_.force.push_back(Vec2::Zero());
+        grains_.torque.push_back(0.0);
+        grains_.radius.push_back(s.sweep_radius);
+        grains_.radius0.push_back(s.sweep_radius);
+        grains_.mass.push_back(m.density * t * s.area);
+        grains_.inertia.push_back(m.density * t * s.polar_moment);
+        grains_.area.push_back(s.area);
+        grains_.char_length.push_back(s.characteristic_length);
+        grains_.bound_radius.push_back(bound);
+        grains_.material.push_back(grain_material[g]);
+        grains_.dof_mask.push_back(kFree);
+        grains_.prescribed_velocity.push_back(Vec2::Zero());
+        grains_.prescribed_angular_velocity.push_back(0.0);
+        mean_bound += bound / n;
+        mean_radius += s.sweep_radius / n;
+    }
+    grains_.world_vertex = grains_.local_vertex;
+
+    const double gauss = 0.5 / std::sqrt(3.0); // Gauss points at s = ±L/(2√3) from the midpoint
+    for (const specimen::BondSeed& seed : spec.bonds) {
+        const int a = seed.grain_a, b = seed.grain_b;
+        const Vec2 face = seed.p1 - seed.p0;
+        const Vec2 mid = 0.5 * (seed.p0 + seed.p1);
+        Vec2 normal = perp(face).normalized();
+        if (normal.dot(grains_.position[b] - grains_.position[a]) < 0.0) normal = -normal;
+        std::array<Vec2, 2> anchor_a, anchor_b;
+        for (int q = 0; q < 2; ++q) {
+            const Vec2 g = mid + (q == 0 ? -gauss : gauss) * face;
+            anchor_a[q] = g - grains_.radius[a] * normal - grains_.position[a];
+            anchor_b[q] = g + grains_.radius[b] * normal - grains_.position[b];
+        }
+        bonds_.grain_a.push_back(a);
+        bonds_.grain_b.push_back(b);
+        bonds_.anchor_a.push_back(anchor_a);
+        bonds_.anchor_b.push_back(anchor_b);
+        bonds_.normal_a.push_back(normal);
+        bonds_.normal_b.push_back(-normal);
+        bonds_.area.push_back(face.norm() * t);
+        bonds_.length0.push_back(grains_.radius[a] + grains_.radius[b]);
+        bonds_.pair_params.push_back(grains_.material[a] * nm + grains_.material[b]);
+    }
+    const int nb = bonds_.size();
+    bonds_.broken.assign(nb, 0);
+    bonds_.point.assign(nb, {Vec2::Zero(), Vec2::Zero()});
+    bonds_.force.assign(nb, {Vec2::Zero(), Vec2::Zero()});
+    bonds_.normal_strain.assign(nb, {0.0, 0.0});
+    bonds_.tangential_strain.assign(nb, {0.0, 0.0});
+    bonds_.torque_a.assign(nb, 0.0);
+    bonds_.torque_b.assign(nb, 0.0);
+    just_broken_.assign(nb, 0);
+    bonds_intact_ = nb;
+
+    // Default Verlet skin: 1% of the grain size, at least half the sweep radius. A larger skin
+    // means fewer rebuilds but more candidate pairs to test every step (measured in
+    // docs/performance.md: the step cost follows the candidate count).
+    const double skin = config_.verlet_skin > 0.0 ? config_.verlet_skin
+                                                  : std::max(0.01 * mean_bound, 0.5 * mean_radius);
+    config_.verlet_skin = skin;
+    broad_phase_ = BroadPhase(skin);
+}
+
+void World::prescribe(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity) {
+    grains_.dof_mask[g] |= mask;
+    for (int d = 0; d < 2; ++d)
+        if (mask & (1 << d)) {
+            grains_.prescribed_velocity[g][d] = velocity[d];
+            grains_.velocity[g][d] = velocity[d];
+        }
+    if (mask & kPrescribeRotation) {
+        grains_.prescribed_angular_velocity[g] = angular_velocity;
+        grains_.angular_velocity[g] = angular_velocity;
+    }
+}
+
+int World::add_platen(Platen platen) {
+    platen.normal.normalize();
+    platen.start_point = platen.point;
+    platens_.push_back(std::move(platen));
+    contacts_dirty_ = true;
+    return static_cast<int>(platens_.size()) - 1;
+}
+
+int World::contact_pair_params(int a, int b) const {
+    return grains_.material[a] * static_cast<int>(materials_.size()) + grains_.material[b];
+}
+
+// ---------------------------------------------------------------------------------------------
+// One time step. Stages, in order:
+//   1. world vertices from positions and angles
+//   2. broad phase (only when displacements exceed the Verlet skin)
+//   3. contact forces (vertex–core pairs), 4. bond forces (+ breakage test),
+//   5. boundary forces (platens), 6. gather per grain in a fixed order,
+//   7. local damping + semi-implicit integration (prescribed DOFs follow their velocity),
+//   8. platens move, 9. breakage recorded as cracks.
+// Thermal update and projection join as stage 0 in the coupled solver.
+// ---------------------------------------------------------------------------------------------
+void World::step() {
+    update_world_vertices();
+    rebuild_contacts_if_needed();
+    contact_law_->contacts(grains_, contacts_, contact_params_, config_.time_step);
+    bond_law_->bonds(grains_, bonds_, bond_params_, just_broken_);
+    contact_law_->platens(grains_, platen_contacts_, platens_, config_.time_step);
+    gather_forces();
+    damp_and_integrate();
+    move_platens();
+    record_breakage();
+    ++step_;
+    time_ += config_.time_step;
+}
+
+void World::update_world_vertices() {
+    const int n = grains_.size();
+#pragma omp parallel for schedule(static)
+    for (int g = 0; g < n; ++g) {
+        const double c = std::cos(grains_.angle[g]), s = std::sin(grains_.angle[g]);
+        for (int v = grains_.vertex_begin[g]; v < grains_.vertex_begin[g + 1]; ++v)
+            grains_.world_vertex[v] = grains_.position[g] + rotate(grains_.local_vertex[v], c, s);
+    }
+}
+
+void World::rebuild_contacts_if_needed() {
+    if (!contacts_dirty_ && !broad_phase_.needs_rebuild(grains_, platens_)) return;
+    broad_phase_.rebuild(grains_, platens_, contacts_, platen_contacts_,
+                         [this](int a, int b) { return contact_pair_params(a, b); });
+    build_gather_lists();
+    contacts_dirty_ = false;
+}
+
+void World::build_gather_lists() {
+    const int n = grains_.size();
+    std::vector<int> count(n + 1, 0);
+    for (int c = 0; c < contacts_.size(); ++c) {
+        ++count[contacts_.vertex_grain[c] + 1];
+        ++count[contacts_.edge_grain[c] + 1];
+    }
+    for (int c = 0; c < platen_contacts_.size(); ++c) ++count[platen_contacts_.grain[c] + 1];
+    for (int b = 0; b < bonds_.size(); ++b) {
+        ++count[bonds_.grain_a[b] + 1];
+        ++count[bonds_.grain_b[b] + 1];
+    }
+    for (int g = 0; g < n; ++g) count[g + 1] += count[g];
+    gather_begin_ = count;
+    gather_entry_.assign(count[n], 0);
+    std::vector<int> fill(count.begin(), count.end() - 1);
+    const auto put = [&](int g, std::int64_t index, GatherKind kind) {
+        gather_entry_[fill[g]++] = (index << 3) | kind;
+    };
+    for (int c = 0; c < contacts_.size(); ++c) {
+        put(contacts_.vertex_grain[c], c, kContactVertex);
+        put(contacts_.edge_grain[c], c, kContactEdge);
+    }
+    for (int c = 0; c < platen_contacts_.size(); ++c) put(platen_contacts_.grain[c], c, kPlaten);
+    for (int b = 0; b < bonds_.size(); ++b) {
+        put(bonds_.grain_a[b], b, kBondA);
+        put(bonds_.grain_b[b], b, kBondB);
+    }
+}
+
+void World::gather_forces() {
+    const int n = grains_.size();
+#pragma omp parallel for schedule(static)
+    for (int g = 0; g < n; ++g) {
+        Vec2 f = Vec2::Zero();
+        double t = 0.0;
+        for (int e = gather_begin_[g]; e < gather_begin_[g + 1]; ++e) {
+            const std::int64_t entry = gather_entry_[e];
+            const int i = static_cast<int>(entry >> 3);
+            switch (entry & 7) {
+            case kContactVertex:
+                f += contacts_.force[i];
+                t += contacts_.torque_vertex[i];
+                break;
+            case kContactEdge:
+                f -= contacts_.force[i];
+                t += contacts_.torque_edge[i];
+                break;
+            case kPlaten:
+                f += platen_contacts_.force[i];
+                t += platen_contacts_.torque[i];
+                break;
+            case kBondA:
+                f -= bonds_.force[i][0] + bonds_.force[i][1];
+                t += bonds_.torque_a[i];
+                break;
+            case kBondB:
+                f += bonds_.force[i][0] + bonds_.force[i][1];
+                t += bonds_.torque_b[i];
+                break;
+            }
+        }
+        grains_.force[g] = f;
+        grains_.torque[g] = t;
+    }
+}
+
+void World::damp_and_integrate() {
+    const int n = grains_.size();
+    const double dt = config_.time_step;
+    const double eta = config_.local_damping;
+#pragma omp parallel for schedule(static)
+    for (int g = 0; g < n; ++g) {
+        const std::uint8_t mask = grains_.dof_mask[g];
+        Vec2& v = grains_.velocity[g];
+        for (int d = 0; d < 2; ++d) {
+            if (mask & (1 << d))
+                v[d] = grains_.prescribed_velocity[g][d];
+            else
+                v[d] += dt * locally_damped(grains_.force[g][d], v[d], eta) / grains_.mass[g];
+        }
+        grains_.position[g] += dt * v;
+        double& w = grains_.angular_velocity[g];
+        if (mask & kPrescribeRotation)
+            w = grains_.prescribed_angular_velocity[g];
+        else
+            w += dt * locally_damped(grains_.torque[g], w, eta) / grains_.inertia[g];
+        grains_.angle[g] += dt * w;
+    }
+}
+
+void World::move_platens() {
+    for (Platen& p : platens_) p.reaction = Vec2::Zero();
+    for (int c = 0; c < platen_contacts_.size(); ++c)
+        platens_[platen_contacts_.platen[c]].reaction -= platen_contacts_.force[c];
+    for (Platen& p : platens_) p.point += config_.time_step * p.velocity;
+}
+
+void World::record_breakage() {
+    for (int b = 0; b < bonds_.size(); ++b) {
+        if (!just_broken_[b]) continue;
+        bonds_.broken[b] = 1;
+        --bonds_intact_;
+        int q = 0; // the Gauss point that failed (larger criterion)
+        const auto measure = [&](int k) {
+            return std::abs(bonds_.normal_strain[b][k]) + std::abs(bonds_.tangential_strain[b][k]);
+        };
+        if (measure(1) > measure(0)) q = 1;
+        const double en = bonds_.normal_strain[b][q], et = bonds_.tangential_strain[b][q];
+        Crack crack;
+        crack.step = step_;
+        crack.time = time_;
+        crack.position = 0.5 * (bonds_.point[b][0] + bonds_.point[b][1]);
+        crack.mode = (en > 0.0 && std::abs(en) >= std::abs(et)) ? CrackMode::tensile : CrackMode::shear;
+        crack.grain_a = bonds_.grain_a[b];
+        crack.grain_b = bonds_.grain_b[b];
+        crack.bond = b;
+        cracks_.push_back(crack);
+    }
+}
+
+} // namespace thermodem::dem

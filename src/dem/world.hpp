@@ -1,0 +1,111 @@
+// The DEM world: grains, bonds, candidate contacts, platens, and the one function that advances
+// them by a time step (World::step). Read step() to see the whole algorithm.
+#pragma once
+
+#include "dem/bonds.hpp"
+#include "dem/broad_phase.hpp"
+#include "dem/contacts.hpp"
+#include "dem/grains.hpp"
+#include "dem/laws/law_table.hpp"
+#include "dem/material.hpp"
+#include "dem/platen.hpp"
+#include "specimen/specimen_builder.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace thermodem::dem {
+
+struct WorldConfig {
+    double time_step = 1e-7;       ///< Δt (s)
+    double thickness = 1.0;        ///< prism thickness t of the 2D grains (m)
+    double verlet_skin = 0.0;      ///< broad-phase skin (m); 0 picks a default from the grains
+    double local_damping = 0.0;    ///< η of local non-viscous damping (0 = none)
+    std::string contact_law = "linear_spring";
+    std::string bond_law = "strain_threshold";
+};
+
+enum class CrackMode { tensile, shear };
+
+/// Record left by a broken bond.
+struct Crack {
+    long step;
+    double time;          ///< (s)
+    Vec2 position;        ///< face midpoint at breakage (m)
+    CrackMode mode;       ///< tensile when ε_n > 0 dominates at the failing Gauss point
+    int grain_a, grain_b;
+    int bond;
+    double temperature = std::numeric_limits<double>::quiet_NaN(); ///< (°C) when coupled
+};
+
+class World {
+  public:
+    /// Grains and bonds from a specimen; `grain_material[i]` indexes `materials`.
+    World(const specimen::Specimen& spec, const std::vector<int>& grain_material,
+          std::vector<Material> materials, const WorldConfig& config);
+
+    /// Advances the world by one time step.
+    void step();
+
+    // --- set-up ---------------------------------------------------------------------------
+    /// Makes the masked degrees of freedom of grain g follow the given velocities.
+    void prescribe(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
+    /// Adds a platen; its contact parameters default to those of the first material.
+    int add_platen(Platen platen);
+    void set_time_step(double dt) { config_.time_step = dt; }
+
+    // --- read access ------------------------------------------------------------------------
+    const Grains& grains() const { return grains_; }
+    Grains& grains() { return grains_; }
+    const Bonds& bonds() const { return bonds_; }
+    const ContactList& contacts() const { return contacts_; }
+    const PlatenContactList& platen_contacts() const { return platen_contacts_; }
+    const std::vector<Platen>& platens() const { return platens_; }
+    std::vector<Platen>& platens() { return platens_; }
+    const std::vector<Crack>& cracks() const { return cracks_; }
+    const std::vector<Material>& materials() const { return materials_; }
+    const WorldConfig& config() const { return config_; }
+    long step_count() const { return step_; }
+    double time() const { return time_; }
+    int broad_phase_rebuilds() const { return broad_phase_.rebuilds(); }
+    int bonds_intact() const { return bonds_intact_; }
+
+  private:
+    void update_world_vertices();
+    void rebuild_contacts_if_needed();
+    void gather_forces();
+    void damp_and_integrate();
+    void move_platens();
+    void record_breakage();
+    void build_gather_lists();
+    int contact_pair_params(int a, int b) const;
+
+    WorldConfig config_;
+    std::vector<Material> materials_;
+    std::vector<ContactParams> contact_params_; ///< per material pair (a * n + b)
+    std::vector<BondParams> bond_params_;
+    const ContactLawEntry* contact_law_;
+    const BondLawEntry* bond_law_;
+
+    Grains grains_;
+    Bonds bonds_;
+    ContactList contacts_;
+    PlatenContactList platen_contacts_;
+    std::vector<Platen> platens_;
+    BroadPhase broad_phase_;
+    std::vector<std::uint8_t> just_broken_;
+    std::vector<Crack> cracks_;
+    int bonds_intact_ = 0;
+
+    /// Per grain, the interactions whose forces it receives, as CSR of (index << 3 | kind).
+    std::vector<int> gather_begin_;
+    std::vector<std::int64_t> gather_entry_;
+
+    long step_ = 0;
+    double time_ = 0.0;
+    bool contacts_dirty_ = true;
+};
+
+} // namespace thermodem::dem

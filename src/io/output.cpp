@@ -1,0 +1,85 @@
+#include "io/output.hpp"
+
+#include "common/errors.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fmt/format.h>
+#include <sstream>
+
+namespace thermodem::io {
+
+namespace fs = std::filesystem;
+
+RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+        throw InputError(fmt::format("{}: cannot create the output folder: {}", dir,
+                                     ec ? ec.message() : "a file of that name exists"));
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        const bool ours = name == "history.csv" || name == "cracks.csv" || name == "summary.json" ||
+                          name == "series.pvd" || name.ends_with(".partial") ||
+                          (name.ends_with(".vtu") && (name.starts_with("grains_") || name.starts_with("cracks_")));
+        if (ours) fs::remove(entry.path(), ec);
+    }
+    log_.open(path("run.log"));
+    history_.open(path("history.csv.partial"));
+    if (!log_ || !history_)
+        throw InputError(fmt::format("{}: the output folder is not writable", dir));
+}
+
+std::string RunOutput::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+
+void RunOutput::log(const std::string& line) {
+    const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+    log_ << stamp << "  " << line << '\n';
+    log_.flush();
+}
+
+void RunOutput::history_header(const std::vector<std::string>& columns) {
+    columns_ = columns.size();
+    for (std::size_t i = 0; i < columns.size(); ++i) history_ << (i ? "," : "") << columns[i];
+    history_ << '\n';
+}
+
+void RunOutput::history_row(const std::vector<double>& values) {
+    if (values.size() != columns_) throw std::logic_error("history row does not match its header");
+    for (std::size_t i = 0; i < values.size(); ++i) history_ << (i ? "," : "") << fmt::format("{}", values[i]);
+    history_ << '\n';
+}
+
+void RunOutput::vtk(const dem::World& world) {
+    const std::string grains = fmt::format("grains_{:06d}.vtu", vtk_index_);
+    const std::string cracks = fmt::format("cracks_{:06d}.vtu", vtk_index_);
+    write_grains_vtu(path(grains), world);
+    write_cracks_vtu(path(cracks), world);
+    pvd_.push_back({world.time(), 0, grains});
+    pvd_.push_back({world.time(), 1, cracks});
+    write_pvd(path("series.pvd"), pvd_);
+    ++vtk_index_;
+}
+
+std::string cracks_csv(const dem::World& world) {
+    std::ostringstream o;
+    o << "step,time_s,x_m,y_m,mode,grain_a,grain_b,bond\n";
+    for (const dem::Crack& c : world.cracks())
+        o << fmt::format("{},{},{},{},{},{},{},{}\n", c.step, c.time, c.position.x(), c.position.y(),
+                         c.mode == dem::CrackMode::tensile ? "tensile" : "shear", c.grain_a, c.grain_b,
+                         c.bond);
+    return o.str();
+}
+
+void RunOutput::finish(const dem::World& world, const nlohmann::json& summary) {
+    history_.close();
+    if (!history_) throw InputError(fmt::format("{}: writing history.csv failed", dir_));
+    fs::rename(path("history.csv.partial"), path("history.csv"));
+    write_file_atomic(path("cracks.csv"), cracks_csv(world));
+    write_file_atomic(path("summary.json"), summary.dump(2) + "\n");
+}
+
+} // namespace thermodem::io

@@ -1,0 +1,45 @@
+// The run folder: history.csv (named columns with units), cracks.csv, VTK series with
+// series.pvd, run.log and summary.json. Files that grow during the run are written under a
+// ".partial" name and renamed when the run ends, so an interrupted run never leaves a file
+// that looks like a finished result.
+#pragma once
+
+#include "dem/world.hpp"
+#include "io/vtk_writer.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace thermodem::io {
+
+class RunOutput {
+  public:
+    /// Creates (or cleans the previous results of) the folder; throws InputError if it
+    /// cannot be created or written.
+    explicit RunOutput(const std::string& dir);
+
+    const std::string& dir() const { return dir_; }
+    void log(const std::string& line);
+    void history_header(const std::vector<std::string>& columns);
+    void history_row(const std::vector<double>& values);
+    void vtk(const dem::World& world);
+    /// Writes cracks.csv and summary.json and renames history.csv into place.
+    void finish(const dem::World& world, const nlohmann::json& summary);
+
+  private:
+    std::string path(const std::string& name) const;
+
+    std::string dir_;
+    std::ofstream log_;
+    std::ofstream history_;
+    std::size_t columns_ = 0;
+    int vtk_index_ = 0;
+    std::vector<PvdEntry> pvd_;
+};
+
+/// cracks.csv text: step,time_s,x_m,y_m,mode,grain_a,grain_b,bond
+std::string cracks_csv(const dem::World& world);
+
+} // namespace thermodem::io

@@ -1,0 +1,204 @@
+#include "io/scenario.hpp"
+
+#include "common/errors.hpp"
+#include "dem/laws/law_table.hpp"
+#include "io/scenario_reader.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+
+namespace thermodem::io {
+
+namespace {
+
+using specimen::GroupSelector;
+using specimen::Side;
+
+Side parse_side(Section& s, const std::string& key) {
+    const std::string v = s.choice(key, {"bottom", "top", "left", "right"});
+    return v == "bottom" ? Side::bottom : v == "top" ? Side::top : v == "left" ? Side::left : Side::right;
+}
+
+void read_run(Section s, Scenario& sc) {
+    sc.time_step = s.optional_number("time_step_s", Bounds::positive());
+    sc.time_step_fraction = s.number("time_step_fraction", 0.25, {0.0, 0.5, true, false});
+    sc.steps = s.integer("steps", 1, 2'000'000'000);
+    sc.output_interval = s.integer("output_interval_steps", 100, 1, 2'000'000'000);
+    sc.vtk_interval = s.integer("vtk_interval_steps", 0, 0, 2'000'000'000);
+    sc.seed = s.integer("seed", 1, 0, 2'000'000'000);
+    sc.thickness = s.number("thickness_m", Bounds::positive());
+    s.finish();
+}
+
+void read_specimen(Section s, Scenario& sc) {
+    SpecimenSpec& sp = sc.specimen;
+    sp.type = s.choice("type", {"square_grid", "triangle_mesh", "mesh_file"});
+    if (sp.type == "square_grid") {
+        sp.nx = static_cast<int>(s.integer("nx", 1, 100000));
+        sp.ny = static_cast<int>(s.integer("ny", 1, 100000));
+        sp.cell_size = s.number("cell_size_m", Bounds::positive());
+    } else if (sp.type == "triangle_mesh") {
+        sp.shape = s.choice("shape", {"rectangle", "disc", "square_with_hole"});
+        sp.element_size = s.number("element_size_m", Bounds::positive());
+        if (sp.shape == "rectangle") {
+            sp.width = s.number("width_m", Bounds::positive());
+            sp.height = s.number("height_m", Bounds::positive());
+        } else if (sp.shape == "disc") {
+            sp.radius = s.number("radius_m", Bounds::positive());
+        } else {
+            sp.side = s.number("side_m", Bounds::positive());
+            sp.hole_radius = s.number("hole_radius_m", Bounds::positive());
+            if (2.0 * sp.hole_radius >= sp.side)
+                s.fail("hole_radius_m", fmt::format("must be < side_m / 2 = {:g}", sp.side / 2));
+        }
+        if (sp.element_size > 0.5 * std::max({sp.width, sp.height, sp.radius, sp.side}))
+            s.fail("element_size_m", "must be smaller than half the specimen size");
+    } else {
+        const std::string p = s.string("path");
+        const std::filesystem::path base = std::filesystem::path(sc.file).parent_path();
+        sp.mesh_path = std::filesystem::path(p).is_absolute() ? p : (base / p).string();
+    }
+    sp.sweep_radius = s.number("sweep_radius_m", Bounds::positive());
+    sp.material = s.string("material", "");
+    s.finish();
+}
+
+dem::Material read_material(Section s) {
+    dem::Material m;
+    m.name = s.string("name");
+    m.density = s.number("density_kg_m3", Bounds::positive());
+    m.contact_normal_stiffness = s.number("contact_normal_stiffness_N_m", Bounds::positive());
+    m.contact_tangential_stiffness =
+        s.number("contact_tangential_stiffness_N_m", m.contact_normal_stiffness, Bounds::positive());
+    m.friction_coefficient = s.number("friction_coefficient", 0.5, Bounds::non_negative());
+    m.contact_damping_ratio = s.number("contact_damping_ratio", 0.0, {0.0, 1.0, false, false});
+    m.bond_normal_modulus = s.number("bond_normal_modulus_Pa", Bounds::positive());
+    m.bond_tangential_modulus = s.number("bond_tangential_modulus_Pa", Bounds::positive());
+    m.bond_strain_threshold = s.number("bond_strain_threshold", Bounds::positive());
+    s.finish();
+    return m;
+}
+
+void read_mechanics(Section s, Scenario& sc) {
+    std::vector<std::string> contact, bond;
+    for (const auto& e : dem::contact_laws()) contact.push_back(e.keyword);
+    for (const auto& e : dem::bond_laws()) bond.push_back(e.keyword);
+    sc.contact_law = s.choice("contact_law", contact, contact.front());
+    sc.bond_law = s.choice("bond_law", bond, bond.front());
+    sc.local_damping = s.number("local_damping", 0.7, Bounds::fraction());
+    sc.verlet_skin = s.number("verlet_skin_m", 0.0, Bounds::non_negative());
+    s.finish();
+}
+
+GroupSelector read_group(Section s) {
+    GroupSelector g;
+    g.name = s.string("name");
+    const std::string sel = s.choice("select", {"box", "band", "circle", "annulus", "physical_group", "all"});
+    using Kind = GroupSelector::Kind;
+    if (sel == "box") {
+        g.kind = Kind::box;
+        g.box_min = s.vec2("min_m");
+        g.box_max = s.vec2("max_m");
+        if ((g.box_max.array() < g.box_min.array()).any()) s.fail("max_m", "must be >= min_m in x and y");
+    } else if (sel == "band") {
+        g.kind = Kind::band;
+        g.side = parse_side(s, "side");
+        g.width = s.number("width_m", Bounds::positive());
+    } else if (sel == "circle") {
+        g.kind = Kind::circle;
+        g.center = s.vec2("center_m");
+        g.outer_radius = s.number("radius_m", Bounds::positive());
+    } else if (sel == "annulus") {
+        g.kind = Kind::annulus;
+        g.center = s.vec2("center_m");
+        g.inner_radius = s.number("inner_radius_m", Bounds::non_negative());
+        g.outer_radius = s.number("outer_radius_m", Bounds::positive());
+        if (g.outer_radius <= g.inner_radius) s.fail("outer_radius_m", "must be > inner_radius_m");
+    } else if (sel == "physical_group") {
+        g.kind = Kind::physical_group;
+        g.physical_group = s.string("physical_group");
+    } else {
+        g.kind = Kind::all;
+    }
+    s.finish();
+    return g;
+}
+
+BoundarySpec read_boundary(Section s, const Scenario& sc) {
+    BoundarySpec b;
+    b.group = s.string("group");
+    bool known = false;
+    for (const auto& g : sc.groups) known |= g.name == b.group;
+    if (!known) s.fail("group", fmt::format("no [[group]] is named '{}'", b.group));
+    b.velocity_x = s.optional_number("velocity_x_m_s", Bounds::any());
+    b.velocity_y = s.optional_number("velocity_y_m_s", Bounds::any());
+    b.angular_velocity = s.optional_number("angular_velocity_rad_s", Bounds::any());
+    if (!b.velocity_x && !b.velocity_y && !b.angular_velocity)
+        s.fail("group", "a boundary must prescribe at least one of velocity_x_m_s, velocity_y_m_s, "
+                        "angular_velocity_rad_s");
+    s.finish();
+    return b;
+}
+
+PlatenSpec read_platen(Section s) {
+    PlatenSpec p;
+    p.name = s.string("name");
+    p.side = parse_side(s, "side");
+    p.speed = s.number("speed_m_s", Bounds::any());
+    p.normal_stiffness = s.optional_number("normal_stiffness_N_m", Bounds::positive());
+    p.tangential_stiffness = s.optional_number("tangential_stiffness_N_m", Bounds::positive());
+    p.friction = s.number("friction_coefficient", 0.0, Bounds::non_negative());
+    s.finish();
+    return p;
+}
+
+} // namespace
+
+Scenario load_scenario(const std::string& path) {
+    const toml::table root = parse_toml_file(path);
+    Scenario sc;
+    sc.file = path;
+    Section top(root, path, "");
+    read_run(top.table("run"), sc);
+    for (Section& m : top.tables("material")) sc.materials.push_back(read_material(m));
+    if (sc.materials.empty()) top.fail("[[material]]", "missing: define at least one [[material]] table");
+    for (std::size_t i = 0; i < sc.materials.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (sc.materials[i].name == sc.materials[j].name)
+                top.fail("material", fmt::format("two materials are named '{}'", sc.materials[i].name));
+    {
+        Section spec = top.table("specimen");
+        read_specimen(spec, sc);
+        if (sc.specimen.material.empty()) sc.specimen.material = sc.materials.front().name;
+        bool found = false;
+        for (const auto& m : sc.materials) found |= m.name == sc.specimen.material;
+        if (!found)
+            throw InputError(fmt::format("{}: [specimen] material: no [[material]] is named '{}'", path,
+                                         sc.specimen.material));
+    }
+    if (auto m = top.optional_table("mechanics")) read_mechanics(*m, sc);
+    for (Section& g : top.tables("group")) {
+        sc.groups.push_back(read_group(g));
+        for (std::size_t j = 0; j + 1 < sc.groups.size(); ++j)
+            if (sc.groups[j].name == sc.groups.back().name)
+                g.fail("name", fmt::format("two groups are named '{}'", sc.groups.back().name));
+    }
+    for (Section& b : top.tables("boundary")) sc.boundaries.push_back(read_boundary(b, sc));
+    for (Section& p : top.tables("platen")) sc.platens.push_back(read_platen(p));
+    if (auto s = top.optional_table("stop")) {
+        sc.stop_after_peak_fraction = s->optional_number("after_peak_stress_fraction", {0.0, 1.0, true, true});
+        sc.stop_at_axial_strain = s->optional_number("axial_strain", Bounds::positive());
+        if ((sc.stop_after_peak_fraction || sc.stop_at_axial_strain) && sc.platens.size() < 2)
+            s->fail(sc.stop_after_peak_fraction ? "after_peak_stress_fraction" : "axial_strain",
+                    "needs two [[platen]] tables (stress and strain are measured between them)");
+        s->finish();
+    }
+    if (auto o = top.optional_table("output")) {
+        sc.figures = o->boolean("figures", true);
+        o->finish();
+    }
+    top.finish();
+    return sc;
+}
+
+} // namespace thermodem::io

@@ -1,0 +1,70 @@
+// The scenario: everything a run needs, read from a TOML file with named keys in SI units.
+// docs/scenario.md documents every key. load_scenario() validates the whole file (types,
+// ranges, unknown keys, references between tables) before anything runs.
+#pragma once
+
+#include "dem/material.hpp"
+#include "specimen/grain_groups.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace thermodem::io {
+
+struct SpecimenSpec {
+    std::string type;  ///< square_grid | triangle_mesh | mesh_file
+    std::string shape; ///< triangle_mesh: rectangle | disc | square_with_hole
+    double width = 0, height = 0, radius = 0, side = 0, hole_radius = 0, element_size = 0;
+    int nx = 0, ny = 0;
+    double cell_size = 0;
+    std::string mesh_path; ///< mesh_file: resolved against the scenario's folder
+    double sweep_radius = 0;
+    std::string material;
+};
+
+struct BoundarySpec {
+    std::string group;
+    std::optional<double> velocity_x, velocity_y, angular_velocity;
+};
+
+struct PlatenSpec {
+    std::string name;
+    specimen::Side side = specimen::Side::top;
+    double speed = 0;  ///< toward the specimen (m/s)
+    std::optional<double> normal_stiffness, tangential_stiffness;
+    double friction = 0;
+};
+
+struct Scenario {
+    std::string file;
+    // [run]
+    std::optional<double> time_step; ///< absent: a safe fraction of the critical step
+    double time_step_fraction = 0.25;
+    long steps = 0;
+    long output_interval = 100;
+    long vtk_interval = 0;
+    long seed = 1;
+    double thickness = 1.0;
+    // [specimen], [[material]]
+    SpecimenSpec specimen;
+    std::vector<dem::Material> materials;
+    // [mechanics]
+    std::string contact_law = "linear_spring";
+    std::string bond_law = "strain_threshold";
+    double local_damping = 0.7;
+    double verlet_skin = 0.0;
+    // [[group]], [[boundary]], [[platen]]
+    std::vector<specimen::GroupSelector> groups;
+    std::vector<BoundarySpec> boundaries;
+    std::vector<PlatenSpec> platens;
+    // [stop]
+    std::optional<double> stop_after_peak_fraction;
+    std::optional<double> stop_at_axial_strain;
+    // [output]
+    bool figures = true;
+};
+
+Scenario load_scenario(const std::string& path);
+
+} // namespace thermodem::io

@@ -1,0 +1,74 @@
+// Strict reading of TOML scenario tables. Every key read is remembered; finish() rejects any
+// key left unread (a misspelt or unknown key). Every error names the file, the table and the
+// key, says what was wrong and what is allowed.
+#pragma once
+
+#include "common/vec.hpp"
+
+#include <optional>
+#include <set>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+namespace thermodem::io {
+
+/// Allowed range of a number: lo <= x (or lo < x when lo_open), x <= hi (or x < hi).
+struct Bounds {
+    double lo = -1e308;
+    double hi = 1e308;
+    bool lo_open = false;
+    bool hi_open = false;
+
+    static Bounds positive() { return {0.0, 1e308, true, false}; }
+    static Bounds non_negative() { return {0.0, 1e308, false, false}; }
+    static Bounds fraction() { return {0.0, 1.0, false, true}; } ///< [0, 1)
+    static Bounds any() { return {}; }
+    std::string describe() const;
+    bool contains(double x) const;
+};
+
+class Section {
+  public:
+    Section(const toml::table& table, std::string file, std::string path);
+
+    bool has(const std::string& key) const;
+    double number(const std::string& key, Bounds bounds);
+    double number(const std::string& key, double fallback, Bounds bounds);
+    std::optional<double> optional_number(const std::string& key, Bounds bounds);
+    long integer(const std::string& key, long fallback, long min, long max);
+    long integer(const std::string& key, long min, long max);
+    bool boolean(const std::string& key, bool fallback);
+    std::string string(const std::string& key);
+    std::string string(const std::string& key, const std::string& fallback);
+    std::string choice(const std::string& key, const std::vector<std::string>& allowed);
+    std::string choice(const std::string& key, const std::vector<std::string>& allowed,
+                       const std::string& fallback);
+    Vec2 vec2(const std::string& key);
+
+    Section table(const std::string& key);
+    std::optional<Section> optional_table(const std::string& key);
+    std::vector<Section> tables(const std::string& key); ///< array of tables ([[key]]); may be empty
+
+    /// Throws InputError for a key that was never read, listing the keys this table allows.
+    void finish(const std::vector<std::string>& extra_allowed = {}) const;
+
+    /// "file: [path] key" for messages.
+    std::string where(const std::string& key) const;
+    [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+    const std::string& file() const { return file_; }
+
+  private:
+    const toml::node* get(const std::string& key);
+    double as_number(const std::string& key, const toml::node& node) const;
+
+    const toml::table* table_;
+    std::string file_;
+    std::string path_;
+    std::set<std::string> read_;
+};
+
+/// Parses a TOML file; a syntax error becomes an InputError with file:line:column.
+toml::table parse_toml_file(const std::string& path);
+
+} // namespace thermodem::io

@@ -1,0 +1,187 @@
+#include "specimen/gmsh_mesher.hpp"
+
+#include "common/errors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <gmsh.h>
+#include <map>
+#include <omp.h>
+
+namespace thermodem::specimen {
+
+namespace {
+
+constexpr int kTriangle3 = 2;
+constexpr int kQuadrangle4 = 3;
+
+/// One gmsh API session: initialised quietly, errors thrown as exceptions, always finalised.
+/// gmsh sets the OpenMP thread count to its own General.NumThreads (1) when it starts; the
+/// session puts the caller's count back when it ends.
+class GmshSession {
+  public:
+    GmshSession() : threads_(omp_get_max_threads()) {
+        gmsh::initialize(0, nullptr, false);
+        gmsh::option::setNumber("General.Terminal", 0);
+        gmsh::option::setNumber("General.AbortOnError", 2);
+    }
+    ~GmshSession() {
+        gmsh::finalize();
+        omp_set_num_threads(threads_);
+    }
+    GmshSession(const GmshSession&) = delete;
+    GmshSession& operator=(const GmshSession&) = delete;
+
+  private:
+    int threads_;
+};
+
+std::string last_gmsh_error() {
+    std::string error;
+    try {
+        gmsh::logger::getLastError(error);
+    } catch (...) {
+    }
+    return error.empty() ? "unknown gmsh error" : error;
+}
+
+std::vector<int> node_index_by_tag(const std::vector<std::size_t>& tags) {
+    const std::size_t max_tag = tags.empty() ? 0 : *std::max_element(tags.begin(), tags.end());
+    std::vector<int> index(max_tag + 1, -1);
+    for (std::size_t i = 0; i < tags.size(); ++i) index[tags[i]] = static_cast<int>(i);
+    return index;
+}
+
+/// Converts the 2D mesh of the current gmsh model into a tessellation.
+Tessellation current_mesh(const std::string& source) {
+    Tessellation tess;
+    tess.source = source;
+    std::vector<std::size_t> node_tags;
+    std::vector<double> coords, params;
+    gmsh::model::mesh::getNodes(node_tags, coords, params, -1, -1, false, false);
+    double extent = 0.0;
+    for (std::size_t i = 0; i < node_tags.size(); ++i) {
+        tess.nodes.emplace_back(coords[3 * i], coords[3 * i + 1]);
+        extent = std::max({extent, std::abs(coords[3 * i]), std::abs(coords[3 * i + 1])});
+    }
+    for (std::size_t i = 0; i < node_tags.size(); ++i)
+        if (std::abs(coords[3 * i + 2]) > 1e-9 * std::max(extent, 1e-300))
+            throw InputError(fmt::format("{}: node {} has z = {:g}; thermodem 2D needs a planar "
+                                         "mesh in the z = 0 plane",
+                                         source, node_tags[i], coords[3 * i + 2]));
+    const std::vector<int> index = node_index_by_tag(node_tags);
+
+    std::vector<int> types;
+    gmsh::model::mesh::getElementTypes(types, 2, -1);
+    for (int type : types)
+        if (type != kTriangle3 && type != kQuadrangle4) {
+            std::string name;
+            int dim = 0, order = 0, nn = 0, np = 0;
+            std::vector<double> lc;
+            gmsh::model::mesh::getElementProperties(type, name, dim, order, nn, lc, np);
+            throw InputError(fmt::format("{}: 2D element type '{}' is not supported; allowed: "
+                                         "3-node triangles and 4-node quadrangles (first order)",
+                                         source, name));
+        }
+
+    std::map<int, int> group_of_tag; // physical tag → index into tess.groups
+    gmsh::vectorpair physicals;
+    gmsh::model::getPhysicalGroups(physicals, 2);
+    for (const auto& [dim, tag] : physicals) {
+        std::string name;
+        gmsh::model::getPhysicalName(dim, tag, name);
+        if (name.empty()) name = fmt::format("physical_{}", tag);
+        group_of_tag[tag] = static_cast<int>(tess.groups.size());
+        tess.groups.push_back(name);
+    }
+
+    gmsh::vectorpair entities;
+    gmsh::model::getEntities(entities, 2);
+    for (const auto& [dim, entity] : entities) {
+        std::vector<int> phys;
+        gmsh::model::getPhysicalGroupsForEntity(dim, entity, phys);
+        const int group = phys.empty() ? -1 : group_of_tag.at(phys.front());
+        for (int type : types) {
+            std::vector<std::size_t> elem_tags, elem_nodes;
+            gmsh::model::mesh::getElementsByType(type, elem_tags, elem_nodes, entity);
+            const std::size_t per = type == kTriangle3 ? 3 : 4;
+            for (std::size_t e = 0; e < elem_tags.size(); ++e) {
+                std::vector<int> ids;
+                for (std::size_t k = 0; k < per; ++k) ids.push_back(index.at(elem_nodes[e * per + k]));
+                tess.add_cell(ids, group);
+            }
+        }
+    }
+    if (tess.cell_count() == 0)
+        throw InputError(fmt::format("{}: no 2D elements (triangles or quadrangles) found", source));
+    return tess;
+}
+
+void set_mesh_size(double element_size, const std::string& what) {
+    if (!(element_size > 0.0))
+        throw InputError(fmt::format("{}: element size must be > 0, got {:g}", what, element_size));
+    gmsh::option::setNumber("Mesh.MeshSizeMax", element_size);
+    gmsh::option::setNumber("Mesh.MeshSizeMin", 0.5 * element_size);
+    gmsh::option::setNumber("Mesh.Algorithm", 6); // Frontal-Delaunay: well-shaped triangles
+}
+
+Tessellation mesh_surface(const std::string& source, double element_size) {
+    set_mesh_size(element_size, source);
+    gmsh::model::occ::synchronize();
+    gmsh::model::mesh::generate(2);
+    return current_mesh(source);
+}
+
+} // namespace
+
+Tessellation mesh_rectangle(double width, double height, double element_size) {
+    const std::string source = fmt::format("gmsh rectangle {:g} m x {:g} m", width, height);
+    if (!(width > 0.0 && height > 0.0))
+        throw InputError(source + ": width and height must be > 0");
+    GmshSession session;
+    gmsh::model::add("rectangle");
+    gmsh::model::occ::addRectangle(0, 0, 0, width, height);
+    return mesh_surface(source, element_size);
+}
+
+Tessellation mesh_disc(double radius, double element_size) {
+    const std::string source = fmt::format("gmsh disc of radius {:g} m", radius);
+    if (!(radius > 0.0)) throw InputError(source + ": radius must be > 0");
+    GmshSession session;
+    gmsh::model::add("disc");
+    gmsh::model::occ::addDisk(0, 0, 0, radius, radius);
+    return mesh_surface(source, element_size);
+}
+
+Tessellation mesh_square_with_hole(double side, double hole_radius, double element_size) {
+    const std::string source =
+        fmt::format("gmsh square {:g} m with hole of radius {:g} m", side, hole_radius);
+    if (!(side > 0.0 && hole_radius > 0.0 && 2.0 * hole_radius < side))
+        throw InputError(source + ": need side > 0 and 0 < hole radius < side / 2");
+    GmshSession session;
+    gmsh::model::add("square_with_hole");
+    const int square = gmsh::model::occ::addRectangle(-side / 2, -side / 2, 0, side, side);
+    const int hole = gmsh::model::occ::addDisk(0, 0, 0, hole_radius, hole_radius);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> out_map;
+    gmsh::model::occ::cut({{2, square}}, {{2, hole}}, out, out_map);
+    return mesh_surface(source, element_size);
+}
+
+Tessellation read_msh(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw InputError(fmt::format("{}: mesh file not found (or not a regular file)", path));
+    GmshSession session;
+    try {
+        gmsh::open(path);
+    } catch (...) {
+        throw InputError(fmt::format("{}: gmsh cannot read this mesh file: {}", path,
+                                     last_gmsh_error()));
+    }
+    return current_mesh(path);
+}
+
+} // namespace thermodem::specimen

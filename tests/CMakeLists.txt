@@ -1,0 +1,37 @@
+include(GoogleTest)
+
+# Unit tests: fast, run in both the release and the ASan+UBSan builds (label "unit").
+function(thermodem_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE thermodem_core GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+thermodem_unit_test(test_geometry geometry/test_sphero_polygon.cpp)
+thermodem_unit_test(test_specimen specimen/test_specimen.cpp)
+thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bonds.cpp dem/test_broad_phase.cpp)
+thermodem_unit_test(test_io io/test_scenario.cpp)
+
+# Physics tests: longer quasi-static runs (label "physics"), release build only.
+add_executable(test_physics dem/test_quasi_static.cpp)
+target_link_libraries(test_physics PRIVATE thermodem_core GTest::gtest_main)
+target_include_directories(test_physics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(test_physics PROPERTIES LABELS physics DISCOVERY_TIMEOUT 60)
+
+# Command-line tests (label "cli"): bad-input catalogue and thread-count determinism.
+file(GLOB BAD_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/*.toml)
+foreach(bad ${BAD_INPUTS})
+  get_filename_component(stem ${bad} NAME_WE)
+  add_test(NAME bad_input.${stem}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/expect_error.sh $<TARGET_FILE:thermodem> ${bad})
+  set_tests_properties(bad_input.${stem} PROPERTIES LABELS "cli;unit")
+endforeach()
+add_test(NAME cli.determinism_threads
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/determinism.sh $<TARGET_FILE:thermodem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs.toml ${CMAKE_CURRENT_BINARY_DIR}/determinism)
+set_tests_properties(cli.determinism_threads PROPERTIES LABELS cli)
+add_test(NAME cli.run_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_outputs.sh $<TARGET_FILE:thermodem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs.toml ${CMAKE_CURRENT_BINARY_DIR}/run_outputs)
+set_tests_properties(cli.run_outputs PROPERTIES LABELS cli)

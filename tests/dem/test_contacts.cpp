@@ -1,0 +1,114 @@
+// Two-grain contact: force per touching vertex–core pair, friction cap, torque, energy.
+#include "dem/time_step.hpp"
+#include "dem/world.hpp"
+#include "world_builder.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace thermodem;
+using namespace thermodem::testing;
+
+namespace {
+constexpr double r = 0.01;
+constexpr double kn = 1e6;
+
+/// Unit square A = [0,1]² and a square B of side 1 whose lower face is at height 1 and whose
+/// left side is at x0; then B is pushed down by `overlap`.
+dem::World squares(double x0, double overlap) {
+    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {x0, 1}, {x0 + 1, 1}, {x0 + 1, 2}, {x0, 2}},
+                              {{0, 1, 2, 3}, {4, 5, 6, 7}}, r);
+    shift(w, 1, {0, -overlap});
+    return w;
+}
+
+int touching(const dem::World& w) {
+    int n = 0;
+    for (int c = 0; c < w.contacts().size(); ++c) n += w.contacts().touching[c];
+    return n;
+}
+} // namespace
+
+TEST(TwoGrainContact, VertexOnEdgeGivesKnTimesOverlap) {
+    // A diamond B whose lowest core vertex is pushed into A's top face by δ.
+    const double a = 0.3, delta = 2e-3;
+    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 1}, {0.5 + a, 1 + a}, {0.5, 1 + 2 * a}, {0.5 - a, 1 + a}},
+                              {{0, 1, 2, 3}, {4, 5, 6, 7}}, r);
+    // B's core vertex sits at 1 + r√2; it must sit at 1 - r + 2r - δ.
+    shift(w, 1, {0, -(r * std::sqrt(2.0) - r + delta)});
+    w.step();
+    EXPECT_EQ(touching(w), 1);
+    EXPECT_NEAR(w.grains().force[1].y(), kn * delta, 1e-9 * kn * delta);
+    EXPECT_NEAR(w.grains().force[1].x(), 0.0, 1e-9 * kn * delta);
+    EXPECT_NEAR(w.grains().force[0].y(), -kn * delta, 1e-9 * kn * delta);
+}
+
+TEST(TwoGrainContact, ParallelEdgesGiveKnTimesOverlapPerTouchingPair) {
+    const double delta = 1e-3;
+    dem::World offset = squares(0.25, delta);
+    offset.step();
+    EXPECT_EQ(touching(offset), 2); // B's lower-left core vertex on A, A's upper-right on B
+    EXPECT_NEAR(offset.grains().force[1].y(), 2 * kn * delta, 1e-9 * kn * delta);
+
+    dem::World aligned = squares(0.0, delta);
+    aligned.step();
+    EXPECT_EQ(touching(aligned), 4); // all four face vertices, each against the other core
+    EXPECT_NEAR(aligned.grains().force[1].y(), 4 * kn * delta, 1e-9 * kn * delta);
+}
+
+TEST(TwoGrainContact, OffCentrePushGivesTheLeverArmTorque) {
+    const double a = 0.3, delta = 2e-3, e = 0.2;
+    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5 + e, 1}, {0.5 + e + a, 1 + a}, {0.5 + e, 1 + 2 * a}, {0.5 + e - a, 1 + a}},
+                              {{0, 1, 2, 3}, {4, 5, 6, 7}}, r);
+    shift(w, 1, {0, -(r * std::sqrt(2.0) - r + delta)});
+    w.step();
+    // Force -K_n δ ŷ on A at x = 0.5 + e: torque about A's centre = -e K_n δ; B is pushed
+    // through its centre line, so no torque on B.
+    EXPECT_NEAR(w.grains().torque[0], -e * kn * delta, 1e-9 * kn * delta);
+    EXPECT_NEAR(w.grains().torque[1], 0.0, 1e-9 * kn * delta);
+}
+
+TEST(TwoGrainContact, TangentialForceCapsAtFrictionTimesNormal) {
+    const double delta = 1e-3, v = 1.0;
+    dem::World w = squares(0.25, delta);
+    w.prescribe(0, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation, Vec2::Zero(), 0.0);
+    w.prescribe(1, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation, Vec2(v, 0), 0.0);
+    const double dt = w.config().time_step;
+    w.step(); // each of the two springs has stretched by v Δt
+    EXPECT_NEAR(w.grains().force[1].x(), -2 * 5e5 * v * dt, 1e-6 * 2 * 5e5 * v * dt);
+    for (int i = 0; i < 3000; ++i) w.step(); // slides 3 mm: past μ F_n / K_t = 1 mm per spring
+    const double fn = w.grains().force[1].y();
+    EXPECT_NEAR(fn, 2 * kn * delta, 1e-6 * fn);
+    EXPECT_NEAR(w.grains().force[1].x(), -0.5 * fn, 1e-9 * fn);
+}
+
+TEST(TwoGrainContact, UndampedElasticCollisionConservesEnergy) {
+    // A moves right into B, aligned faces, no friction, no damping.
+    dem::Material m = test_material();
+    m.friction_coefficient = 0.0;
+    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1.001, 0}, {2.001, 0}, {2.001, 1}, {1.001, 1}},
+                              {{0, 1, 2, 3}, {4, 5, 6, 7}}, r, m);
+    const double crit = dem::critical_time_step(w).critical;
+    w.set_time_step(0.01 * crit);
+    w.grains().velocity[0] = {0.5, 0.0};
+    const auto energy = [&] {
+        double e = 0;
+        for (int g = 0; g < 2; ++g)
+            e += 0.5 * w.grains().mass[g] * w.grains().velocity[g].squaredNorm() +
+                 0.5 * w.grains().inertia[g] * std::pow(w.grains().angular_velocity[g], 2);
+        return e;
+    };
+    const double before = energy();
+    bool touched = false;
+    for (int i = 0; i < 2000000; ++i) {
+        w.step();
+        const int t = touching(w);
+        touched |= t > 0;
+        if (touched && t == 0) break;
+    }
+    ASSERT_TRUE(touched);
+    EXPECT_NEAR(energy(), before, 1e-3 * before);
+    // Equal masses, head-on: the velocities are exchanged.
+    EXPECT_NEAR(w.grains().velocity[1].x(), 0.5, 1e-3 * 0.5);
+    EXPECT_NEAR(w.grains().velocity[0].x(), 0.0, 1e-3 * 0.5);
+}

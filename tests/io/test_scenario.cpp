@@ -1,0 +1,73 @@
+// Scenario reading: values, defaults, and the error for each class of bad input.
+#include "common/errors.hpp"
+#include "io/scenario.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+
+using namespace thermodem;
+
+namespace {
+std::string write(const std::string& name, const std::string& text) {
+    const auto path = std::filesystem::temp_directory_path() / name;
+    std::ofstream(path) << text;
+    return path.string();
+}
+const char* kMinimal = R"(
+[run]
+steps = 10
+thickness_m = 0.1
+[specimen]
+type = "square_grid"
+nx = 2
+ny = 3
+cell_size_m = 0.01
+sweep_radius_m = 1e-4
+[[material]]
+name = "rock"
+density_kg_m3 = 2650
+contact_normal_stiffness_N_m = 1e8
+bond_normal_modulus_Pa = 2e9
+bond_tangential_modulus_Pa = 1e9
+bond_strain_threshold = 0.02
+)";
+std::string error_of(const std::string& text) {
+    try {
+        io::load_scenario(write("thermodem_bad.toml", text));
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+} // namespace
+
+TEST(Scenario, ReadsValuesAndDefaults) {
+    const io::Scenario sc = io::load_scenario(write("thermodem_ok.toml", kMinimal));
+    EXPECT_EQ(sc.steps, 10);
+    EXPECT_EQ(sc.specimen.nx, 2);
+    EXPECT_EQ(sc.specimen.material, "rock");
+    EXPECT_DOUBLE_EQ(sc.materials[0].contact_tangential_stiffness, 1e8); // defaults to K_n
+    EXPECT_DOUBLE_EQ(sc.local_damping, 0.7);
+    EXPECT_FALSE(sc.time_step.has_value());
+}
+
+TEST(Scenario, UnknownKeyNamesTheTableAndTheAllowedKeys) {
+    const std::string e = error_of(std::string(kMinimal) + "[mechanics]\nlocal_dampng = 0.5\n");
+    EXPECT_NE(e.find("[mechanics] local_dampng: unknown key; allowed here:"), std::string::npos) << e;
+    EXPECT_NE(e.find("local_damping"), std::string::npos) << e;
+}
+
+TEST(Scenario, WrongTypeAndOutOfRange) {
+    std::string text = kMinimal;
+    text.replace(text.find("steps = 10"), 10, "steps = \"ten\"");
+    EXPECT_NE(error_of(text).find("[run] steps: expected an integer, got a string"), std::string::npos);
+    text = kMinimal;
+    text.replace(text.find("density_kg_m3 = 2650"), 20, "density_kg_m3 = -1");
+    EXPECT_NE(error_of(text).find("density_kg_m3: must be > 0, got -1"), std::string::npos) << error_of(text);
+}
+
+TEST(Scenario, SyntaxErrorGivesLineAndColumn) {
+    const std::string e = error_of("[run\nsteps = 1\n");
+    EXPECT_NE(e.find("thermodem_bad.toml:1:"), std::string::npos) << e;
+}
