@@ -14,9 +14,11 @@ using namespace thermodem;
 
 namespace {
 
-dem::World make_disc() {
+/// A loaded bonded disc of radius 5 cm meshed at the given element size (m).
+dem::World make_disc(double element_size) {
     const double radius = 0.05;
-    const specimen::Specimen s = specimen::build_specimen(specimen::mesh_disc(radius, 0.0028), 2e-5);
+    const specimen::Specimen s = specimen::build_specimen(specimen::mesh_disc(radius, element_size),
+                                                          2e-5 * element_size / 0.0028);
     dem::Material m;
     m.name = "granite";
     dem::WorldConfig c;
@@ -34,24 +36,51 @@ dem::World make_disc() {
         w.add_platen(p);
     }
     w.set_time_step(0.25 * dem::critical_time_step(w).critical);
-    for (int i = 0; i < 2000; ++i) w.step(); // load it: contacts and bond forces everywhere
+    for (int i = 0; i < 2000; ++i)
+        w.step(); // load it: contacts and bond forces everywhere
     return w;
 }
 
-void DemStepDisc(benchmark::State& state) {
-    const int threads = static_cast<int>(state.range(0));
-    static dem::World world = make_disc();
-    omp_set_num_threads(threads);
-    for (auto _ : state) world.step();
+void report(benchmark::State& state, const dem::World& world) {
     state.counters["grains"] = world.grains().size();
     state.counters["contact_candidates"] = world.contacts().size();
-    state.counters["us_per_grain_step"] = benchmark::Counter(
-        static_cast<double>(state.iterations()) * world.grains().size() * 1e-6,
-        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["us_per_grain_step"] =
+        benchmark::Counter(static_cast<double>(state.iterations()) * world.grains().size() * 1e-6,
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void DemStepDisc(benchmark::State& state) {
+    static dem::World world = make_disc(0.0028);
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    for (auto _ : state)
+        world.step();
+    report(state, world);
+}
+
+/// Cost per grain-step against size: element size halved at each level (4x the grains).
+void DemStepScaling(benchmark::State& state) {
+    dem::World world = make_disc(0.0112 / (1 << state.range(0)));
+    omp_set_num_threads(1);
+    for (auto _ : state)
+        world.step();
+    report(state, world);
 }
 
 } // namespace
 
-BENCHMARK(DemStepDisc)->Name("DemStep/disc2400")->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->MinTime(2.0);
+BENCHMARK(DemStepDisc)
+    ->Name("DemStep/disc2400")
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK(DemStepScaling)
+    ->Name("DemStepScaling/disc")
+    ->ArgName("level")
+    ->DenseRange(0, 4)
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -20,11 +20,13 @@ int main(int argc, char** argv) {
     CLI::App* run = cli.add_subcommand("run", "run a scenario and write its results");
     run->add_option("scenario", scenario_path, "scenario TOML file")->required();
     run->add_option("-o,--output", out_dir, "output folder")->required();
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
     run->add_flag("--quiet", quiet, "no progress lines");
     run->add_flag("--no-figures", no_figures, "do not make the PNG figures");
 
-    CLI::App* check = cli.add_subcommand("check", "validate a scenario (build it, check the time step)");
+    CLI::App* check =
+        cli.add_subcommand("check", "validate a scenario (build it, check the time step)");
     check->add_option("scenario", scenario_path, "scenario TOML file")->required();
 
     std::string figures_dir;
@@ -37,9 +39,10 @@ int main(int argc, char** argv) {
         const io::Scenario sc = io::load_scenario(scenario_path);
         if (*check) {
             const app::PreparedWorld p = app::prepare_world(sc);
-            fmt::print("{}: ok: {} grains, {} bonds, time step {:.4g} s (critical {:.4g} s), {} steps\n",
-                       scenario_path, p.world->grains().size(), p.world->bonds().size(),
-                       p.world->config().time_step, p.critical_time_step, sc.steps);
+            fmt::print(
+                "{}: ok: {} grains, {} bonds, time step {:.4g} s (critical {:.4g} s), {} steps\n",
+                scenario_path, p.world->grains().size(), p.world->bonds().size(),
+                p.world->config().time_step, p.critical_time_step, sc.steps);
             return 0;
         }
         return app::run_scenario(sc, {out_dir, threads, !quiet, !no_figures});

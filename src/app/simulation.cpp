@@ -39,10 +39,18 @@ dem::Platen make_platen(const io::PlatenSpec& p, const specimen::Specimen& spec,
     pl.name = p.name;
     const Vec2 size = spec.upper - spec.lower;
     switch (p.side) {
-    case specimen::Side::bottom: pl.normal = {0, 1}, pl.point = spec.lower, pl.loaded_length = size.x(); break;
-    case specimen::Side::top: pl.normal = {0, -1}, pl.point = spec.upper, pl.loaded_length = size.x(); break;
-    case specimen::Side::left: pl.normal = {1, 0}, pl.point = spec.lower, pl.loaded_length = size.y(); break;
-    case specimen::Side::right: pl.normal = {-1, 0}, pl.point = spec.upper, pl.loaded_length = size.y(); break;
+    case specimen::Side::bottom:
+        pl.normal = {0, 1}, pl.point = spec.lower, pl.loaded_length = size.x();
+        break;
+    case specimen::Side::top:
+        pl.normal = {0, -1}, pl.point = spec.upper, pl.loaded_length = size.x();
+        break;
+    case specimen::Side::left:
+        pl.normal = {1, 0}, pl.point = spec.lower, pl.loaded_length = size.y();
+        break;
+    case specimen::Side::right:
+        pl.normal = {-1, 0}, pl.point = spec.upper, pl.loaded_length = size.y();
+        break;
     }
     pl.velocity = p.speed * pl.normal;
     pl.params = {p.normal_stiffness.value_or(m.contact_normal_stiffness),
@@ -78,17 +86,20 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
 
     std::map<std::string, std::vector<int>> groups;
     for (std::size_t i = 0; i < sc.groups.size(); ++i)
-        groups[sc.groups[i].name] = in_context(fmt::format("{}: [group[{}]]", sc.file, i),
-                                               [&] { return specimen::select_grains(spec, sc.groups[i]); });
+        groups[sc.groups[i].name] = in_context(fmt::format("{}: [group[{}]]", sc.file, i), [&] {
+            return specimen::select_grains(spec, sc.groups[i]);
+        });
     for (const auto& b : sc.boundaries) {
         std::uint8_t mask = 0;
         if (b.velocity_x) mask |= dem::kPrescribeX;
         if (b.velocity_y) mask |= dem::kPrescribeY;
         if (b.angular_velocity) mask |= dem::kPrescribeRotation;
         const Vec2 v(b.velocity_x.value_or(0.0), b.velocity_y.value_or(0.0));
-        for (int g : groups.at(b.group)) world->prescribe(g, mask, v, b.angular_velocity.value_or(0.0));
+        for (int g : groups.at(b.group))
+            world->prescribe(g, mask, v, b.angular_velocity.value_or(0.0));
     }
-    for (const auto& p : sc.platens) world->add_platen(make_platen(p, spec, sc.materials[material]));
+    for (const auto& p : sc.platens)
+        world->add_platen(make_platen(p, spec, sc.materials[material]));
 
     const dem::TimeStepEstimate crit = dem::critical_time_step(*world);
     const double limit = dem::kSafeTimeStepFraction * crit.critical;
@@ -98,7 +109,8 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
             throw InputError(fmt::format(
                 "{}: [run] time_step_s: {:g} s exceeds the safe limit {:.4g} s ({} x the critical "
                 "step {:.4g} s set by grain {}); use at most {:.4g} s or omit the key",
-                sc.file, *sc.time_step, limit, dem::kSafeTimeStepFraction, crit.critical, crit.grain, limit));
+                sc.file, *sc.time_step, limit, dem::kSafeTimeStepFraction, crit.critical,
+                crit.grain, limit));
         dt = *sc.time_step;
     }
     world->set_time_step(dt);
@@ -124,7 +136,8 @@ struct CompressionCurve {
         int n = 0;
         for (std::size_t i = 0; i <= peak && i < stress.size(); ++i) {
             if (stress[i] < 0.1 * peak_stress() || stress[i] > 0.5 * peak_stress()) continue;
-            sx += strain[i], sy += stress[i], sxx += strain[i] * strain[i], sxy += strain[i] * stress[i];
+            sx += strain[i], sy += stress[i], sxx += strain[i] * strain[i],
+                sxy += strain[i] * stress[i];
             ++n;
         }
         if (n < 3) return std::numeric_limits<double>::quiet_NaN();
@@ -132,12 +145,22 @@ struct CompressionCurve {
     }
 };
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+nlohmann::json number_or_null(double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
 
 std::vector<std::string> history_columns(const dem::World& w) {
-    std::vector<std::string> c = {"step", "time_s", "kinetic_energy_J", "unbalanced_force_ratio",
-                                  "contacts_touching", "bonds_intact", "cracks_tensile", "cracks_shear",
-                                  "stress_xx_Pa", "stress_yy_Pa", "stress_xy_Pa"};
+    std::vector<std::string> c = {"step",
+                                  "time_s",
+                                  "kinetic_energy_J",
+                                  "unbalanced_force_ratio",
+                                  "contacts_touching",
+                                  "bonds_intact",
+                                  "cracks_tensile",
+                                  "cracks_shear",
+                                  "stress_xx_Pa",
+                                  "stress_yy_Pa",
+                                  "stress_xy_Pa"};
     for (const dem::Platen& p : w.platens()) {
         c.push_back(fmt::format("platen_{}_force_N", p.name));
         c.push_back(fmt::format("platen_{}_stress_Pa", p.name));
@@ -151,10 +174,17 @@ std::vector<std::string> history_columns(const dem::World& w) {
 }
 
 std::vector<double> history_values(const measure::Snapshot& s) {
-    std::vector<double> v = {static_cast<double>(s.step), s.time, s.kinetic_energy, s.unbalanced_force_ratio,
-                             static_cast<double>(s.contacts_touching), static_cast<double>(s.bonds_intact),
-                             static_cast<double>(s.cracks_tensile), static_cast<double>(s.cracks_shear),
-                             s.mean_stress(0, 0), s.mean_stress(1, 1), s.mean_stress(0, 1)};
+    std::vector<double> v = {static_cast<double>(s.step),
+                             s.time,
+                             s.kinetic_energy,
+                             s.unbalanced_force_ratio,
+                             static_cast<double>(s.contacts_touching),
+                             static_cast<double>(s.bonds_intact),
+                             static_cast<double>(s.cracks_tensile),
+                             static_cast<double>(s.cracks_shear),
+                             s.mean_stress(0, 0),
+                             s.mean_stress(1, 1),
+                             s.mean_stress(0, 1)};
     for (const auto& p : s.platens) {
         v.push_back(p.normal_force);
         v.push_back(p.stress);
@@ -187,14 +217,16 @@ int run_scenario(const io::Scenario& sc, const RunOptions& options) {
     out.log(fmt::format("specimen: {} -> {} grains, {} bonds", prepared.specimen_source,
                         world.grains().size(), world.bonds().size()));
     out.log(fmt::format("time step {:.4g} s (critical estimate {:.4g} s, grain {}); {} threads",
-                        world.config().time_step, prepared.critical_time_step, prepared.critical_grain, threads));
+                        world.config().time_step, prepared.critical_time_step,
+                        prepared.critical_grain, threads));
 
     out.history_header(history_columns(world));
     CompressionCurve curve;
     std::string stop_reason = "steps";
     auto record = [&](const measure::Snapshot& s) {
         out.history_row(history_values(s));
-        if (s.platens.size() >= 2) curve.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
+        if (s.platens.size() >= 2)
+            curve.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
     };
     world.step(); // the first step fills the contact lists; record the state it starts from
     record(measure::snapshot(world));
@@ -213,7 +245,8 @@ int run_scenario(const io::Scenario& sc, const RunOptions& options) {
                 curve.stress.back() < *sc.stop_after_peak_fraction * curve.peak_stress()) {
                 stop_reason = "after_peak_stress_fraction";
             }
-            if (sc.stop_at_axial_strain && s.axial_strain >= *sc.stop_at_axial_strain) stop_reason = "axial_strain";
+            if (sc.stop_at_axial_strain && s.axial_strain >= *sc.stop_at_axial_strain)
+                stop_reason = "axial_strain";
         }
         if (sc.vtk_interval > 0 && step % sc.vtk_interval == 0) out.vtk(world);
         if (stop_reason != "steps") {
@@ -224,9 +257,9 @@ int run_scenario(const io::Scenario& sc, const RunOptions& options) {
         if (options.progress && now - last_progress > std::chrono::seconds(2)) {
             const double elapsed = std::chrono::duration<double>(now - start).count();
             const double rate = step / elapsed;
-            const std::string line = fmt::format("step {}/{} ({:.0f}%), t = {:.4g} s, {:.0f} steps/s, {} left",
-                                                 step, sc.steps, 100.0 * step / sc.steps, world.time(), rate,
-                                                 duration((sc.steps - step) / rate));
+            const std::string line = fmt::format(
+                "step {}/{} ({:.0f}%), t = {:.4g} s, {:.0f} steps/s, {} left", step, sc.steps,
+                100.0 * step / sc.steps, world.time(), rate, duration((sc.steps - step) / rate));
             fmt::print(stderr, "{}\n", line);
             out.log(line);
             last_progress = now;
@@ -253,22 +286,26 @@ int run_scenario(const io::Scenario& sc, const RunOptions& options) {
         {"contact_candidates", world.contacts().size()},
         {"threads", threads},
         {"wall_time_s", wall},
-        {"us_per_grain_step", 1e6 * wall / (static_cast<double>(world.step_count()) * world.grains().size())},
+        {"us_per_grain_step",
+         1e6 * wall / (static_cast<double>(world.step_count()) * world.grains().size())},
     };
     if (world.platens().size() >= 2) {
         summary["youngs_modulus_Pa"] = number_or_null(curve.modulus());
         summary["peak_stress_Pa"] = curve.peak_stress();
-        summary["strain_at_peak"] = curve.strain.empty() ? nlohmann::json() : nlohmann::json(curve.strain[curve.peak]);
+        summary["strain_at_peak"] =
+            curve.strain.empty() ? nlohmann::json() : nlohmann::json(curve.strain[curve.peak]);
     }
     out.finish(world, summary);
-    out.log(fmt::format("done: {} steps in {} ({}), {} bonds broken", world.step_count(), duration(wall),
-                        stop_reason, world.bonds().size() - world.bonds_intact()));
+    out.log(fmt::format("done: {} steps in {} ({}), {} bonds broken", world.step_count(),
+                        duration(wall), stop_reason, world.bonds().size() - world.bonds_intact()));
     if (options.progress)
-        fmt::print(stderr, "done: {} steps in {}, results in {}\n", world.step_count(), duration(wall), options.out_dir);
+        fmt::print(stderr, "done: {} steps in {}, results in {}\n", world.step_count(),
+                   duration(wall), options.out_dir);
     if (options.figures && sc.figures) {
         const int rc = make_figures(options.out_dir);
         if (rc != 0) {
-            out.log(fmt::format("warning: figures failed (exit {}); run `thermodem figures {}`", rc, options.out_dir));
+            out.log(fmt::format("warning: figures failed (exit {}); run `thermodem figures {}`", rc,
+                                options.out_dir));
             fmt::print(stderr, "warning: making the figures failed; the results are complete\n");
         }
     }
@@ -276,8 +313,10 @@ int run_scenario(const io::Scenario& sc, const RunOptions& options) {
 }
 
 int make_figures(const std::string& out_dir) {
-    const char* python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = fmt::format("{} '{}/plot_run.py' '{}'", python, THERMODEM_TOOLS_DIR, out_dir);
+    const char* python =
+        std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd =
+        fmt::format("{} '{}/plot_run.py' '{}'", python, THERMODEM_TOOLS_DIR, out_dir);
     const int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
 }

@@ -24,12 +24,12 @@ struct Bonds {
 
     // --- state and per-step results ---------------------------------------------------------
     std::vector<std::uint8_t> broken;
-    std::vector<std::array<Vec2, 2>> point;  ///< application points (world), per Gauss point
-    std::vector<std::array<Vec2, 2>> force;  ///< force on grain b at each Gauss point (N)
+    std::vector<std::array<Vec2, 2>> point; ///< application points (world), per Gauss point
+    std::vector<std::array<Vec2, 2>> force; ///< force on grain b at each Gauss point (N)
     std::vector<std::array<double, 2>> normal_strain;     ///< ε_n per Gauss point
     std::vector<std::array<double, 2>> tangential_strain; ///< ε_t per Gauss point
-    std::vector<double> torque_a; ///< total torque on a (N m)
-    std::vector<double> torque_b; ///< total torque on b (N m)
+    std::vector<double> torque_a;                         ///< total torque on a (N m)
+    std::vector<double> torque_b;                         ///< total torque on b (N m)
 
     int size() const { return static_cast<int>(grain_a.size()); }
 };

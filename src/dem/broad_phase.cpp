@@ -36,7 +36,8 @@ template <class List> void merge_springs(const List& old_list, List& new_list) {
     int o = 0;
     for (int n = 0; n < new_list.size(); ++n) {
         const std::uint64_t key = new_list.key(n);
-        while (o < old_list.size() && old_list.key(o) < key) ++o;
+        while (o < old_list.size() && old_list.key(o) < key)
+            ++o;
         if (o < old_list.size() && old_list.key(o) == key) {
             new_list.spring[n] = old_list.spring[o];
             new_list.touching[n] = old_list.touching[o];
@@ -46,7 +47,9 @@ template <class List> void merge_springs(const List& old_list, List& new_list) {
 
 } // namespace
 
-void merge_history(const ContactList& old_list, ContactList& new_list) { merge_springs(old_list, new_list); }
+void merge_history(const ContactList& old_list, ContactList& new_list) {
+    merge_springs(old_list, new_list);
+}
 void merge_history(const PlatenContactList& old_list, PlatenContactList& new_list) {
     merge_springs(old_list, new_list);
 }
@@ -71,7 +74,8 @@ void BroadPhase::remember(const Grains& grains, const std::vector<Platen>& plate
     ref_angle_ = grains.angle;
     ref_radius_ = grains.radius;
     ref_platen_.clear();
-    for (const Platen& p : platens) ref_platen_.push_back(p.point);
+    for (const Platen& p : platens)
+        ref_platen_.push_back(p.point);
 }
 
 std::vector<std::pair<int, int>> BroadPhase::grain_pairs(const Grains& grains) const {
@@ -97,16 +101,19 @@ std::vector<std::pair<int, int>> BroadPhase::grain_pairs(const Grains& grains) c
     std::vector<int> cell_of(n), start(static_cast<std::size_t>(nx) * ny + 1, 0), sorted(n);
     const auto cell_xy = [&](int g) {
         const Vec2 q = (grains.position[g] - lo) / cell;
-        return std::pair{std::min(nx - 1, static_cast<int>(q.x())), std::min(ny - 1, static_cast<int>(q.y()))};
+        return std::pair{std::min(nx - 1, static_cast<int>(q.x())),
+                         std::min(ny - 1, static_cast<int>(q.y()))};
     };
     for (int g = 0; g < n; ++g) {
         const auto [cx, cy] = cell_xy(g);
         cell_of[g] = cy * nx + cx;
         ++start[cell_of[g] + 1];
     }
-    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    for (std::size_t c = 1; c < start.size(); ++c)
+        start[c] += start[c - 1];
     std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int g = 0; g < n; ++g) sorted[fill[cell_of[g]]++] = g;
+    for (int g = 0; g < n; ++g)
+        sorted[fill[cell_of[g]]++] = g;
 
     for (int i = 0; i < n; ++i) {
         const auto [cx, cy] = cell_xy(i);

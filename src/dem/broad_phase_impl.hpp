@@ -36,8 +36,9 @@ void BroadPhase::rebuild(const Grains& grains, const std::vector<Platen>& platen
         for (int v = grains.vertex_begin[vg]; v < grains.vertex_begin[vg + 1]; ++v) {
             const auto [dist, edge] = distance_to_core(grains, eg, grains.world_vertex[v]);
             if (dist < reach)
-                found.push_back({(static_cast<std::uint64_t>(v) << 32) | static_cast<std::uint32_t>(eg),
-                                 vg, eg, v, edge});
+                found.push_back(
+                    {(static_cast<std::uint64_t>(v) << 32) | static_cast<std::uint32_t>(eg), vg, eg,
+                     v, edge});
         }
     };
     for (const auto& [i, j] : grain_pairs(grains)) {

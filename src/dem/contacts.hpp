@@ -20,19 +20,20 @@ struct ContactList {
     std::vector<int> vertex;      ///< global vertex index
     std::vector<int> edge;        ///< closest edge of edge_grain this step (global start vertex)
     std::vector<int> pair_params; ///< index into the contact parameter table
-    std::vector<Vec2> spring;    ///< tangential spring displacement ξ (m), history
+    std::vector<Vec2> spring;     ///< tangential spring displacement ξ (m), history
 
     // per-step results (zero when not touching)
     std::vector<std::uint8_t> touching;
-    std::vector<Vec2> force;       ///< force on the vertex grain (N); the edge grain gets -force
-    std::vector<Vec2> point;       ///< contact point (m)
+    std::vector<Vec2> force;          ///< force on the vertex grain (N); the edge grain gets -force
+    std::vector<Vec2> point;          ///< contact point (m)
     std::vector<double> normal_force; ///< F_n >= 0 (N)
     std::vector<double> torque_vertex;
     std::vector<double> torque_edge;
 
     int size() const { return static_cast<int>(vertex.size()); }
     std::uint64_t key(int c) const {
-        return (static_cast<std::uint64_t>(vertex[c]) << 32) | static_cast<std::uint32_t>(edge_grain[c]);
+        return (static_cast<std::uint64_t>(vertex[c]) << 32) |
+               static_cast<std::uint32_t>(edge_grain[c]);
     }
     void resize(int n);
 };
@@ -52,7 +53,8 @@ struct PlatenContactList {
 
     int size() const { return static_cast<int>(vertex.size()); }
     std::uint64_t key(int c) const {
-        return (static_cast<std::uint64_t>(vertex[c]) << 32) | static_cast<std::uint32_t>(platen[c]);
+        return (static_cast<std::uint64_t>(vertex[c]) << 32) |
+               static_cast<std::uint32_t>(platen[c]);
     }
     void resize(int n);
 };

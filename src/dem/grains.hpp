@@ -14,13 +14,13 @@ enum DofMask : std::uint8_t { kFree = 0, kPrescribeX = 1, kPrescribeY = 2, kPres
 
 struct Grains {
     // --- hot state: integrated every step --------------------------------------------------
-    std::vector<Vec2> position;         ///< mass centre x (m)
-    std::vector<Vec2> velocity;         ///< v (m/s)
-    std::vector<double> angle;          ///< θ (rad), rotation of the body frame
+    std::vector<Vec2> position;           ///< mass centre x (m)
+    std::vector<Vec2> velocity;           ///< v (m/s)
+    std::vector<double> angle;            ///< θ (rad), rotation of the body frame
     std::vector<double> angular_velocity; ///< ω (rad/s)
-    std::vector<Vec2> force;            ///< net interaction force of this step (N), undamped
-    std::vector<double> torque;         ///< net torque of this step (N m)
-    std::vector<double> radius;         ///< current sweep radius r (m)
+    std::vector<Vec2> force;              ///< net interaction force of this step (N), undamped
+    std::vector<double> torque;           ///< net torque of this step (N m)
+    std::vector<double> radius;           ///< current sweep radius r (m)
 
     // --- cold per-grain constants ------------------------------------------------------------
     std::vector<double> mass;           ///< m = ρ t A (kg), constant under heating
@@ -35,14 +35,16 @@ struct Grains {
     std::vector<double> prescribed_angular_velocity;
 
     // --- vertices of all grains, flat -----------------------------------------------------
-    std::vector<int> vertex_begin{0};   ///< CSR offsets, size grains + 1
-    std::vector<Vec2> local_vertex;     ///< core vertices in the body frame (m)
-    std::vector<Vec2> world_vertex;     ///< core vertices in the world frame, updated each step
+    std::vector<int> vertex_begin{0}; ///< CSR offsets, size grains + 1
+    std::vector<Vec2> local_vertex;   ///< core vertices in the body frame (m)
+    std::vector<Vec2> world_vertex;   ///< core vertices in the world frame, updated each step
 
     int size() const { return static_cast<int>(position.size()); }
     int vertex_count(int g) const { return vertex_begin[g + 1] - vertex_begin[g]; }
     /// Global index of the vertex after global vertex k of grain g (wrapping).
-    int next_vertex(int g, int k) const { return k + 1 < vertex_begin[g + 1] ? k + 1 : vertex_begin[g]; }
+    int next_vertex(int g, int k) const {
+        return k + 1 < vertex_begin[g + 1] ? k + 1 : vertex_begin[g];
+    }
 };
 
 } // namespace thermodem::dem

@@ -81,7 +81,8 @@ void contact_kernel(const Grains& grains, ContactList& c, const std::vector<Cont
         if (best > 1e-14 * (ri + rj)) {
             normal = (p - closest) / best;
         } else { // vertex on the core edge: use the edge's outward normal
-            const Vec2 e = grains.world_vertex[grains.next_vertex(j, best_edge)] - grains.world_vertex[best_edge];
+            const Vec2 e = grains.world_vertex[grains.next_vertex(j, best_edge)] -
+                           grains.world_vertex[best_edge];
             normal = Vec2(e.y(), -e.x()).normalized();
         }
         const Vec2 point = 0.5 * (p + closest) + 0.5 * (rj - ri) * normal;
@@ -140,7 +141,8 @@ void bond_kernel(const Grains& grains, Bonds& b, const std::vector<BondParams>& 
         const int ia = b.grain_a[k], ib = b.grain_b[k];
         const double ca = std::cos(grains.angle[ia]), sa = std::sin(grains.angle[ia]);
         const double cb = std::cos(grains.angle[ib]), sb = std::sin(grains.angle[ib]);
-        const Vec2 normal = (rotate(b.normal_a[k], ca, sa) - rotate(b.normal_b[k], cb, sb)).normalized();
+        const Vec2 normal =
+            (rotate(b.normal_a[k], ca, sa) - rotate(b.normal_b[k], cb, sb)).normalized();
         const Vec2 tangent = perp(normal);
         const double rest_gap = grains.radius[ia] + grains.radius[ib];
         const BondParams& p = params[b.pair_params[k]];

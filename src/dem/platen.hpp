@@ -10,13 +10,13 @@ namespace thermodem::dem {
 
 struct Platen {
     std::string name;
-    Vec2 normal{0, -1};    ///< unit normal from the platen surface into the specimen
-    Vec2 point{0, 0};      ///< a point of the platen surface (m); moves with `velocity`
-    Vec2 velocity{0, 0};   ///< (m/s)
+    Vec2 normal{0, -1};  ///< unit normal from the platen surface into the specimen
+    Vec2 point{0, 0};    ///< a point of the platen surface (m); moves with `velocity`
+    Vec2 velocity{0, 0}; ///< (m/s)
     ContactParams params{};
     double loaded_length = 0.0; ///< specimen length the platen loads (m), for its stress
     Vec2 start_point{0, 0};
-    Vec2 reaction{0, 0};   ///< force exerted by the grains on the platen this step (N)
+    Vec2 reaction{0, 0}; ///< force exerted by the grains on the platen this step (N)
 
     /// Signed distance of point p from the platen surface, positive on the specimen side.
     double distance(const Vec2& p) const { return (p - point).dot(normal); }

@@ -27,8 +27,8 @@ TimeStepEstimate critical_time_step(const World& world) {
         k[i] += 2.0 * g.vertex_count(i) *
                 std::max({m.contact_normal_stiffness, m.contact_tangential_stiffness, platen_k});
         const double reach = g.bound_radius[i] + g.radius[i];
-        const double dt = std::min(std::sqrt(g.mass[i] / k[i]),
-                                   std::sqrt(g.inertia[i] / (k[i] * reach * reach)));
+        const double dt =
+            std::min(std::sqrt(g.mass[i] / k[i]), std::sqrt(g.inertia[i] / (k[i] * reach * reach)));
         if (dt < best.critical) best = {dt, i};
     }
     return best;

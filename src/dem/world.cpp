@@ -191,12 +191,14 @@ void World::build_gather_lists() {
         ++count[contacts_.vertex_grain[c] + 1];
         ++count[contacts_.edge_grain[c] + 1];
     }
-    for (int c = 0; c < platen_contacts_.size(); ++c) ++count[platen_contacts_.grain[c] + 1];
+    for (int c = 0; c < platen_contacts_.size(); ++c)
+        ++count[platen_contacts_.grain[c] + 1];
     for (int b = 0; b < bonds_.size(); ++b) {
         ++count[bonds_.grain_a[b] + 1];
         ++count[bonds_.grain_b[b] + 1];
     }
-    for (int g = 0; g < n; ++g) count[g + 1] += count[g];
+    for (int g = 0; g < n; ++g)
+        count[g + 1] += count[g];
     gather_begin_ = count;
     gather_entry_.assign(count[n], 0);
     std::vector<int> fill(count.begin(), count.end() - 1);
@@ -207,7 +209,8 @@ void World::build_gather_lists() {
         put(contacts_.vertex_grain[c], c, kContactVertex);
         put(contacts_.edge_grain[c], c, kContactEdge);
     }
-    for (int c = 0; c < platen_contacts_.size(); ++c) put(platen_contacts_.grain[c], c, kPlaten);
+    for (int c = 0; c < platen_contacts_.size(); ++c)
+        put(platen_contacts_.grain[c], c, kPlaten);
     for (int b = 0; b < bonds_.size(); ++b) {
         put(bonds_.grain_a[b], b, kBondA);
         put(bonds_.grain_b[b], b, kBondB);
@@ -276,10 +279,12 @@ void World::damp_and_integrate() {
 }
 
 void World::move_platens() {
-    for (Platen& p : platens_) p.reaction = Vec2::Zero();
+    for (Platen& p : platens_)
+        p.reaction = Vec2::Zero();
     for (int c = 0; c < platen_contacts_.size(); ++c)
         platens_[platen_contacts_.platen[c]].reaction -= platen_contacts_.force[c];
-    for (Platen& p : platens_) p.point += config_.time_step * p.velocity;
+    for (Platen& p : platens_)
+        p.point += config_.time_step * p.velocity;
 }
 
 void World::record_breakage() {
@@ -297,7 +302,8 @@ void World::record_breakage() {
         crack.step = step_;
         crack.time = time_;
         crack.position = 0.5 * (bonds_.point[b][0] + bonds_.point[b][1]);
-        crack.mode = (en > 0.0 && std::abs(en) >= std::abs(et)) ? CrackMode::tensile : CrackMode::shear;
+        crack.mode =
+            (en > 0.0 && std::abs(en) >= std::abs(et)) ? CrackMode::tensile : CrackMode::shear;
         crack.grain_a = bonds_.grain_a[b];
         crack.grain_b = bonds_.grain_b[b];
         crack.bond = b;

@@ -19,10 +19,10 @@
 namespace thermodem::dem {
 
 struct WorldConfig {
-    double time_step = 1e-7;       ///< Δt (s)
-    double thickness = 1.0;        ///< prism thickness t of the 2D grains (m)
-    double verlet_skin = 0.0;      ///< broad-phase skin (m); 0 picks a default from the grains
-    double local_damping = 0.0;    ///< η of local non-viscous damping (0 = none)
+    double time_step = 1e-7;    ///< Δt (s)
+    double thickness = 1.0;     ///< prism thickness t of the 2D grains (m)
+    double verlet_skin = 0.0;   ///< broad-phase skin (m); 0 picks a default from the grains
+    double local_damping = 0.0; ///< η of local non-viscous damping (0 = none)
     std::string contact_law = "linear_spring";
     std::string bond_law = "strain_threshold";
 };
@@ -32,9 +32,9 @@ enum class CrackMode { tensile, shear };
 /// Record left by a broken bond.
 struct Crack {
     long step;
-    double time;          ///< (s)
-    Vec2 position;        ///< face midpoint at breakage (m)
-    CrackMode mode;       ///< tensile when ε_n > 0 dominates at the failing Gauss point
+    double time;    ///< (s)
+    Vec2 position;  ///< face midpoint at breakage (m)
+    CrackMode mode; ///< tensile when ε_n > 0 dominates at the failing Gauss point
     int grain_a, grain_b;
     int bond;
     double temperature = std::numeric_limits<double>::quiet_NaN(); ///< (°C) when coupled

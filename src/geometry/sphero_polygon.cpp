@@ -94,17 +94,21 @@ std::vector<Vec2> without_near_duplicates(const std::vector<Vec2>& poly, double 
     std::vector<Vec2> out;
     for (const Vec2& p : poly)
         if (out.empty() || (p - out.back()).norm() > tol) out.push_back(p);
-    while (out.size() > 1 && (out.front() - out.back()).norm() <= tol) out.pop_back();
+    while (out.size() > 1 && (out.front() - out.back()).norm() <= tol)
+        out.pop_back();
     return out;
 }
 
 } // namespace
 
-double signed_area(const std::vector<Vec2>& poly) { return polygon_moments(poly).area; }
+double signed_area(const std::vector<Vec2>& poly) {
+    return polygon_moments(poly).area;
+}
 
 double perimeter(const std::vector<Vec2>& poly) {
     double p = 0.0;
-    for (std::size_t i = 0; i < poly.size(); ++i) p += (poly[(i + 1) % poly.size()] - poly[i]).norm();
+    for (std::size_t i = 0; i < poly.size(); ++i)
+        p += (poly[(i + 1) % poly.size()] - poly[i]).norm();
     return p;
 }
 
@@ -115,8 +119,8 @@ Vec2 polygon_centroid(const std::vector<Vec2>& poly) {
 
 std::vector<Vec2> checked_convex_cell(std::vector<Vec2> cell, const std::string& what) {
     if (cell.size() < 3)
-        throw InputError(fmt::format("{}: a cell needs at least 3 vertices, got {}", what,
-                                     cell.size()));
+        throw InputError(
+            fmt::format("{}: a cell needs at least 3 vertices, got {}", what, cell.size()));
     for (const Vec2& p : cell)
         if (!p.allFinite()) throw InputError(fmt::format("{}: vertex is not finite", what));
     const double size = bounding_size(cell);

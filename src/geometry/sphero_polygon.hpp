@@ -29,9 +29,9 @@ std::vector<Vec2> erode(const std::vector<Vec2>& cell, double r, const std::stri
 
 /// Exact area and second moment of core ⊕ disc(r), per unit thickness and density.
 struct MassProperties {
-    double area;           ///< A = A_core + P_core r + π r² (m²)
-    Vec2 centroid;         ///< area centroid (m), in the frame of the given core vertices
-    double polar_moment;   ///< J = ∫ |x - centroid|² dA (m⁴); I = ρ t J (kg m²)
+    double area;         ///< A = A_core + P_core r + π r² (m²)
+    Vec2 centroid;       ///< area centroid (m), in the frame of the given core vertices
+    double polar_moment; ///< J = ∫ |x - centroid|² dA (m⁴); I = ρ t J (kg m²)
 };
 
 /// Decomposes the sphero-polygon into the core, one r-thick rectangle per edge and one

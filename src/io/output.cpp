@@ -22,7 +22,8 @@ RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
         const std::string name = entry.path().filename().string();
         const bool ours = name == "history.csv" || name == "cracks.csv" || name == "summary.json" ||
                           name == "series.pvd" || name.ends_with(".partial") ||
-                          (name.ends_with(".vtu") && (name.starts_with("grains_") || name.starts_with("cracks_")));
+                          (name.ends_with(".vtu") &&
+                           (name.starts_with("grains_") || name.starts_with("cracks_")));
         if (ours) fs::remove(entry.path(), ec);
     }
     log_.open(path("run.log"));
@@ -31,7 +32,9 @@ RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
         throw InputError(fmt::format("{}: the output folder is not writable", dir));
 }
 
-std::string RunOutput::path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+std::string RunOutput::path(const std::string& name) const {
+    return (fs::path(dir_) / name).string();
+}
 
 void RunOutput::log(const std::string& line) {
     const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -43,13 +46,15 @@ void RunOutput::log(const std::string& line) {
 
 void RunOutput::history_header(const std::vector<std::string>& columns) {
     columns_ = columns.size();
-    for (std::size_t i = 0; i < columns.size(); ++i) history_ << (i ? "," : "") << columns[i];
+    for (std::size_t i = 0; i < columns.size(); ++i)
+        history_ << (i ? "," : "") << columns[i];
     history_ << '\n';
 }
 
 void RunOutput::history_row(const std::vector<double>& values) {
     if (values.size() != columns_) throw std::logic_error("history row does not match its header");
-    for (std::size_t i = 0; i < values.size(); ++i) history_ << (i ? "," : "") << fmt::format("{}", values[i]);
+    for (std::size_t i = 0; i < values.size(); ++i)
+        history_ << (i ? "," : "") << fmt::format("{}", values[i]);
     history_ << '\n';
 }
 
@@ -68,9 +73,9 @@ std::string cracks_csv(const dem::World& world) {
     std::ostringstream o;
     o << "step,time_s,x_m,y_m,mode,grain_a,grain_b,bond\n";
     for (const dem::Crack& c : world.cracks())
-        o << fmt::format("{},{},{},{},{},{},{},{}\n", c.step, c.time, c.position.x(), c.position.y(),
-                         c.mode == dem::CrackMode::tensile ? "tensile" : "shear", c.grain_a, c.grain_b,
-                         c.bond);
+        o << fmt::format("{},{},{},{},{},{},{},{}\n", c.step, c.time, c.position.x(),
+                         c.position.y(), c.mode == dem::CrackMode::tensile ? "tensile" : "shear",
+                         c.grain_a, c.grain_b, c.bond);
     return o.str();
 }
 

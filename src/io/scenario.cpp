@@ -16,7 +16,10 @@ using specimen::Side;
 
 Side parse_side(Section& s, const std::string& key) {
     const std::string v = s.choice(key, {"bottom", "top", "left", "right"});
-    return v == "bottom" ? Side::bottom : v == "top" ? Side::top : v == "left" ? Side::left : Side::right;
+    return v == "bottom" ? Side::bottom
+           : v == "top"  ? Side::top
+           : v == "left" ? Side::left
+                         : Side::right;
 }
 
 void read_run(Section s, Scenario& sc) {
@@ -68,8 +71,8 @@ dem::Material read_material(Section s) {
     m.name = s.string("name");
     m.density = s.number("density_kg_m3", Bounds::positive());
     m.contact_normal_stiffness = s.number("contact_normal_stiffness_N_m", Bounds::positive());
-    m.contact_tangential_stiffness =
-        s.number("contact_tangential_stiffness_N_m", m.contact_normal_stiffness, Bounds::positive());
+    m.contact_tangential_stiffness = s.number("contact_tangential_stiffness_N_m",
+                                              m.contact_normal_stiffness, Bounds::positive());
     m.friction_coefficient = s.number("friction_coefficient", 0.5, Bounds::non_negative());
     m.contact_damping_ratio = s.number("contact_damping_ratio", 0.0, {0.0, 1.0, false, false});
     m.bond_normal_modulus = s.number("bond_normal_modulus_Pa", Bounds::positive());
@@ -81,8 +84,10 @@ dem::Material read_material(Section s) {
 
 void read_mechanics(Section s, Scenario& sc) {
     std::vector<std::string> contact, bond;
-    for (const auto& e : dem::contact_laws()) contact.push_back(e.keyword);
-    for (const auto& e : dem::bond_laws()) bond.push_back(e.keyword);
+    for (const auto& e : dem::contact_laws())
+        contact.push_back(e.keyword);
+    for (const auto& e : dem::bond_laws())
+        bond.push_back(e.keyword);
     sc.contact_law = s.choice("contact_law", contact, contact.front());
     sc.bond_law = s.choice("bond_law", bond, bond.front());
     sc.local_damping = s.number("local_damping", 0.7, Bounds::fraction());
@@ -93,13 +98,15 @@ void read_mechanics(Section s, Scenario& sc) {
 GroupSelector read_group(Section s) {
     GroupSelector g;
     g.name = s.string("name");
-    const std::string sel = s.choice("select", {"box", "band", "circle", "annulus", "physical_group", "all"});
+    const std::string sel =
+        s.choice("select", {"box", "band", "circle", "annulus", "physical_group", "all"});
     using Kind = GroupSelector::Kind;
     if (sel == "box") {
         g.kind = Kind::box;
         g.box_min = s.vec2("min_m");
         g.box_max = s.vec2("max_m");
-        if ((g.box_max.array() < g.box_min.array()).any()) s.fail("max_m", "must be >= min_m in x and y");
+        if ((g.box_max.array() < g.box_min.array()).any())
+            s.fail("max_m", "must be >= min_m in x and y");
     } else if (sel == "band") {
         g.kind = Kind::band;
         g.side = parse_side(s, "side");
@@ -128,7 +135,8 @@ BoundarySpec read_boundary(Section s, const Scenario& sc) {
     BoundarySpec b;
     b.group = s.string("group");
     bool known = false;
-    for (const auto& g : sc.groups) known |= g.name == b.group;
+    for (const auto& g : sc.groups)
+        known |= g.name == b.group;
     if (!known) s.fail("group", fmt::format("no [[group]] is named '{}'", b.group));
     b.velocity_x = s.optional_number("velocity_x_m_s", Bounds::any());
     b.velocity_y = s.optional_number("velocity_y_m_s", Bounds::any());
@@ -160,21 +168,25 @@ Scenario load_scenario(const std::string& path) {
     sc.file = path;
     Section top(root, path, "");
     read_run(top.table("run"), sc);
-    for (Section& m : top.tables("material")) sc.materials.push_back(read_material(m));
-    if (sc.materials.empty()) top.fail("[[material]]", "missing: define at least one [[material]] table");
+    for (Section& m : top.tables("material"))
+        sc.materials.push_back(read_material(m));
+    if (sc.materials.empty())
+        top.fail("[[material]]", "missing: define at least one [[material]] table");
     for (std::size_t i = 0; i < sc.materials.size(); ++i)
         for (std::size_t j = 0; j < i; ++j)
             if (sc.materials[i].name == sc.materials[j].name)
-                top.fail("material", fmt::format("two materials are named '{}'", sc.materials[i].name));
+                top.fail("material",
+                         fmt::format("two materials are named '{}'", sc.materials[i].name));
     {
         Section spec = top.table("specimen");
         read_specimen(spec, sc);
         if (sc.specimen.material.empty()) sc.specimen.material = sc.materials.front().name;
         bool found = false;
-        for (const auto& m : sc.materials) found |= m.name == sc.specimen.material;
+        for (const auto& m : sc.materials)
+            found |= m.name == sc.specimen.material;
         if (!found)
-            throw InputError(fmt::format("{}: [specimen] material: no [[material]] is named '{}'", path,
-                                         sc.specimen.material));
+            throw InputError(fmt::format("{}: [specimen] material: no [[material]] is named '{}'",
+                                         path, sc.specimen.material));
     }
     if (auto m = top.optional_table("mechanics")) read_mechanics(*m, sc);
     for (Section& g : top.tables("group")) {
@@ -183,10 +195,13 @@ Scenario load_scenario(const std::string& path) {
             if (sc.groups[j].name == sc.groups.back().name)
                 g.fail("name", fmt::format("two groups are named '{}'", sc.groups.back().name));
     }
-    for (Section& b : top.tables("boundary")) sc.boundaries.push_back(read_boundary(b, sc));
-    for (Section& p : top.tables("platen")) sc.platens.push_back(read_platen(p));
+    for (Section& b : top.tables("boundary"))
+        sc.boundaries.push_back(read_boundary(b, sc));
+    for (Section& p : top.tables("platen"))
+        sc.platens.push_back(read_platen(p));
     if (auto s = top.optional_table("stop")) {
-        sc.stop_after_peak_fraction = s->optional_number("after_peak_stress_fraction", {0.0, 1.0, true, true});
+        sc.stop_after_peak_fraction =
+            s->optional_number("after_peak_stress_fraction", {0.0, 1.0, true, true});
         sc.stop_at_axial_strain = s->optional_number("axial_strain", Bounds::positive());
         if ((sc.stop_after_peak_fraction || sc.stop_at_axial_strain) && sc.platens.size() < 2)
             s->fail(sc.stop_after_peak_fraction ? "after_peak_stress_fraction" : "axial_strain",

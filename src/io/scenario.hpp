@@ -31,7 +31,7 @@ struct BoundarySpec {
 struct PlatenSpec {
     std::string name;
     specimen::Side side = specimen::Side::top;
-    double speed = 0;  ///< toward the specimen (m/s)
+    double speed = 0; ///< toward the specimen (m/s)
     std::optional<double> normal_stiffness, tangential_stiffness;
     double friction = 0;
 };

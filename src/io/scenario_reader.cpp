@@ -2,11 +2,11 @@
 
 #include "common/errors.hpp"
 
+#include "common/strings.hpp"
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include "common/strings.hpp"
 
 namespace thermodem::io {
 
@@ -38,7 +38,9 @@ void Section::fail(const std::string& key, const std::string& message) const {
     throw InputError(fmt::format("{}: {}", where(key), message));
 }
 
-bool Section::has(const std::string& key) const { return table_->contains(key); }
+bool Section::has(const std::string& key) const {
+    return table_->contains(key);
+}
 
 const toml::node* Section::get(const std::string& key) {
     read_.insert(key);
@@ -48,13 +50,20 @@ const toml::node* Section::get(const std::string& key) {
 namespace {
 std::string type_name(const toml::node& n) {
     switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
+    case toml::node_type::string:
+        return "a string";
+    case toml::node_type::integer:
+        return "an integer";
+    case toml::node_type::floating_point:
+        return "a number";
+    case toml::node_type::boolean:
+        return "a boolean";
+    case toml::node_type::array:
+        return "an array";
+    case toml::node_type::table:
+        return "a table";
+    default:
+        return "a date/time";
     }
 }
 } // namespace
@@ -90,7 +99,8 @@ long Section::integer(const std::string& key, long min, long max) {
     if (!n) fail(key, fmt::format("missing required key (an integer in [{}, {}])", min, max));
     const auto i = n->value_exact<std::int64_t>();
     if (!i) fail(key, fmt::format("expected an integer, got {}", type_name(*n)));
-    if (*i < min || *i > max) fail(key, fmt::format("must be an integer in [{}, {}], got {}", min, max, *i));
+    if (*i < min || *i > max)
+        fail(key, fmt::format("must be an integer in [{}, {}], got {}", min, max, *i));
     return static_cast<long>(*i);
 }
 
@@ -174,7 +184,8 @@ void Section::finish(const std::vector<std::string>& extra_allowed) const {
     for (const auto& [k, v] : *table_) {
         const std::string key(k.str());
         if (read_.count(key)) continue;
-        if (std::find(extra_allowed.begin(), extra_allowed.end(), key) != extra_allowed.end()) continue;
+        if (std::find(extra_allowed.begin(), extra_allowed.end(), key) != extra_allowed.end())
+            continue;
         std::vector<std::string> allowed(read_.begin(), read_.end());
         allowed.insert(allowed.end(), extra_allowed.begin(), extra_allowed.end());
         fail(key, fmt::format("unknown key; allowed here: {}", join(allowed, ", ")));

@@ -48,7 +48,8 @@ class Section {
 
     Section table(const std::string& key);
     std::optional<Section> optional_table(const std::string& key);
-    std::vector<Section> tables(const std::string& key); ///< array of tables ([[key]]); may be empty
+    std::vector<Section>
+    tables(const std::string& key); ///< array of tables ([[key]]); may be empty
 
     /// Throws InputError for a key that was never read, listing the keys this table allows.
     void finish(const std::vector<std::string>& extra_allowed = {}) const;

@@ -47,9 +47,14 @@ void grain_outline(const dem::Grains& grains, int g, std::vector<Vec2>& out) {
     }
 }
 
-template <class F> void data_array(std::ostringstream& o, const char* type, const char* name, int comps, int count, F value) {
-    o << fmt::format("<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n", type, name, comps);
-    for (int i = 0; i < count; ++i) o << value(i) << '\n';
+template <class F>
+void data_array(std::ostringstream& o, const char* type, const char* name, int comps, int count,
+                F value) {
+    o << fmt::format(
+        "<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">\n", type,
+        name, comps);
+    for (int i = 0; i < count; ++i)
+        o << value(i) << '\n';
     o << "</DataArray>\n";
 }
 
@@ -71,20 +76,26 @@ void write_grains_vtu(const std::string& path, const dem::World& world) {
             ++broken[world.bonds().grain_b[b]];
         }
     std::ostringstream o;
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-      << fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", points.size(), g.size());
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\">\n"
+      << fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
+                     points.size(), g.size());
     o << "<Points>\n";
-    data_array(o, "Float64", "points", 3, static_cast<int>(points.size()),
-               [&](int i) { return fmt::format("{:.10g} {:.10g} 0", points[i].x(), points[i].y()); });
+    data_array(o, "Float64", "points", 3, static_cast<int>(points.size()), [&](int i) {
+        return fmt::format("{:.10g} {:.10g} 0", points[i].x(), points[i].y());
+    });
     o << "</Points>\n<Cells>\n";
     o << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < points.size(); ++i) o << i << (i % 16 == 15 ? '\n' : ' ');
+    for (std::size_t i = 0; i < points.size(); ++i)
+        o << i << (i % 16 == 15 ? '\n' : ' ');
     o << "\n</DataArray>\n";
-    data_array(o, "Int64", "offsets", 1, g.size(), [&](int i) { return std::to_string(offsets[i]); });
+    data_array(o, "Int64", "offsets", 1, g.size(),
+               [&](int i) { return std::to_string(offsets[i]); });
     data_array(o, "UInt8", "types", 1, g.size(), [](int) { return std::string("7"); });
     o << "</Cells>\n<CellData Scalars=\"material\" Vectors=\"velocity\" Tensors=\"stress\">\n";
     data_array(o, "Int32", "grain_id", 1, g.size(), [](int i) { return std::to_string(i); });
-    data_array(o, "Int32", "material", 1, g.size(), [&](int i) { return std::to_string(g.material[i]); });
+    data_array(o, "Int32", "material", 1, g.size(),
+               [&](int i) { return std::to_string(g.material[i]); });
     data_array(o, "Float64", "velocity", 3, g.size(), [&](int i) {
         return fmt::format("{:.8g} {:.8g} 0", g.velocity[i].x(), g.velocity[i].y());
     });
@@ -92,10 +103,13 @@ void write_grains_vtu(const std::string& path, const dem::World& world) {
                [&](int i) { return fmt::format("{:.8g}", g.angular_velocity[i]); });
     data_array(o, "Float64", "stress", 9, g.size(), [&](int i) {
         const Mat2& s = stress[i];
-        return fmt::format("{:.8g} {:.8g} 0 {:.8g} {:.8g} 0 0 0 0", s(0, 0), s(0, 1), s(1, 0), s(1, 1));
+        return fmt::format("{:.8g} {:.8g} 0 {:.8g} {:.8g} 0 0 0 0", s(0, 0), s(0, 1), s(1, 0),
+                           s(1, 1));
     });
-    data_array(o, "Float64", "sweep_radius", 1, g.size(), [&](int i) { return fmt::format("{:.8g}", g.radius[i]); });
-    data_array(o, "Int32", "broken_bonds", 1, g.size(), [&](int i) { return std::to_string(broken[i]); });
+    data_array(o, "Float64", "sweep_radius", 1, g.size(),
+               [&](int i) { return fmt::format("{:.8g}", g.radius[i]); });
+    data_array(o, "Int32", "broken_bonds", 1, g.size(),
+               [&](int i) { return std::to_string(broken[i]); });
     o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
     write_file_atomic(path, o.str());
 }
@@ -104,8 +118,10 @@ void write_cracks_vtu(const std::string& path, const dem::World& world) {
     const auto& cracks = world.cracks();
     const int n = static_cast<int>(cracks.size());
     std::ostringstream o;
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-      << fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\">\n"
+      << fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n,
+                     n);
     o << "<Points>\n";
     data_array(o, "Float64", "points", 3, n, [&](int i) {
         return fmt::format("{:.10g} {:.10g} 0", cracks[i].position.x(), cracks[i].position.y());
@@ -115,12 +131,16 @@ void write_cracks_vtu(const std::string& path, const dem::World& world) {
     data_array(o, "Int64", "offsets", 1, n, [](int i) { return std::to_string(i + 1); });
     data_array(o, "UInt8", "types", 1, n, [](int) { return std::string("1"); });
     o << "</Cells>\n<CellData Scalars=\"mode\">\n";
-    data_array(o, "Int32", "mode", 1, n,
-               [&](int i) { return std::to_string(cracks[i].mode == dem::CrackMode::tensile ? 0 : 1); });
-    data_array(o, "Float64", "time_s", 1, n, [&](int i) { return fmt::format("{:.10g}", cracks[i].time); });
+    data_array(o, "Int32", "mode", 1, n, [&](int i) {
+        return std::to_string(cracks[i].mode == dem::CrackMode::tensile ? 0 : 1);
+    });
+    data_array(o, "Float64", "time_s", 1, n,
+               [&](int i) { return fmt::format("{:.10g}", cracks[i].time); });
     data_array(o, "Int64", "step", 1, n, [&](int i) { return std::to_string(cracks[i].step); });
-    data_array(o, "Int32", "grain_a", 1, n, [&](int i) { return std::to_string(cracks[i].grain_a); });
-    data_array(o, "Int32", "grain_b", 1, n, [&](int i) { return std::to_string(cracks[i].grain_b); });
+    data_array(o, "Int32", "grain_a", 1, n,
+               [&](int i) { return std::to_string(cracks[i].grain_a); });
+    data_array(o, "Int32", "grain_b", 1, n,
+               [&](int i) { return std::to_string(cracks[i].grain_b); });
     o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
     write_file_atomic(path, o.str());
 }
@@ -129,7 +149,8 @@ void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {
     std::ostringstream o;
     o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n<Collection>\n";
     for (const PvdEntry& e : entries)
-        o << fmt::format("<DataSet timestep=\"{:.10g}\" part=\"{}\" file=\"{}\"/>\n", e.time, e.part, e.file);
+        o << fmt::format("<DataSet timestep=\"{:.10g}\" part=\"{}\" file=\"{}\"/>\n", e.time,
+                         e.part, e.file);
     o << "</Collection>\n</VTKFile>\n";
     write_file_atomic(path, o.str());
 }

@@ -87,7 +87,8 @@ Snapshot snapshot(const dem::World& world) {
         s.kinetic_energy += 0.5 * g.mass[i] * g.velocity[i].squaredNorm() +
                             0.5 * g.inertia[i] * g.angular_velocity[i] * g.angular_velocity[i];
     s.unbalanced_force_ratio = unbalanced_force_ratio(world);
-    for (int k = 0; k < world.contacts().size(); ++k) s.contacts_touching += world.contacts().touching[k];
+    for (int k = 0; k < world.contacts().size(); ++k)
+        s.contacts_touching += world.contacts().touching[k];
     s.bonds_intact = world.bonds_intact();
     for (const dem::Crack& c : world.cracks())
         (c.mode == dem::CrackMode::tensile ? s.cracks_tensile : s.cracks_shear) += 1;

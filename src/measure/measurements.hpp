@@ -20,16 +20,16 @@ struct PlatenReading {
 
 struct Snapshot {
     long step;
-    double time;                  ///< (s)
-    double kinetic_energy;        ///< Σ ½mv² + ½Iω² (J)
-    double unbalanced_force_ratio;///< mean |F_net| of free grains / mean |interaction force|
+    double time;                   ///< (s)
+    double kinetic_energy;         ///< Σ ½mv² + ½Iω² (J)
+    double unbalanced_force_ratio; ///< mean |F_net| of free grains / mean |interaction force|
     int contacts_touching;
     int bonds_intact;
     int cracks_tensile;
     int cracks_shear;
-    Mat2 mean_stress;             ///< volume average of the grain stresses (Pa), tension > 0
+    Mat2 mean_stress; ///< volume average of the grain stresses (Pa), tension > 0
     std::vector<PlatenReading> platens;
-    double axial_strain;          ///< between the first two platens, compression > 0; NaN if none
+    double axial_strain; ///< between the first two platens, compression > 0; NaN if none
 };
 
 Snapshot snapshot(const dem::World& world);

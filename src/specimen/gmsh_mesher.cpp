@@ -50,7 +50,8 @@ std::string last_gmsh_error() {
 std::vector<int> node_index_by_tag(const std::vector<std::size_t>& tags) {
     const std::size_t max_tag = tags.empty() ? 0 : *std::max_element(tags.begin(), tags.end());
     std::vector<int> index(max_tag + 1, -1);
-    for (std::size_t i = 0; i < tags.size(); ++i) index[tags[i]] = static_cast<int>(i);
+    for (std::size_t i = 0; i < tags.size(); ++i)
+        index[tags[i]] = static_cast<int>(i);
     return index;
 }
 
@@ -109,13 +110,15 @@ Tessellation current_mesh(const std::string& source) {
             const std::size_t per = type == kTriangle3 ? 3 : 4;
             for (std::size_t e = 0; e < elem_tags.size(); ++e) {
                 std::vector<int> ids;
-                for (std::size_t k = 0; k < per; ++k) ids.push_back(index.at(elem_nodes[e * per + k]));
+                for (std::size_t k = 0; k < per; ++k)
+                    ids.push_back(index.at(elem_nodes[e * per + k]));
                 tess.add_cell(ids, group);
             }
         }
     }
     if (tess.cell_count() == 0)
-        throw InputError(fmt::format("{}: no 2D elements (triangles or quadrangles) found", source));
+        throw InputError(
+            fmt::format("{}: no 2D elements (triangles or quadrangles) found", source));
     return tess;
 }
 
@@ -138,8 +141,7 @@ Tessellation mesh_surface(const std::string& source, double element_size) {
 
 Tessellation mesh_rectangle(double width, double height, double element_size) {
     const std::string source = fmt::format("gmsh rectangle {:g} m x {:g} m", width, height);
-    if (!(width > 0.0 && height > 0.0))
-        throw InputError(source + ": width and height must be > 0");
+    if (!(width > 0.0 && height > 0.0)) throw InputError(source + ": width and height must be > 0");
     GmshSession session;
     gmsh::model::add("rectangle");
     gmsh::model::occ::addRectangle(0, 0, 0, width, height);
@@ -178,8 +180,8 @@ Tessellation read_msh(const std::string& path) {
     try {
         gmsh::open(path);
     } catch (...) {
-        throw InputError(fmt::format("{}: gmsh cannot read this mesh file: {}", path,
-                                     last_gmsh_error()));
+        throw InputError(
+            fmt::format("{}: gmsh cannot read this mesh file: {}", path, last_gmsh_error()));
     }
     return current_mesh(path);
 }

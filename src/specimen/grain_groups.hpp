@@ -13,12 +13,12 @@ enum class Side { bottom, top, left, right };
 
 struct GroupSelector {
     enum class Kind { box, band, circle, annulus, physical_group, all } kind = Kind::all;
-    std::string name;        ///< the group's name (for messages)
-    Vec2 box_min{0, 0};      ///< box: grains whose centroid lies in [min, max]
+    std::string name;   ///< the group's name (for messages)
+    Vec2 box_min{0, 0}; ///< box: grains whose centroid lies in [min, max]
     Vec2 box_max{0, 0};
     Side side = Side::bottom; ///< band: grains any part of which lies within width of the side
     double width = 0.0;
-    Vec2 center{0, 0};       ///< circle / annulus: centroid distance from center
+    Vec2 center{0, 0}; ///< circle / annulus: centroid distance from center
     double inner_radius = 0.0;
     double outer_radius = 0.0;
     std::string physical_group; ///< physical_group: cells tagged with this name in the mesh

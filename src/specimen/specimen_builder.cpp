@@ -2,9 +2,50 @@
 
 #include "geometry/sphero_polygon.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <fmt/format.h>
+#include <numeric>
 
 namespace thermodem::specimen {
+
+namespace {
+
+/// Interleaves the bits of two 21-bit integers (Morton / Z-order code).
+std::uint64_t morton(std::uint32_t x, std::uint32_t y) {
+    const auto spread = [](std::uint64_t v) {
+        v &= 0x1fffff;
+        v = (v | v << 32) & 0x1f00000000ffffULL;
+        v = (v | v << 16) & 0x1f0000ff0000ffULL;
+        v = (v | v << 8) & 0x100f00f00f00f00fULL;
+        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+        v = (v | v << 2) & 0x1249249249249249ULL;
+        return v;
+    };
+    return spread(x) | spread(y) << 1;
+}
+
+/// Cell order along a Z-order curve of the cell centres, so that grains close in space are
+/// close in memory (the contact kernel reads neighbours' vertices).
+std::vector<int> spatial_order(const Tessellation& tess, const Vec2& lower, const Vec2& upper) {
+    const Vec2 size = (upper - lower).cwiseMax(Vec2(1e-300, 1e-300));
+    std::vector<std::uint64_t> code(tess.cell_count());
+    for (int c = 0; c < tess.cell_count(); ++c) {
+        Vec2 centre = Vec2::Zero();
+        const std::vector<Vec2> poly = tess.cell_polygon(c);
+        for (const Vec2& p : poly)
+            centre += p / static_cast<double>(poly.size());
+        const Vec2 q =
+            ((centre - lower).array() / size.array()).cwiseMax(0.0).cwiseMin(1.0) * 2097151.0;
+        code[c] = morton(static_cast<std::uint32_t>(q.x()), static_cast<std::uint32_t>(q.y()));
+    }
+    std::vector<int> order(tess.cell_count());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return code[a] < code[b]; });
+    return order;
+}
+
+} // namespace
 
 Specimen build_specimen(const Tessellation& tess, double sweep_radius) {
     Specimen spec;
@@ -16,14 +57,19 @@ Specimen build_specimen(const Tessellation& tess, double sweep_radius) {
         spec.upper = spec.upper.cwiseMax(p);
     }
     spec.grains.reserve(tess.cell_count());
-    for (int c = 0; c < tess.cell_count(); ++c) {
+    const std::vector<int> order = spatial_order(tess, spec.lower, spec.upper);
+    std::vector<int> grain_of_cell(tess.cell_count());
+    for (int g = 0; g < tess.cell_count(); ++g)
+        grain_of_cell[order[g]] = g;
+    for (const int c : order) {
         const std::string what = fmt::format("{}: cell {}", tess.source, c);
         const std::vector<Vec2> cell = geometry::checked_convex_cell(tess.cell_polygon(c), what);
         const std::vector<Vec2> core = geometry::erode(cell, sweep_radius, what);
         const geometry::MassProperties mp = geometry::sphero_polygon_mass(core, sweep_radius);
         GrainShape g;
         g.centroid = mp.centroid;
-        for (const Vec2& v : core) g.core.push_back(v - mp.centroid);
+        for (const Vec2& v : core)
+            g.core.push_back(v - mp.centroid);
         g.sweep_radius = sweep_radius;
         g.area = mp.area;
         g.polar_moment = mp.polar_moment;
@@ -32,7 +78,8 @@ Specimen build_specimen(const Tessellation& tess, double sweep_radius) {
         spec.grains.push_back(std::move(g));
     }
     for (const SharedEdge& e : shared_edges(tess))
-        spec.bonds.push_back({e.cell_a, e.cell_b, tess.nodes[e.node_0], tess.nodes[e.node_1]});
+        spec.bonds.push_back({grain_of_cell[e.cell_a], grain_of_cell[e.cell_b],
+                              tess.nodes[e.node_0], tess.nodes[e.node_1]});
     return spec;
 }
 

@@ -37,7 +37,8 @@ struct Specimen {
 };
 
 /// Every cell is checked convex, eroded by `sweep_radius` and given exact mass properties;
-/// every edge shared by two cells becomes a bond seed.
+/// every edge shared by two cells becomes a bond seed. Grains are numbered along a Z-order
+/// curve of the cell centres (memory locality), not in the tessellation's cell order.
 Specimen build_specimen(const Tessellation& tess, double sweep_radius);
 
 } // namespace thermodem::specimen

@@ -8,7 +8,8 @@ Tessellation square_grid(int nx, int ny, double cell_size, const Vec2& origin) {
     Tessellation t;
     t.source = fmt::format("square grid {}x{}", nx, ny);
     for (int j = 0; j <= ny; ++j)
-        for (int i = 0; i <= nx; ++i) t.nodes.push_back(origin + cell_size * Vec2(i, j));
+        for (int i = 0; i <= nx; ++i)
+            t.nodes.push_back(origin + cell_size * Vec2(i, j));
     const auto node = [nx](int i, int j) { return j * (nx + 1) + i; };
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i)

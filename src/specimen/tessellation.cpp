@@ -16,7 +16,8 @@ void Tessellation::add_cell(const std::vector<int>& node_ids, int group) {
 
 std::vector<Vec2> Tessellation::cell_polygon(int cell) const {
     std::vector<Vec2> poly;
-    for (int k = cell_begin[cell]; k < cell_begin[cell + 1]; ++k) poly.push_back(nodes[cell_nodes[k]]);
+    for (int k = cell_begin[cell]; k < cell_begin[cell + 1]; ++k)
+        poly.push_back(nodes[cell_nodes[k]]);
     return poly;
 }
 
@@ -40,7 +41,8 @@ std::vector<SharedEdge> shared_edges(const Tessellation& tess) {
     std::vector<SharedEdge> shared;
     for (std::size_t i = 0; i < refs.size();) {
         std::size_t j = i;
-        while (j < refs.size() && refs[j].lo == refs[i].lo && refs[j].hi == refs[i].hi) ++j;
+        while (j < refs.size() && refs[j].lo == refs[i].lo && refs[j].hi == refs[i].hi)
+            ++j;
         if (j - i > 2)
             throw InputError(fmt::format(
                 "{}: edge between nodes {} and {} belongs to {} cells (cells overlap); a "

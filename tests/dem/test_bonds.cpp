@@ -12,7 +12,8 @@ constexpr double r = 0.01, L0 = 2 * r, area = 1.0 * 0.1; // face length 1 m × t
 
 /// A = [0,1]², B = [0,1]×[1,2], bonded along y = 1; B then displaced rigidly by d.
 dem::World bonded_pair(const Vec2& d, const dem::Material& m = test_material()) {
-    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1, 2}, {0, 2}}, {{0, 1, 2, 3}, {3, 2, 4, 5}}, r, m);
+    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1, 2}, {0, 2}},
+                              {{0, 1, 2, 3}, {3, 2, 4, 5}}, r, m);
     EXPECT_EQ(w.bonds().size(), 1);
     shift(w, 1, d);
     return w;
@@ -94,6 +95,8 @@ TEST(Bond, RelativeRotationIsResistedByAMoment) {
     w.grains().position[1] = mid + rotate(rel, std::cos(theta), std::sin(theta));
     w.grains().angle[1] = theta;
     w.step();
-    const double moment_about_mid = w.grains().torque[1] + cross(w.grains().position[1] - mid, w.grains().force[1]);
-    EXPECT_NEAR(moment_about_mid, -1e8 * 0.1 * theta / (12 * L0), 2e-3 * 1e8 * 0.1 * theta / (12 * L0));
+    const double moment_about_mid =
+        w.grains().torque[1] + cross(w.grains().position[1] - mid, w.grains().force[1]);
+    EXPECT_NEAR(moment_about_mid, -1e8 * 0.1 * theta / (12 * L0),
+                2e-3 * 1e8 * 0.1 * theta / (12 * L0));
 }

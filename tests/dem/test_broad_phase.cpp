@@ -43,7 +43,8 @@ TEST(BroadPhase, FindsEveryTouchingPairABruteForceSearchFinds) {
             }
         }
     int found = 0;
-    for (int c = 0; c < w.contacts().size(); ++c) found += w.contacts().touching[c];
+    for (int c = 0; c < w.contacts().size(); ++c)
+        found += w.contacts().touching[c];
     EXPECT_GT(expected, 100);
     EXPECT_EQ(found, expected);
 }

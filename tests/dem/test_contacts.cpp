@@ -16,15 +16,17 @@ constexpr double kn = 1e6;
 /// Unit square A = [0,1]² and a square B of side 1 whose lower face is at height 1 and whose
 /// left side is at x0; then B is pushed down by `overlap`.
 dem::World squares(double x0, double overlap) {
-    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {x0, 1}, {x0 + 1, 1}, {x0 + 1, 2}, {x0, 2}},
-                              {{0, 1, 2, 3}, {4, 5, 6, 7}}, r);
+    dem::World w =
+        make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {x0, 1}, {x0 + 1, 1}, {x0 + 1, 2}, {x0, 2}},
+                   {{0, 1, 2, 3}, {4, 5, 6, 7}}, r);
     shift(w, 1, {0, -overlap});
     return w;
 }
 
 int touching(const dem::World& w) {
     int n = 0;
-    for (int c = 0; c < w.contacts().size(); ++c) n += w.contacts().touching[c];
+    for (int c = 0; c < w.contacts().size(); ++c)
+        n += w.contacts().touching[c];
     return n;
 }
 } // namespace
@@ -32,7 +34,14 @@ int touching(const dem::World& w) {
 TEST(TwoGrainContact, VertexOnEdgeGivesKnTimesOverlap) {
     // A diamond B whose lowest core vertex is pushed into A's top face by δ.
     const double a = 0.3, delta = 2e-3;
-    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 1}, {0.5 + a, 1 + a}, {0.5, 1 + 2 * a}, {0.5 - a, 1 + a}},
+    dem::World w = make_world({{0, 0},
+                               {1, 0},
+                               {1, 1},
+                               {0, 1},
+                               {0.5, 1},
+                               {0.5 + a, 1 + a},
+                               {0.5, 1 + 2 * a},
+                               {0.5 - a, 1 + a}},
                               {{0, 1, 2, 3}, {4, 5, 6, 7}}, r);
     // B's core vertex sits at 1 + r√2; it must sit at 1 - r + 2r - δ.
     shift(w, 1, {0, -(r * std::sqrt(2.0) - r + delta)});
@@ -58,7 +67,14 @@ TEST(TwoGrainContact, ParallelEdgesGiveKnTimesOverlapPerTouchingPair) {
 
 TEST(TwoGrainContact, OffCentrePushGivesTheLeverArmTorque) {
     const double a = 0.3, delta = 2e-3, e = 0.2;
-    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5 + e, 1}, {0.5 + e + a, 1 + a}, {0.5 + e, 1 + 2 * a}, {0.5 + e - a, 1 + a}},
+    dem::World w = make_world({{0, 0},
+                               {1, 0},
+                               {1, 1},
+                               {0, 1},
+                               {0.5 + e, 1},
+                               {0.5 + e + a, 1 + a},
+                               {0.5 + e, 1 + 2 * a},
+                               {0.5 + e - a, 1 + a}},
                               {{0, 1, 2, 3}, {4, 5, 6, 7}}, r);
     shift(w, 1, {0, -(r * std::sqrt(2.0) - r + delta)});
     w.step();
@@ -71,12 +87,14 @@ TEST(TwoGrainContact, OffCentrePushGivesTheLeverArmTorque) {
 TEST(TwoGrainContact, TangentialForceCapsAtFrictionTimesNormal) {
     const double delta = 1e-3, v = 1.0;
     dem::World w = squares(0.25, delta);
-    w.prescribe(0, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation, Vec2::Zero(), 0.0);
+    w.prescribe(0, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation, Vec2::Zero(),
+                0.0);
     w.prescribe(1, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation, Vec2(v, 0), 0.0);
     const double dt = w.config().time_step;
     w.step(); // each of the two springs has stretched by v Δt
     EXPECT_NEAR(w.grains().force[1].x(), -2 * 5e5 * v * dt, 1e-6 * 2 * 5e5 * v * dt);
-    for (int i = 0; i < 3000; ++i) w.step(); // slides 3 mm: past μ F_n / K_t = 1 mm per spring
+    for (int i = 0; i < 3000; ++i)
+        w.step(); // slides 3 mm: past μ F_n / K_t = 1 mm per spring
     const double fn = w.grains().force[1].y();
     EXPECT_NEAR(fn, 2 * kn * delta, 1e-6 * fn);
     EXPECT_NEAR(w.grains().force[1].x(), -0.5 * fn, 1e-9 * fn);
@@ -86,8 +104,9 @@ TEST(TwoGrainContact, UndampedElasticCollisionConservesEnergy) {
     // A moves right into B, aligned faces, no friction, no damping.
     dem::Material m = test_material();
     m.friction_coefficient = 0.0;
-    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1.001, 0}, {2.001, 0}, {2.001, 1}, {1.001, 1}},
-                              {{0, 1, 2, 3}, {4, 5, 6, 7}}, r, m);
+    dem::World w =
+        make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1.001, 0}, {2.001, 0}, {2.001, 1}, {1.001, 1}},
+                   {{0, 1, 2, 3}, {4, 5, 6, 7}}, r, m);
     const double crit = dem::critical_time_step(w).critical;
     w.set_time_step(0.01 * crit);
     w.grains().velocity[0] = {0.5, 0.0};

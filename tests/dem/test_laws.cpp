@@ -11,7 +11,8 @@ using namespace thermodem::dem;
 TEST(LinearSpringContact, NormalForceIsStiffnessTimesOverlap) {
     Vec2 spring = Vec2::Zero();
     const ContactParams p{2e6, 1e6, 0.3, 0.0};
-    const auto f = LinearSpringContact::evaluate<2>({Vec2(0, 1), 1e-4, Vec2::Zero(), 1.0, 1e-6}, p, spring);
+    const auto f =
+        LinearSpringContact::evaluate<2>({Vec2(0, 1), 1e-4, Vec2::Zero(), 1.0, 1e-6}, p, spring);
     EXPECT_DOUBLE_EQ(f.normal_force, 200.0);
     EXPECT_DOUBLE_EQ(f.force.y(), 200.0);
     EXPECT_DOUBLE_EQ(f.force.x(), 0.0);
@@ -23,7 +24,8 @@ TEST(LinearSpringContact, TangentialSpringGrowsThenSlidesAtCoulombLimit) {
     const ContactKinematics<2> k{Vec2(0, 1), 1e-4, Vec2(0.01, 0), 1.0, 1e-6};
     auto f = LinearSpringContact::evaluate<2>(k, p, spring);
     EXPECT_NEAR(f.force.x(), -1e6 * 0.01 * 1e-6, 1e-15); // -K_t v Δt after one step
-    for (int i = 0; i < 10000; ++i) f = LinearSpringContact::evaluate<2>(k, p, spring);
+    for (int i = 0; i < 10000; ++i)
+        f = LinearSpringContact::evaluate<2>(k, p, spring);
     EXPECT_NEAR(f.force.x(), -0.3 * 200.0, 1e-12); // capped at μ F_n
     EXPECT_NEAR(spring.x(), 0.3 * 200.0 / 1e6, 1e-18);
 }
@@ -32,7 +34,8 @@ TEST(LinearSpringContact, ViscousDampingNeverPulls) {
     Vec2 spring = Vec2::Zero();
     const ContactParams p{1e6, 1e6, 0.5, 0.5};
     // Separating fast: K δ − γ v_n < 0 must give zero force (contacts are compressive only).
-    const auto f = LinearSpringContact::evaluate<2>({Vec2(0, 1), 1e-6, Vec2(0, 10.0), 1.0, 1e-6}, p, spring);
+    const auto f =
+        LinearSpringContact::evaluate<2>({Vec2(0, 1), 1e-6, Vec2(0, 10.0), 1.0, 1e-6}, p, spring);
     EXPECT_EQ(f.normal_force, 0.0);
     EXPECT_NEAR(f.force.norm(), 0.0, 1e-12);
 }

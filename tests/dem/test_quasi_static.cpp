@@ -21,7 +21,8 @@ nlohmann::json compress(double speed, const std::string& name) {
     const double strain = 2e-4;
     const double dt = 5e-8;
     const long steps = static_cast<long>(strain * ny * h / (speed * dt));
-    const std::string text = fmt::format(R"(
+    const std::string text =
+        fmt::format(R"(
 [run]
 time_step_s = {dt}
 steps = {steps}
@@ -56,10 +57,10 @@ normal_stiffness_N_m = {kp}
 [output]
 figures = false
 )",
-                                         fmt::arg("dt", dt), fmt::arg("steps", steps), fmt::arg("interval", steps / 50),
-                                         fmt::arg("t", t), fmt::arg("nx", nx), fmt::arg("ny", ny), fmt::arg("h", h),
-                                         fmt::arg("r", r), fmt::arg("kn", kn), fmt::arg("mn", mn), fmt::arg("kp", kp),
-                                         fmt::arg("speed", speed));
+                    fmt::arg("dt", dt), fmt::arg("steps", steps), fmt::arg("interval", steps / 50),
+                    fmt::arg("t", t), fmt::arg("nx", nx), fmt::arg("ny", ny), fmt::arg("h", h),
+                    fmt::arg("r", r), fmt::arg("kn", kn), fmt::arg("mn", mn), fmt::arg("kp", kp),
+                    fmt::arg("speed", speed));
     const fs::path dir = fs::temp_directory_path() / ("thermodem_qs_" + name);
     fs::create_directories(dir);
     const fs::path file = dir / "scenario.toml";

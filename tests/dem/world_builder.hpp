@@ -22,13 +22,15 @@ inline dem::Material test_material() {
 }
 
 /// Builds a world of the tessellation `nodes`/`cells` eroded by r.
-inline dem::World make_world(const std::vector<Vec2>& nodes, const std::vector<std::vector<int>>& cells,
-                             double r, const dem::Material& m = test_material(), double damping = 0.0,
+inline dem::World make_world(const std::vector<Vec2>& nodes,
+                             const std::vector<std::vector<int>>& cells, double r,
+                             const dem::Material& m = test_material(), double damping = 0.0,
                              double dt = 1e-6) {
     specimen::Tessellation t;
     t.source = "test cells";
     t.nodes = nodes;
-    for (const auto& c : cells) t.add_cell(c);
+    for (const auto& c : cells)
+        t.add_cell(c);
     const specimen::Specimen s = specimen::build_specimen(t, r);
     dem::WorldConfig config;
     config.thickness = 0.1;
@@ -38,6 +40,8 @@ inline dem::World make_world(const std::vector<Vec2>& nodes, const std::vector<s
 }
 
 /// Moves grain g rigidly by d (and its vertices, for the next step).
-inline void shift(dem::World& w, int g, const Vec2& d) { w.grains().position[g] += d; }
+inline void shift(dem::World& w, int g, const Vec2& d) {
+    w.grains().position[g] += d;
+}
 
 } // namespace thermodem::testing

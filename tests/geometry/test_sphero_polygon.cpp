@@ -12,7 +12,9 @@ using namespace thermodem::geometry;
 constexpr double pi = std::numbers::pi;
 
 namespace {
-std::vector<Vec2> square(double s) { return {{-s / 2, -s / 2}, {s / 2, -s / 2}, {s / 2, s / 2}, {-s / 2, s / 2}}; }
+std::vector<Vec2> square(double s) {
+    return {{-s / 2, -s / 2}, {s / 2, -s / 2}, {s / 2, s / 2}, {-s / 2, s / 2}};
+}
 std::vector<Vec2> equilateral(double s) {
     const double h = s * std::sqrt(3.0) / 2;
     return {{-s / 2, -h / 3}, {s / 2, -h / 3}, {0, 2 * h / 3}};
@@ -27,8 +29,9 @@ TEST(SpheroPolygonMass, SquareMatchesClosedForm) {
     // Polar moment about the centre, piece by piece:
     //   core s⁴/6; strip s·r at distance (s+r)/2: sr(s²+r²)/12 + sr((s+r)/2)²;
     //   quarter disc at corner (s/2, s/2): πr⁴/8 + (πr²/4)(s²/2) + 2 s r³/3.
-    const double j = s * s * s * s / 6 + 4 * (s * r * (s * s + r * r) / 12 + s * r * std::pow((s + r) / 2, 2)) +
-                     4 * (pi * std::pow(r, 4) / 8 + pi * r * r / 4 * s * s / 2 + 2 * s * r * r * r / 3);
+    const double j =
+        s * s * s * s / 6 + 4 * (s * r * (s * s + r * r) / 12 + s * r * std::pow((s + r) / 2, 2)) +
+        4 * (pi * std::pow(r, 4) / 8 + pi * r * r / 4 * s * s / 2 + 2 * s * r * r * r / 3);
     EXPECT_NEAR(mp.area, area, 1e-12 * area);
     EXPECT_NEAR(mp.polar_moment, j, 1e-12 * j);
     EXPECT_NEAR(mp.centroid.norm(), 0.0, 1e-14);
@@ -40,10 +43,12 @@ TEST(SpheroPolygonMass, EquilateralTriangleMatchesClosedForm) {
     const MassProperties mp = sphero_polygon_mass(equilateral(s), r);
     const double area = std::sqrt(3.0) / 4 * s * s + 3 * s * r + pi * r * r;
     // core √3 s⁴/48; strips at inradius; 120° sectors at the circumradius, centroid offset √3 r/π.
-    const double j = std::sqrt(3.0) * std::pow(s, 4) / 48 +
-                     3 * (s * r * (s * s + r * r) / 12 + s * r * std::pow(inradius + r / 2, 2)) +
-                     3 * (pi * std::pow(r, 4) / 6 +
-                          pi * r * r / 3 * (circumradius * circumradius + 2 * circumradius * std::sqrt(3.0) * r / pi));
+    const double j =
+        std::sqrt(3.0) * std::pow(s, 4) / 48 +
+        3 * (s * r * (s * s + r * r) / 12 + s * r * std::pow(inradius + r / 2, 2)) +
+        3 * (pi * std::pow(r, 4) / 6 +
+             pi * r * r / 3 *
+                 (circumradius * circumradius + 2 * circumradius * std::sqrt(3.0) * r / pi));
     EXPECT_NEAR(mp.area, area, 1e-12 * area);
     EXPECT_NEAR(mp.polar_moment, j, 1e-12 * j);
 }
@@ -58,7 +63,8 @@ TEST(Erosion, SquareShrinksByTwiceTheRadius) {
     const auto core = erode(square(1.0), 0.1, "test");
     ASSERT_EQ(core.size(), 4u);
     EXPECT_NEAR(signed_area(core), 0.8 * 0.8, 1e-14);
-    // The sphero-square core ⊕ r has the cell's faces: its area is the cell less the corner rounding.
+    // The sphero-square core ⊕ r has the cell's faces: its area is the cell less the corner
+    // rounding.
     const double rounded = sphero_polygon_mass(core, 0.1).area;
     EXPECT_NEAR(rounded, 1.0 - (4 - pi) * 0.01, 1e-13);
 }

@@ -9,8 +9,10 @@
 using namespace thermodem;
 
 namespace {
+/// A file named after the running test (ctest runs tests in parallel processes).
 std::string write(const std::string& name, const std::string& text) {
-    const auto path = std::filesystem::temp_directory_path() / name;
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const auto path = std::filesystem::temp_directory_path() / (test + "_" + name);
     std::ofstream(path) << text;
     return path.string();
 }
@@ -54,20 +56,24 @@ TEST(Scenario, ReadsValuesAndDefaults) {
 
 TEST(Scenario, UnknownKeyNamesTheTableAndTheAllowedKeys) {
     const std::string e = error_of(std::string(kMinimal) + "[mechanics]\nlocal_dampng = 0.5\n");
-    EXPECT_NE(e.find("[mechanics] local_dampng: unknown key; allowed here:"), std::string::npos) << e;
+    EXPECT_NE(e.find("[mechanics] local_dampng: unknown key; allowed here:"), std::string::npos)
+        << e;
     EXPECT_NE(e.find("local_damping"), std::string::npos) << e;
 }
 
 TEST(Scenario, WrongTypeAndOutOfRange) {
     std::string text = kMinimal;
     text.replace(text.find("steps = 10"), 10, "steps = \"ten\"");
-    EXPECT_NE(error_of(text).find("[run] steps: expected an integer, got a string"), std::string::npos);
+    EXPECT_NE(error_of(text).find("[run] steps: expected an integer, got a string"),
+              std::string::npos);
     text = kMinimal;
     text.replace(text.find("density_kg_m3 = 2650"), 20, "density_kg_m3 = -1");
-    EXPECT_NE(error_of(text).find("density_kg_m3: must be > 0, got -1"), std::string::npos) << error_of(text);
+    EXPECT_NE(error_of(text).find("density_kg_m3: must be > 0, got -1"), std::string::npos)
+        << error_of(text);
 }
 
 TEST(Scenario, SyntaxErrorGivesLineAndColumn) {
     const std::string e = error_of("[run\nsteps = 1\n");
     EXPECT_NE(e.find("thermodem_bad.toml:1:"), std::string::npos) << e;
+    EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
 }

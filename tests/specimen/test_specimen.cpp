@@ -18,11 +18,13 @@ using namespace thermodem::specimen;
 namespace {
 double total_cell_area(const Tessellation& t) {
     double a = 0;
-    for (int c = 0; c < t.cell_count(); ++c) a += std::abs(geometry::signed_area(t.cell_polygon(c)));
+    for (int c = 0; c < t.cell_count(); ++c)
+        a += std::abs(geometry::signed_area(t.cell_polygon(c)));
     return a;
 }
 std::string temp_file(const std::string& name, const std::string& text) {
-    const auto path = std::filesystem::temp_directory_path() / name;
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const auto path = std::filesystem::temp_directory_path() / (test + "_" + name);
     std::ofstream(path) << text;
     return path.string();
 }
@@ -55,7 +57,8 @@ TEST(GmshMesh, RectangleCoversItsAreaWithBondedTriangles) {
     boundary = 3 * t.cell_count() - 2 * static_cast<int>(s.bonds.size());
     EXPECT_NEAR(boundary * 0.01, 0.6, 0.1); // the perimeter, walked with edges of about h
     // Inradius of each triangle is its characteristic length (paper Eq. 7).
-    for (const GrainShape& g : s.grains) EXPECT_GT(g.characteristic_length, 1e-3);
+    for (const GrainShape& g : s.grains)
+        EXPECT_GT(g.characteristic_length, 1e-3);
 }
 
 TEST(GmshMesh, DiscAndSquareWithHole) {
@@ -66,7 +69,8 @@ TEST(GmshMesh, DiscAndSquareWithHole) {
     const double hole = 0.09 - total_cell_area(holed);
     EXPECT_LT(hole, std::numbers::pi * 4e-4);
     EXPECT_GT(hole, 0.95 * std::numbers::pi * 4e-4);
-    for (const Vec2& p : holed.nodes) EXPECT_GE(p.norm(), 0.02 * (1 - 1e-9));
+    for (const Vec2& p : holed.nodes)
+        EXPECT_GE(p.norm(), 0.02 * (1 - 1e-9));
 }
 
 TEST(MshImport, TrianglesQuadsAndPhysicalGroups) {
@@ -117,9 +121,11 @@ TEST(MshImport, MissingAndCorruptFilesAreClearErrors) {
         read_msh("/nonexistent/mesh.msh");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("/nonexistent/mesh.msh: mesh file not found"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/mesh.msh: mesh file not found"),
+                  std::string::npos);
     }
-    const std::string bad = temp_file("thermodem_corrupt.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0\n");
+    const std::string bad = temp_file("thermodem_corrupt.msh",
+                                      "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0\n");
     EXPECT_THROW(read_msh(bad), InputError);
 }
 

@@ -25,8 +25,8 @@ const std::vector<BondLawEntry>& bond_laws() {
 }
 
 namespace {
-template <class Entry> const Entry& find_law(const std::vector<Entry>& table, const std::string& key,
-                                             const char* what) {
+template <class Entry>
+const Entry& find_law(const std::vector<Entry>& table, const std::string& key, const char* what) {
     std::string known;
     for (const Entry& e : table) {
         if (key == e.keyword) return e;
@@ -39,6 +39,8 @@ template <class Entry> const Entry& find_law(const std::vector<Entry>& table, co
 const ContactLawEntry& contact_law(const std::string& keyword) {
     return find_law(contact_laws(), keyword, "contact law");
 }
-const BondLawEntry& bond_law(const std::string& keyword) { return find_law(bond_laws(), keyword, "bond law"); }
+const BondLawEntry& bond_law(const std::string& keyword) {
+    return find_law(bond_laws(), keyword, "bond law");
+}
 
 } // namespace thermodem::dem

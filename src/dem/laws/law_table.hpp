@@ -22,7 +22,8 @@ struct ContactLawEntry {
 
 struct BondLawEntry {
     const char* keyword;
-    void (*bonds)(const Grains&, Bonds&, const std::vector<BondParams>&, std::vector<std::uint8_t>&);
+    void (*bonds)(const Grains&, Bonds&, const std::vector<BondParams>&,
+                  std::vector<std::uint8_t>&);
 };
 
 const std::vector<ContactLawEntry>& contact_laws();

@@ -40,7 +40,8 @@ struct LinearSpringContact {
         const Vec<D>& n = k.normal;
         const double vn = k.relative_velocity.dot(n);
         const Vec<D> vt = k.relative_velocity - vn * n;
-        const double gamma_n = 2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.normal_stiffness);
+        const double gamma_n =
+            2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.normal_stiffness);
         const double fn = std::max(0.0, p.normal_stiffness * k.overlap - gamma_n * vn);
 
         // Keep the spring in the current tangent plane, preserving its length.
