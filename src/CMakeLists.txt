@@ -15,6 +15,7 @@ add_library(thermodem_core
   io/vtk_writer.cpp
   io/output.cpp
   app/simulation.cpp
+  lbm/heat_lattice.cpp
 )
 target_include_directories(thermodem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
 target_link_libraries(thermodem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt

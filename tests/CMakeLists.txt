@@ -12,6 +12,7 @@ thermodem_unit_test(test_geometry geometry/test_sphero_polygon.cpp)
 thermodem_unit_test(test_specimen specimen/test_specimen.cpp)
 thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bonds.cpp dem/test_broad_phase.cpp)
 thermodem_unit_test(test_io io/test_scenario.cpp)
+thermodem_unit_test(test_lbm lbm/test_heat_lattice.cpp)
 
 # Physics tests: longer quasi-static runs (label "physics"), release build only.
 add_executable(test_physics dem/test_quasi_static.cpp)
