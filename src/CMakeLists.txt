@@ -15,6 +15,8 @@ add_library(thermodem_core
   io/vtk_writer.cpp
   io/output.cpp
   app/simulation.cpp
+  app/thermal_run.cpp
+  io/vti_writer.cpp
   lbm/heat_lattice.cpp
 )
 target_include_directories(thermodem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})

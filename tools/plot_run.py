@@ -7,11 +7,14 @@ Writes, next to the data:
   stress_strain.png   axial stress vs axial strain (when the run had two platens)
   history.png         kinetic energy and unbalanced-force ratio vs time
   cracks.png          the last grain outlines with broken bonds coloured by mode
+  temperature_profiles.png  (heat-only runs) T(x) along the middle row at each snapshot,
+                      against Eq. 21 (fixed temperatures) or Eq. 25 (fixed flux)
 Reads history.csv, cracks.csv and the last grains_*.vtu (VTK XML written by thermodem).
 """
 import csv
 import glob
 import json
+import math
 import os
 import sys
 import xml.etree.ElementTree as ET
@@ -94,6 +97,81 @@ def plot_cracks(out, cracks):
     plt.close(fig)
 
 
+def read_vti_row(path):
+    """x positions and temperatures along the middle row (y) of a thermodem .vti file."""
+    root = ET.parse(path).getroot()
+    image = root.find("ImageData")
+    ext = list(map(int, image.get("WholeExtent").split()))
+    origin = list(map(float, image.get("Origin").split()))
+    spacing = float(image.get("Spacing").split()[0])
+    nx, ny = ext[1] + 1, ext[3] + 1
+    nz = ext[5] + 1
+    temps = [float(v) for v in root.find(".//DataArray[@Name='temperature_C']").text.split()]
+    j, k = ny // 2, nz // 2
+    row = temps[(k * ny + j) * nx:(k * ny + j) * nx + nx]
+    return [origin[0] + i * spacing for i in range(nx)], row
+
+
+def slab_theta(X, fo):
+    """Eq. 21, summed to convergence."""
+    total, n = 0.0, 1
+    while True:
+        decay = math.exp(-((n * math.pi) ** 2) * fo)
+        if decay / n < 1e-17 or n > 100000:
+            break
+        total += math.sin(n * math.pi * X) / n * decay
+        n += 1
+    return 1 - X - 2 / math.pi * total
+
+
+def semi_infinite(x, t, q, k, kappa):
+    """Eq. 25."""
+    return 2 * q / k * (math.sqrt(kappa * t / math.pi) * math.exp(-x * x / (4 * kappa * t))
+                        - x / 2 * math.erfc(x / (2 * math.sqrt(kappa * t))))
+
+
+def plot_thermal(out, summary):
+    th = summary["thermal"]
+    L = th["size_m"][0]
+    kappa, k = th["diffusivity_m2_s"], th["conductivity_W_mK"]
+    left, right = th["sides"]["left"], th["sides"]["right"]
+    root = ET.parse(os.path.join(out, "series.pvd")).getroot()
+    snaps = [(float(d.get("timestep")), d.get("file")) for d in root.iter("DataSet")]
+    fixed = (left["type"] == right["type"] == "fixed_temperature" and not left.get("ramp_C_per_s")
+             and not right.get("ramp_C_per_s"))
+    flux = left["type"] == "fixed_flux"
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for i, (t, name) in enumerate(snaps):
+        if t <= 0:
+            continue
+        fo = t * kappa / L ** 2
+        xs, ts = read_vti_row(os.path.join(out, name))
+        colour = f"C{i % 10}"
+        fine = [L * j / 400 for j in range(401)]
+        if fixed:
+            t1, t2 = left["temperature_C"], right["temperature_C"]
+            ax.plot([x / L for x in fine], [slab_theta(x / L, fo) for x in fine], "-", color=colour, lw=1)
+            ax.plot([x / L for x in xs][::3], [(v - t2) / (t1 - t2) for v in ts][::3], "o", color=colour,
+                    ms=3, label=f"Fo = {fo:.3g}")
+        elif flux:
+            ax.plot(fine, [semi_infinite(x, t, left["flux_W_m2"], k, kappa) + th["initial_temperature_C"]
+                           for x in fine], "-", color=colour, lw=1)
+            ax.plot(xs[::3], ts[::3], "o", color=colour, ms=3, label=f"Fo = {fo:.3g}")
+        else:
+            ax.plot(xs, ts, "-", color=colour, label=f"t = {t:.3g} s")
+    if fixed:
+        ax.set(xlabel="X = x / L", ylabel="Θ = (T − T₂)/(T₁ − T₂)", title="fixed temperature: LBM (dots) vs Eq. 21 (lines)")
+    elif flux:
+        ax.set(xlabel="x (m)", ylabel="T (°C)", title="fixed flux: LBM (dots) vs Eq. 25 (lines)")
+    else:
+        ax.set(xlabel="x (m)", ylabel="T (°C)", title="temperature along the middle row")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "temperature_profiles.png"), dpi=150)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: plot_run.py OUTDIR")
@@ -104,6 +182,10 @@ def main():
     hist = read_csv(hist_path)
     summary_path = os.path.join(out, "summary.json")
     summary = json.load(open(summary_path)) if os.path.exists(summary_path) else {}
+    if summary.get("kind") == "thermal":
+        plot_thermal(out, summary)
+        print(f"figures written to {out}")
+        return
     cracks_path = os.path.join(out, "cracks.csv")
     cracks = read_csv(cracks_path) if os.path.exists(cracks_path) else {}
     plot_stress_strain(out, hist, summary)

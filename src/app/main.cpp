@@ -1,5 +1,6 @@
 // thermodem command line: run, check and figures.
 #include "app/simulation.hpp"
+#include "app/thermal_run.hpp"
 #include "common/errors.hpp"
 #include "dem/time_step.hpp"
 #include "io/scenario.hpp"
@@ -37,6 +38,13 @@ int main(int argc, char** argv) {
     try {
         if (*figures) return app::make_figures(figures_dir);
         const io::Scenario sc = io::load_scenario(scenario_path);
+        if (!sc.has_mechanics) {
+            if (*check) {
+                fmt::print("{}: ok: {}\n", scenario_path, app::check_thermal(sc));
+                return 0;
+            }
+            return app::run_thermal(sc, {out_dir, threads, !quiet, !no_figures});
+        }
         if (*check) {
             const app::PreparedWorld p = app::prepare_world(sc);
             fmt::print(

@@ -80,10 +80,14 @@ std::string cracks_csv(const dem::World& world) {
 }
 
 void RunOutput::finish(const dem::World& world, const nlohmann::json& summary) {
+    write_file_atomic(path("cracks.csv"), cracks_csv(world));
+    finish_files(summary);
+}
+
+void RunOutput::finish_files(const nlohmann::json& summary) {
     history_.close();
     if (!history_) throw InputError(fmt::format("{}: writing history.csv failed", dir_));
     fs::rename(path("history.csv.partial"), path("history.csv"));
-    write_file_atomic(path("cracks.csv"), cracks_csv(world));
     write_file_atomic(path("summary.json"), summary.dump(2) + "\n");
 }
 

@@ -27,6 +27,8 @@ class RunOutput {
     void vtk(const dem::World& world);
     /// Writes cracks.csv and summary.json and renames history.csv into place.
     void finish(const dem::World& world, const nlohmann::json& summary);
+    /// Renames history.csv into place and writes summary.json (runs without grains).
+    void finish_files(const nlohmann::json& summary);
 
   private:
     std::string path(const std::string& name) const;

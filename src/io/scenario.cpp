@@ -4,12 +4,19 @@
 #include "dem/laws/law_table.hpp"
 #include "io/scenario_reader.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include "common/strings.hpp"
+#include "lbm/heat_lattice.hpp"
 #include <fmt/format.h>
 
 namespace thermodem::io {
 
 namespace {
+
+double lbm_tau_min() { return lbm::kTauMin; }
+double lbm_tau_max() { return lbm::kTauMax; }
 
 using specimen::GroupSelector;
 using specimen::Side;
@@ -160,6 +167,121 @@ PlatenSpec read_platen(Section s) {
     return p;
 }
 
+const std::vector<std::string> kSides = {"left", "right", "bottom", "top", "back", "front"};
+
+ThermalConditionSpec read_condition(Section& s, bool allow_flux) {
+    ThermalConditionSpec c;
+    std::vector<std::string> kinds = {"insulated", "fixed_temperature"};
+    if (allow_flux) kinds.push_back("fixed_flux");
+    c.kind = s.choice("type", kinds);
+    if (c.kind == "fixed_temperature") {
+        if (s.has("table_s_C")) {
+            c.table = s.pairs("table_s_C");
+            if (c.table.empty()) s.fail("table_s_C", "needs at least one [time_s, temperature_C] pair");
+            for (std::size_t i = 1; i < c.table.size(); ++i)
+                if (!(c.table[i].first > c.table[i - 1].first)) s.fail("table_s_C", "times must increase");
+        } else {
+            s.pairs("table_s_C");
+            c.value = s.number("temperature_C", {-273.15, 1e308, true, false});
+            c.ramp = s.number("ramp_C_per_s", 0.0, Bounds::any());
+        }
+    } else if (c.kind == "fixed_flux") {
+        c.value = s.number("flux_W_m2", Bounds::any());
+    }
+    s.finish();
+    return c;
+}
+
+std::array<double, 3> read_point(Section& s, const std::string& key, int dim) {
+    const std::vector<double> v = s.numbers(key);
+    if (static_cast<int>(v.size()) != dim)
+        s.fail(key, fmt::format("expected {} numbers (the lattice is {}D), got {}", dim, dim, v.size()));
+    std::array<double, 3> out{0, 0, 0};
+    for (int d = 0; d < dim; ++d) out[d] = v[d];
+    return out;
+}
+
+ThermalSpec read_thermal(Section s) {
+    ThermalSpec t;
+    const std::string lattice = s.choice("lattice", {"D2Q5", "D3Q7"}, "D2Q5");
+    t.dimension = lattice == "D2Q5" ? 2 : 3;
+    t.size = read_point(s, "size_m", t.dimension);
+    for (int d = 0; d < t.dimension; ++d)
+        if (!(t.size[d] > 0)) s.fail("size_m", "every size must be > 0");
+    if (s.has("origin_m")) t.origin = read_point(s, "origin_m", t.dimension);
+    else s.numbers("origin_m");
+    t.spacing = s.number("spacing_m", Bounds::positive());
+    for (int d = 0; d < t.dimension; ++d) {
+        const double cells = t.size[d] / t.spacing;
+        if (std::abs(cells - std::round(cells)) > 1e-6 * cells || std::round(cells) < 2)
+            s.fail("spacing_m", fmt::format("size_m[{}] = {:g} m is not a whole number (>= 2) of spacings "
+                                            "{:g} m", d, t.size[d], t.spacing));
+    }
+    t.time_step = s.optional_number("time_step_s", Bounds::positive());
+    t.tau = s.number("tau", 1.0, {lbm_tau_min(), lbm_tau_max(), false, false});
+    t.end_time = s.number("end_time_s", Bounds::positive());
+    t.history_interval = s.number("history_interval_s", t.end_time / 200.0, Bounds::positive());
+    t.output_times = s.numbers("output_times_s");
+    for (double x : t.output_times)
+        if (!(x >= 0 && x <= t.end_time)) s.fail("output_times_s", fmt::format("{:g} is outside [0, end_time_s]", x));
+    t.initial_temperature = s.number("initial_temperature_C", {-273.15, 1e308, true, false});
+    t.conductivity = s.number("conductivity_W_mK", Bounds::positive());
+    t.density = s.number("density_kg_m3", Bounds::positive());
+    t.heat_capacity = s.number("heat_capacity_J_kgK", Bounds::positive());
+    const std::vector<std::string> sides(kSides.begin(), kSides.begin() + 2 * t.dimension);
+    if (auto b = s.optional_table("boundary")) {
+        for (std::size_t i = 0; i < kSides.size(); ++i) {
+            const bool exists = static_cast<int>(i) < 2 * t.dimension;
+            if (!b->has(kSides[i])) continue;
+            if (!exists)
+                b->fail(kSides[i], fmt::format("a {}D lattice has no side '{}'; allowed: {}", t.dimension,
+                                               kSides[i], join(sides)));
+            Section side = b->table(kSides[i]);
+            t.sides[i] = read_condition(side, true);
+        }
+        b->finish(sides);
+    }
+    for (Section& r : s.tables("region")) {
+        ThermalRegionSpec reg;
+        reg.where = r.where("");
+        reg.role = r.choice("role", {"material", "void", "heater"});
+        reg.shape = r.choice("shape", {"circle", "box"});
+        if (reg.shape == "circle") {
+            reg.center = r.vec2("center_m");
+            reg.radius = r.number("radius_m", Bounds::positive());
+        } else {
+            reg.box_min = r.vec2("min_m");
+            reg.box_max = r.vec2("max_m");
+        }
+        if (reg.role == "material") {
+            reg.conductivity = r.number("conductivity_W_mK", Bounds::positive());
+            reg.density = r.number("density_kg_m3", Bounds::positive());
+            reg.heat_capacity = r.number("heat_capacity_J_kgK", Bounds::positive());
+        } else {
+            Section c = r.table("condition");
+            reg.condition = read_condition(c, reg.role == "void");
+            if (reg.role == "heater" && reg.condition.kind != "fixed_temperature")
+                c.fail("type", "a heater must be fixed_temperature");
+        }
+        r.finish();
+        t.regions.push_back(reg);
+    }
+    for (Section& p : s.tables("probe")) {
+        ThermalProbeSpec probe;
+        probe.name = p.string("name");
+        probe.position = read_point(p, "position_m", t.dimension);
+        p.finish();
+        t.probes.push_back(probe);
+    }
+    t.report_flux = s.strings("report_flux");
+    for (const std::string& side : t.report_flux)
+        if (std::find(sides.begin(), sides.end(), side) == sides.end())
+            s.fail("report_flux", fmt::format("'{}' is not a side of the {}D lattice; allowed: {}", side,
+                                              t.dimension, join(sides)));
+    s.finish();
+    return t;
+}
+
 } // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -167,6 +289,12 @@ Scenario load_scenario(const std::string& path) {
     Scenario sc;
     sc.file = path;
     Section top(root, path, "");
+    if (auto th = top.optional_table("thermal")) sc.thermal = read_thermal(*th);
+    if (sc.thermal && !top.has("specimen")) {
+        sc.has_mechanics = false;
+        top.finish();
+        return sc;
+    }
     read_run(top.table("run"), sc);
     for (Section& m : top.tables("material"))
         sc.materials.push_back(read_material(m));

@@ -6,6 +6,7 @@
 #include "dem/material.hpp"
 #include "specimen/grain_groups.hpp"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,8 +37,53 @@ struct PlatenSpec {
     double friction = 0;
 };
 
+/// A thermal condition on a lattice side or a region: insulated, fixed temperature
+/// (constant, ramp or table) or fixed heat flux.
+struct ThermalConditionSpec {
+    std::string kind = "insulated"; ///< insulated | fixed_temperature | fixed_flux
+    double value = 0;               ///< °C or W/m²
+    double ramp = 0;                ///< °C/s (fixed_temperature)
+    std::vector<std::pair<double, double>> table; ///< (s, °C), when given
+};
+
+struct ThermalRegionSpec {
+    std::string role;  ///< material | void | heater
+    std::string shape; ///< circle | box
+    Vec2 center{0, 0};
+    double radius = 0;
+    Vec2 box_min{0, 0}, box_max{0, 0};
+    double conductivity = 0, density = 0, heat_capacity = 0; ///< role material
+    ThermalConditionSpec condition;                         ///< role void (its wall) / heater
+    std::string where;                                      ///< for messages
+};
+
+struct ThermalProbeSpec {
+    std::string name;
+    std::array<double, 3> position{0, 0, 0};
+};
+
+struct ThermalSpec {
+    int dimension = 2;
+    std::array<double, 3> size{0, 0, 0};
+    std::array<double, 3> origin{0, 0, 0};
+    double spacing = 0;
+    std::optional<double> time_step;
+    double tau = 1.0;
+    double end_time = 0;
+    double history_interval = 0;
+    std::vector<double> output_times;
+    double initial_temperature = 0;
+    double conductivity = 0, density = 0, heat_capacity = 0;
+    std::array<ThermalConditionSpec, 6> sides; ///< left, right, bottom, top, back, front
+    std::vector<ThermalRegionSpec> regions;
+    std::vector<ThermalProbeSpec> probes;
+    std::vector<std::string> report_flux; ///< side names
+};
+
 struct Scenario {
     std::string file;
+    std::optional<ThermalSpec> thermal; ///< [thermal]; a scenario with only this runs the heat solver alone
+    bool has_mechanics = true;          ///< false for a thermal-only scenario
     // [run]
     std::optional<double> time_step; ///< absent: a safe fraction of the critical step
     double time_step_fraction = 0.25;

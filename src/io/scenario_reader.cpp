@@ -31,6 +31,7 @@ Section::Section(const toml::table& table, std::string file, std::string path)
 
 std::string Section::where(const std::string& key) const {
     if (path_.empty()) return fmt::format("{}: {}", file_, key);
+    if (key.empty()) return fmt::format("{}: [{}]", file_, path_);
     return fmt::format("{}: [{}] {}", file_, path_, key);
 }
 
@@ -151,6 +152,44 @@ Vec2 Section::vec2(const std::string& key) {
     if (!a || a->size() != 2)
         fail(key, fmt::format("expected an array of two numbers [x, y], got {}", type_name(*n)));
     return Vec2(as_number(key, *a->get(0)), as_number(key, *a->get(1)));
+}
+
+std::vector<double> Section::numbers(const std::string& key) {
+    std::vector<double> out;
+    const toml::node* n = get(key);
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) fail(key, fmt::format("expected an array of numbers, got {}", type_name(*n)));
+    for (std::size_t i = 0; i < a->size(); ++i) out.push_back(as_number(key, *a->get(i)));
+    return out;
+}
+
+std::vector<std::string> Section::strings(const std::string& key) {
+    std::vector<std::string> out;
+    const toml::node* n = get(key);
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) fail(key, fmt::format("expected an array of strings, got {}", type_name(*n)));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        const auto v = a->get(i)->value_exact<std::string>();
+        if (!v) fail(key, fmt::format("element {} is {}, expected a string", i, type_name(*a->get(i))));
+        out.push_back(*v);
+    }
+    return out;
+}
+
+std::vector<std::pair<double, double>> Section::pairs(const std::string& key) {
+    std::vector<std::pair<double, double>> out;
+    const toml::node* n = get(key);
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a) fail(key, fmt::format("expected an array of [a, b] pairs, got {}", type_name(*n)));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        const toml::array* p = a->get(i)->as_array();
+        if (!p || p->size() != 2) fail(key, fmt::format("element {} is not a pair [a, b]", i));
+        out.emplace_back(as_number(key, *p->get(0)), as_number(key, *p->get(1)));
+    }
+    return out;
 }
 
 Section Section::table(const std::string& key) {

@@ -45,6 +45,12 @@ class Section {
     std::string choice(const std::string& key, const std::vector<std::string>& allowed,
                        const std::string& fallback);
     Vec2 vec2(const std::string& key);
+    /// Array of numbers; absent: empty.
+    std::vector<double> numbers(const std::string& key);
+    /// Array of strings; absent: empty.
+    std::vector<std::string> strings(const std::string& key);
+    /// Array of [a, b] number pairs; absent: empty.
+    std::vector<std::pair<double, double>> pairs(const std::string& key);
 
     Section table(const std::string& key);
     std::optional<Section> optional_table(const std::string& key);
