@@ -17,6 +17,13 @@ set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Every user builds from source, so the release build may use the machine's vector units
+# (the lattice kernel reaches ~90% of the STREAM triad with them, ~85% with SSE2 only).
+option(THERMODEM_NATIVE "compile the release build with -march=native" ON)
+if(THERMODEM_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "RelWithAssert")
+  add_compile_options(-march=native)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

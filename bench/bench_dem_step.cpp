@@ -82,5 +82,3 @@ BENCHMARK(DemStepScaling)
     ->UseRealTime()
     ->MinTime(1.0)
     ->Unit(benchmark::kMillisecond);
-
-BENCHMARK_MAIN();

@@ -36,3 +36,7 @@ add_test(NAME cli.run_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_outputs.sh $<TARGET_FILE:thermodem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs.toml ${CMAKE_CURRENT_BINARY_DIR}/run_outputs)
 set_tests_properties(cli.run_outputs PROPERTIES LABELS cli)
+add_test(NAME cli.thermal_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/thermal_outputs.sh $<TARGET_FILE:thermodem>
+                 ${CMAKE_SOURCE_DIR}/examples/heat_fixed_temperature.toml ${CMAKE_CURRENT_BINARY_DIR}/thermal_outputs)
+set_tests_properties(cli.thermal_outputs PROPERTIES LABELS cli)

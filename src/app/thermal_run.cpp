@@ -28,14 +28,17 @@ lbm::BoundaryCondition condition(const io::ThermalConditionSpec& c, const std::s
     }
     if (c.kind == "fixed_temperature") {
         bc.kind = lbm::BoundaryKind::fixed_temperature;
-        bc.value = c.table.empty() ? lbm::TimeFunction::ramp(c.value, c.ramp) : lbm::TimeFunction::table(c.table);
+        bc.value = c.table.empty() ? lbm::TimeFunction::ramp(c.value, c.ramp)
+                                   : lbm::TimeFunction::table(c.table);
     }
     return bc;
 }
 
 bool inside(const io::ThermalRegionSpec& r, const std::array<double, 3>& x) {
-    if (r.shape == "circle") return std::hypot(x[0] - r.center.x(), x[1] - r.center.y()) <= r.radius;
-    return x[0] >= r.box_min.x() && x[0] <= r.box_max.x() && x[1] >= r.box_min.y() && x[1] <= r.box_max.y();
+    if (r.shape == "circle")
+        return std::hypot(x[0] - r.center.x(), x[1] - r.center.y()) <= r.radius;
+    return x[0] >= r.box_min.x() && x[0] <= r.box_max.x() && x[1] >= r.box_min.y() &&
+           x[1] <= r.box_max.y();
 }
 
 /// The thermal time step: the scenario's, checked against the τ range, or the one that gives
@@ -51,30 +54,38 @@ template <class Desc> double thermal_time_step(const io::Scenario& sc) {
         }
     const double lo = lbm::time_step_for_tau<Desc>(lbm::kTauMin, k_min / c0, t.spacing);
     const double hi = lbm::time_step_for_tau<Desc>(lbm::kTauMax, k_max / c0, t.spacing);
-    const double dt = t.time_step ? *t.time_step : lbm::time_step_for_tau<Desc>(t.tau, k_max / c0, t.spacing);
+    const double dt =
+        t.time_step ? *t.time_step : lbm::time_step_for_tau<Desc>(t.tau, k_max / c0, t.spacing);
     const double tau_lo = lbm::relaxation_time<Desc>(k_min / c0, dt, t.spacing);
     const double tau_hi = lbm::relaxation_time<Desc>(k_max / c0, dt, t.spacing);
     if (tau_lo < lbm::kTauMin || tau_hi > lbm::kTauMax) {
-        const std::string valid = lo <= hi ? fmt::format("valid thermal steps at this spacing are {:.4g} s to {:.4g} s", lo, hi)
-                                           : "no thermal step is valid: the diffusivity contrast is too large for one lattice";
-        throw InputError(fmt::format("{}: [thermal] {}: tau spans {:.4g} to {:.4g}, outside the stable, accurate "
-                                     "range [{}, {}]; {}",
-                                     sc.file, t.time_step ? "time_step_s" : "tau", tau_lo, tau_hi, lbm::kTauMin,
-                                     lbm::kTauMax, valid));
+        const std::string valid =
+            lo <= hi
+                ? fmt::format("valid thermal steps at this spacing are {:.4g} s to {:.4g} s", lo,
+                              hi)
+                : "no thermal step is valid: the diffusivity contrast is too large for one lattice";
+        throw InputError(fmt::format(
+            "{}: [thermal] {}: tau spans {:.4g} to {:.4g}, outside the stable, accurate "
+            "range [{}, {}]; {}",
+            sc.file, t.time_step ? "time_step_s" : "tau", tau_lo, tau_hi, lbm::kTauMin,
+            lbm::kTauMax, valid));
     }
     return dt;
 }
 
-template <class Desc> std::unique_ptr<lbm::HeatLattice<Desc>> build_lattice(const io::Scenario& sc) {
+template <class Desc>
+std::unique_ptr<lbm::HeatLattice<Desc>> build_lattice(const io::Scenario& sc) {
     const io::ThermalSpec& t = *sc.thermal;
     std::array<int, 3> cells{1, 1, 1};
-    for (int d = 0; d < Desc::D; ++d) cells[d] = static_cast<int>(std::lround(t.size[d] / t.spacing));
-    auto lat = std::make_unique<lbm::HeatLattice<Desc>>(cells, t.spacing, t.origin, thermal_time_step<Desc>(sc),
-                                                        t.initial_temperature);
+    for (int d = 0; d < Desc::D; ++d)
+        cells[d] = static_cast<int>(std::lround(t.size[d] / t.spacing));
+    auto lat = std::make_unique<lbm::HeatLattice<Desc>>(
+        cells, t.spacing, t.origin, thermal_time_step<Desc>(sc), t.initial_temperature);
     const double cap = t.density * t.heat_capacity;
     lat->set_uniform_material(t.conductivity / cap, cap);
     for (int s = 0; s < 2 * Desc::D; ++s)
-        lat->set_side(static_cast<lbm::Side>(s), lat->add_condition(condition(t.sides[s], kSideNames[s])));
+        lat->set_side(static_cast<lbm::Side>(s),
+                      lat->add_condition(condition(t.sides[s], kSideNames[s])));
     for (const auto& r : t.regions) {
         int id = -1;
         if (r.role != "material") id = lat->add_condition(condition(r.condition, r.where));
@@ -96,15 +107,18 @@ template <class Desc> std::unique_ptr<lbm::HeatLattice<Desc>> build_lattice(cons
     try {
         lat->finalize();
     } catch (const InputError& e) {
-        throw InputError(fmt::format("{}: [[thermal.region]]: {} (an empty mask)", sc.file, e.what()));
+        throw InputError(
+            fmt::format("{}: [[thermal.region]]: {} (an empty mask)", sc.file, e.what()));
     }
     return lat;
 }
 
 template <class Desc> std::string describe(const lbm::HeatLattice<Desc>& lat) {
-    return fmt::format("{} lattice {} x {}{} cells of {:g} m, time step {:.6g} s, tau {:.4g} to {:.4g}", Desc::name,
-                       lat.cells()[0], lat.cells()[1], Desc::D == 3 ? fmt::format(" x {}", lat.cells()[2]) : "",
-                       lat.spacing(), lat.time_step(), lat.min_tau(), lat.max_tau());
+    return fmt::format(
+        "{} lattice {} x {}{} cells of {:g} m, time step {:.6g} s, tau {:.4g} to {:.4g}",
+        Desc::name, lat.cells()[0], lat.cells()[1],
+        Desc::D == 3 ? fmt::format(" x {}", lat.cells()[2]) : "", lat.spacing(), lat.time_step(),
+        lat.min_tau(), lat.max_tau());
 }
 
 nlohmann::json condition_json(const io::ThermalConditionSpec& c) {
@@ -123,7 +137,8 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     const auto start = clock::now();
     const io::ThermalSpec& t = *sc.thermal;
     io::RunOutput out(options.out_dir);
-    out.log(fmt::format("thermodem {} run {} -> {} (heat solver only)", THERMODEM_VERSION, sc.file, options.out_dir));
+    out.log(fmt::format("thermodem {} run {} -> {} (heat solver only)", THERMODEM_VERSION, sc.file,
+                        options.out_dir));
     auto lat = build_lattice<Desc>(sc);
     if (options.threads > 0) omp_set_num_threads(options.threads);
     out.log(describe(*lat));
@@ -132,23 +147,30 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     const long steps = std::max(1L, std::lround(t.end_time / dt));
     const long history_every = std::max(1L, std::lround(t.history_interval / dt));
     std::set<long> vtk_steps;
-    for (double x : t.output_times) vtk_steps.insert(std::lround(x / dt));
+    for (double x : t.output_times)
+        vtk_steps.insert(std::lround(x / dt));
     if (t.output_times.empty()) vtk_steps = {0, steps};
     const double diffusivity = t.conductivity / (t.density * t.heat_capacity);
     std::vector<int> flux_ids;
     for (const std::string& side : t.report_flux)
         for (int s = 0; s < 6; ++s)
-            if (side == kSideNames[s]) flux_ids.push_back(s + 1); // condition ids: 0 default, sides 1..2D
+            if (side == kSideNames[s])
+                flux_ids.push_back(s + 1); // condition ids: 0 default, sides 1..2D
 
     std::vector<std::string> columns = {"step", "time_s", "fourier_number", "heat_content_J"};
-    for (const auto& p : t.probes) columns.push_back(fmt::format("probe_{}_C", p.name));
-    for (const std::string& side : t.report_flux) columns.push_back(fmt::format("flux_{}_W_m2", side));
+    for (const auto& p : t.probes)
+        columns.push_back(fmt::format("probe_{}_C", p.name));
+    for (const std::string& side : t.report_flux)
+        columns.push_back(fmt::format("flux_{}_W_m2", side));
     out.history_header(columns);
     const auto record = [&] {
         std::vector<double> v = {static_cast<double>(lat->steps()), lat->time(),
-                                 lat->time() * diffusivity / (t.size[0] * t.size[0]), lat->heat_content()};
-        for (const auto& p : t.probes) v.push_back(lat->temperature_at(p.position));
-        for (int id : flux_ids) v.push_back(lat->mean_flux(id));
+                                 lat->time() * diffusivity / (t.size[0] * t.size[0]),
+                                 lat->heat_content()};
+        for (const auto& p : t.probes)
+            v.push_back(lat->temperature_at(p.position));
+        for (int id : flux_ids)
+            v.push_back(lat->mean_flux(id));
         out.history_row(v);
     };
     std::array<int, 3> nodes = lat->cells();
@@ -157,8 +179,8 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     int vtk_index = 0;
     const auto snapshot = [&] {
         const std::string name = fmt::format("temperature_{:06d}.vti", vtk_index++);
-        io::write_temperature_vti((std::filesystem::path(options.out_dir) / name).string(), nodes, first, lat->spacing(),
-                                  lat->temperatures());
+        io::write_temperature_vti((std::filesystem::path(options.out_dir) / name).string(), nodes,
+                                  first, lat->spacing(), lat->temperatures());
         pvd.push_back({lat->time(), 0, name});
         io::write_pvd((std::filesystem::path(options.out_dir) / "series.pvd").string(), pvd);
     };
@@ -172,9 +194,9 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
         const auto now = clock::now();
         if (options.progress && now - last_progress > std::chrono::seconds(2)) {
             const double elapsed = std::chrono::duration<double>(now - start).count();
-            const std::string line = fmt::format("step {}/{} ({:.0f}%), t = {:.4g} s, {:.0f} steps/s, {:.0f} s left", s,
-                                                 steps, 100.0 * s / steps, lat->time(), s / elapsed,
-                                                 (steps - s) * elapsed / s);
+            const std::string line = fmt::format(
+                "step {}/{} ({:.0f}%), t = {:.4g} s, {:.0f} steps/s, {:.0f} s left", s, steps,
+                100.0 * s / steps, lat->time(), s / elapsed, (steps - s) * elapsed / s);
             fmt::print(stderr, "{}\n", line);
             out.log(line);
             last_progress = now;
@@ -182,7 +204,8 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     }
     const double wall = std::chrono::duration<double>(clock::now() - start).count();
     nlohmann::json sides = nlohmann::json::object();
-    for (int s = 0; s < 2 * Desc::D; ++s) sides[kSideNames[s]] = condition_json(t.sides[s]);
+    for (int s = 0; s < 2 * Desc::D; ++s)
+        sides[kSideNames[s]] = condition_json(t.sides[s]);
     nlohmann::json summary = {
         {"scenario", sc.file},
         {"version", THERMODEM_VERSION},
@@ -208,7 +231,8 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     };
     out.finish_files(summary);
     out.log(fmt::format("done: {} steps in {:.1f} s", lat->steps(), wall));
-    if (options.progress) fmt::print(stderr, "done: {} steps, results in {}\n", lat->steps(), options.out_dir);
+    if (options.progress)
+        fmt::print(stderr, "done: {} steps, results in {}\n", lat->steps(), options.out_dir);
     if (options.figures && sc.figures && make_figures(options.out_dir) != 0)
         fmt::print(stderr, "warning: making the figures failed; the results are complete\n");
     return 0;

@@ -4,19 +4,23 @@
 #include "dem/laws/law_table.hpp"
 #include "io/scenario_reader.hpp"
 
+#include "common/strings.hpp"
+#include "lbm/heat_lattice.hpp"
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include "common/strings.hpp"
-#include "lbm/heat_lattice.hpp"
 #include <fmt/format.h>
 
 namespace thermodem::io {
 
 namespace {
 
-double lbm_tau_min() { return lbm::kTauMin; }
-double lbm_tau_max() { return lbm::kTauMax; }
+double lbm_tau_min() {
+    return lbm::kTauMin;
+}
+double lbm_tau_max() {
+    return lbm::kTauMax;
+}
 
 using specimen::GroupSelector;
 using specimen::Side;
@@ -177,9 +181,11 @@ ThermalConditionSpec read_condition(Section& s, bool allow_flux) {
     if (c.kind == "fixed_temperature") {
         if (s.has("table_s_C")) {
             c.table = s.pairs("table_s_C");
-            if (c.table.empty()) s.fail("table_s_C", "needs at least one [time_s, temperature_C] pair");
+            if (c.table.empty())
+                s.fail("table_s_C", "needs at least one [time_s, temperature_C] pair");
             for (std::size_t i = 1; i < c.table.size(); ++i)
-                if (!(c.table[i].first > c.table[i - 1].first)) s.fail("table_s_C", "times must increase");
+                if (!(c.table[i].first > c.table[i - 1].first))
+                    s.fail("table_s_C", "times must increase");
         } else {
             s.pairs("table_s_C");
             c.value = s.number("temperature_C", {-273.15, 1e308, true, false});
@@ -195,9 +201,11 @@ ThermalConditionSpec read_condition(Section& s, bool allow_flux) {
 std::array<double, 3> read_point(Section& s, const std::string& key, int dim) {
     const std::vector<double> v = s.numbers(key);
     if (static_cast<int>(v.size()) != dim)
-        s.fail(key, fmt::format("expected {} numbers (the lattice is {}D), got {}", dim, dim, v.size()));
+        s.fail(key,
+               fmt::format("expected {} numbers (the lattice is {}D), got {}", dim, dim, v.size()));
     std::array<double, 3> out{0, 0, 0};
-    for (int d = 0; d < dim; ++d) out[d] = v[d];
+    for (int d = 0; d < dim; ++d)
+        out[d] = v[d];
     return out;
 }
 
@@ -208,14 +216,18 @@ ThermalSpec read_thermal(Section s) {
     t.size = read_point(s, "size_m", t.dimension);
     for (int d = 0; d < t.dimension; ++d)
         if (!(t.size[d] > 0)) s.fail("size_m", "every size must be > 0");
-    if (s.has("origin_m")) t.origin = read_point(s, "origin_m", t.dimension);
-    else s.numbers("origin_m");
+    if (s.has("origin_m"))
+        t.origin = read_point(s, "origin_m", t.dimension);
+    else
+        s.numbers("origin_m");
     t.spacing = s.number("spacing_m", Bounds::positive());
     for (int d = 0; d < t.dimension; ++d) {
         const double cells = t.size[d] / t.spacing;
         if (std::abs(cells - std::round(cells)) > 1e-6 * cells || std::round(cells) < 2)
-            s.fail("spacing_m", fmt::format("size_m[{}] = {:g} m is not a whole number (>= 2) of spacings "
-                                            "{:g} m", d, t.size[d], t.spacing));
+            s.fail("spacing_m",
+                   fmt::format("size_m[{}] = {:g} m is not a whole number (>= 2) of spacings "
+                               "{:g} m",
+                               d, t.size[d], t.spacing));
     }
     t.time_step = s.optional_number("time_step_s", Bounds::positive());
     t.tau = s.number("tau", 1.0, {lbm_tau_min(), lbm_tau_max(), false, false});
@@ -223,7 +235,8 @@ ThermalSpec read_thermal(Section s) {
     t.history_interval = s.number("history_interval_s", t.end_time / 200.0, Bounds::positive());
     t.output_times = s.numbers("output_times_s");
     for (double x : t.output_times)
-        if (!(x >= 0 && x <= t.end_time)) s.fail("output_times_s", fmt::format("{:g} is outside [0, end_time_s]", x));
+        if (!(x >= 0 && x <= t.end_time))
+            s.fail("output_times_s", fmt::format("{:g} is outside [0, end_time_s]", x));
     t.initial_temperature = s.number("initial_temperature_C", {-273.15, 1e308, true, false});
     t.conductivity = s.number("conductivity_W_mK", Bounds::positive());
     t.density = s.number("density_kg_m3", Bounds::positive());
@@ -234,8 +247,8 @@ ThermalSpec read_thermal(Section s) {
             const bool exists = static_cast<int>(i) < 2 * t.dimension;
             if (!b->has(kSides[i])) continue;
             if (!exists)
-                b->fail(kSides[i], fmt::format("a {}D lattice has no side '{}'; allowed: {}", t.dimension,
-                                               kSides[i], join(sides)));
+                b->fail(kSides[i], fmt::format("a {}D lattice has no side '{}'; allowed: {}",
+                                               t.dimension, kSides[i], join(sides)));
             Section side = b->table(kSides[i]);
             t.sides[i] = read_condition(side, true);
         }
@@ -276,8 +289,8 @@ ThermalSpec read_thermal(Section s) {
     t.report_flux = s.strings("report_flux");
     for (const std::string& side : t.report_flux)
         if (std::find(sides.begin(), sides.end(), side) == sides.end())
-            s.fail("report_flux", fmt::format("'{}' is not a side of the {}D lattice; allowed: {}", side,
-                                              t.dimension, join(sides)));
+            s.fail("report_flux", fmt::format("'{}' is not a side of the {}D lattice; allowed: {}",
+                                              side, t.dimension, join(sides)));
     s.finish();
     return t;
 }

@@ -40,9 +40,9 @@ struct PlatenSpec {
 /// A thermal condition on a lattice side or a region: insulated, fixed temperature
 /// (constant, ramp or table) or fixed heat flux.
 struct ThermalConditionSpec {
-    std::string kind = "insulated"; ///< insulated | fixed_temperature | fixed_flux
-    double value = 0;               ///< °C or W/m²
-    double ramp = 0;                ///< °C/s (fixed_temperature)
+    std::string kind = "insulated";               ///< insulated | fixed_temperature | fixed_flux
+    double value = 0;                             ///< °C or W/m²
+    double ramp = 0;                              ///< °C/s (fixed_temperature)
     std::vector<std::pair<double, double>> table; ///< (s, °C), when given
 };
 
@@ -53,8 +53,8 @@ struct ThermalRegionSpec {
     double radius = 0;
     Vec2 box_min{0, 0}, box_max{0, 0};
     double conductivity = 0, density = 0, heat_capacity = 0; ///< role material
-    ThermalConditionSpec condition;                         ///< role void (its wall) / heater
-    std::string where;                                      ///< for messages
+    ThermalConditionSpec condition;                          ///< role void (its wall) / heater
+    std::string where;                                       ///< for messages
 };
 
 struct ThermalProbeSpec {
@@ -82,8 +82,9 @@ struct ThermalSpec {
 
 struct Scenario {
     std::string file;
-    std::optional<ThermalSpec> thermal; ///< [thermal]; a scenario with only this runs the heat solver alone
-    bool has_mechanics = true;          ///< false for a thermal-only scenario
+    std::optional<ThermalSpec>
+        thermal;               ///< [thermal]; a scenario with only this runs the heat solver alone
+    bool has_mechanics = true; ///< false for a thermal-only scenario
     // [run]
     std::optional<double> time_step; ///< absent: a safe fraction of the critical step
     double time_step_fraction = 0.25;

@@ -160,7 +160,8 @@ std::vector<double> Section::numbers(const std::string& key) {
     if (!n) return out;
     const toml::array* a = n->as_array();
     if (!a) fail(key, fmt::format("expected an array of numbers, got {}", type_name(*n)));
-    for (std::size_t i = 0; i < a->size(); ++i) out.push_back(as_number(key, *a->get(i)));
+    for (std::size_t i = 0; i < a->size(); ++i)
+        out.push_back(as_number(key, *a->get(i)));
     return out;
 }
 
@@ -172,7 +173,8 @@ std::vector<std::string> Section::strings(const std::string& key) {
     if (!a) fail(key, fmt::format("expected an array of strings, got {}", type_name(*n)));
     for (std::size_t i = 0; i < a->size(); ++i) {
         const auto v = a->get(i)->value_exact<std::string>();
-        if (!v) fail(key, fmt::format("element {} is {}, expected a string", i, type_name(*a->get(i))));
+        if (!v)
+            fail(key, fmt::format("element {} is {}, expected a string", i, type_name(*a->get(i))));
         out.push_back(*v);
     }
     return out;

@@ -25,7 +25,8 @@ struct D3Q7 {
     static constexpr int Q = 7;
     static constexpr const char* name = "D3Q7";
     static constexpr double cs2 = 1.0 / 4.0;
-    static constexpr std::array<double, Q> w = {1.0 / 4, 1.0 / 8, 1.0 / 8, 1.0 / 8, 1.0 / 8, 1.0 / 8, 1.0 / 8};
+    static constexpr std::array<double, Q> w = {1.0 / 4, 1.0 / 8, 1.0 / 8, 1.0 / 8,
+                                                1.0 / 8, 1.0 / 8, 1.0 / 8};
     static constexpr std::array<std::array<int, 3>, Q> c = {
         {{0, 0, 0}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
     static constexpr std::array<int, Q> opposite = {0, 2, 1, 4, 3, 6, 5};

@@ -9,11 +9,14 @@
 namespace thermodem::lbm {
 
 template <class Desc>
-HeatLattice<Desc>::HeatLattice(std::array<int, 3> cells, double spacing, std::array<double, 3> origin,
-                               double time_step, double initial_temperature)
-    : n_(cells), dx_(spacing), dt_(time_step), origin_(origin), initial_temperature_(initial_temperature) {
+HeatLattice<Desc>::HeatLattice(std::array<int, 3> cells, double spacing,
+                               std::array<double, 3> origin, double time_step,
+                               double initial_temperature)
+    : n_(cells), dx_(spacing), dt_(time_step), origin_(origin),
+      initial_temperature_(initial_temperature) {
     if (D == 2) n_[2] = 1;
-    for (int d = 0; d < 3; ++d) pn_[d] = (d < D) ? n_[d] + 2 : 1;
+    for (int d = 0; d < 3; ++d)
+        pn_[d] = (d < D) ? n_[d] + 2 : 1;
     const std::size_t total = static_cast<std::size_t>(pn_[0]) * pn_[1] * pn_[2];
     for (int q = 0; q < Q; ++q) {
         f_[q].assign(total, Desc::w[q] * initial_temperature);
@@ -43,12 +46,15 @@ template <class Desc> std::int64_t HeatLattice<Desc>::padded(int cell) const {
 template <class Desc> std::array<double, 3> HeatLattice<Desc>::centre(int cell) const {
     const int idx[3] = {cell % n_[0], (cell / n_[0]) % n_[1], cell / (n_[0] * n_[1])};
     std::array<double, 3> x{};
-    for (int d = 0; d < 3; ++d) x[d] = d < D ? origin_[d] + (idx[d] + 0.5) * dx_ : 0.0;
+    for (int d = 0; d < 3; ++d)
+        x[d] = d < D ? origin_[d] + (idx[d] + 0.5) * dx_ : 0.0;
     return x;
 }
 
-template <class Desc> void HeatLattice<Desc>::set_uniform_material(double diffusivity, double rho_cp) {
-    for (int c = 0; c < cell_count(); ++c) set_cell_material(c, diffusivity, rho_cp);
+template <class Desc>
+void HeatLattice<Desc>::set_uniform_material(double diffusivity, double rho_cp) {
+    for (int c = 0; c < cell_count(); ++c)
+        set_cell_material(c, diffusivity, rho_cp);
 }
 
 template <class Desc>
@@ -79,7 +85,8 @@ template <class Desc> void HeatLattice<Desc>::set_fixed(int cell, int condition)
 }
 
 template <class Desc> void HeatLattice<Desc>::write_equilibrium(std::int64_t p, double t) {
-    for (int q = 1; q < Q; ++q) f_[q][p] = Desc::w[q] * t;
+    for (int q = 1; q < Q; ++q)
+        f_[q][p] = Desc::w[q] * t;
     f_[0][p] = t / ratio_[p] - (1.0 - Desc::w[0]) * t;
 }
 
@@ -96,7 +103,8 @@ template <class Desc> void HeatLattice<Desc>::finalize() {
     for (int c = 0; c < cell_count(); ++c)
         if (!void_[c]) {
             if (!(capacity_[c] > 0.0 && conductivity_[c] > 0.0))
-                throw InputError("a material cell of the thermal lattice has no material (k and rho c_p must be > 0)");
+                throw InputError("a material cell of the thermal lattice has no material (k and "
+                                 "rho c_p must be > 0)");
             c0_ = std::min(c0_, capacity_[c]);
         }
     for (int c = 0; c < cell_count(); ++c) {
@@ -104,9 +112,16 @@ template <class Desc> void HeatLattice<Desc>::finalize() {
         omega_[p] = void_[c] ? 0.0 : 1.0 / relaxation_time<Desc>(conductivity_[c] / c0_, dt_, dx_);
         ratio_[p] = void_[c] ? 1.0 : c0_ / capacity_[c];
     }
+    uniform_ = true;
+    uniform_omega_ = omega_[padded(0)];
+    for (int c = 0; c < cell_count(); ++c)
+        uniform_ = uniform_ && !void_[c] && omega_[padded(c)] == uniform_omega_ &&
+                   ratio_[padded(c)] == 1.0;
     finalized_ = true;
-    for (int c = 0; c < cell_count(); ++c) write_equilibrium(padded(c), initial_[c]);
-    for (auto& [p, condition] : fixed_) write_equilibrium(p, conditions_[condition].value(time_));
+    for (int c = 0; c < cell_count(); ++c)
+        write_equilibrium(padded(c), initial_[c]);
+    for (auto& [p, condition] : fixed_)
+        write_equilibrium(p, conditions_[condition].value(time_));
     int material = 0;
     for (int c = 0; c < cell_count(); ++c) {
         if (void_[c]) continue;
@@ -115,7 +130,8 @@ template <class Desc> void HeatLattice<Desc>::finalize() {
         for (int q = 1; q < Q; ++q) {
             int condition = -1;
             int nb[3];
-            for (int d = 0; d < 3; ++d) nb[d] = idx[d] + Desc::c[q][d];
+            for (int d = 0; d < 3; ++d)
+                nb[d] = idx[d] + Desc::c[q][d];
             for (int d = 0; d < D; ++d) {
                 if (nb[d] < 0) condition = side_condition_[2 * d];
                 if (nb[d] >= n_[d]) condition = side_condition_[2 * d + 1];
@@ -131,7 +147,8 @@ template <class Desc> void HeatLattice<Desc>::finalize() {
         throw InputError("the thermal lattice has no material cell (every cell is void)");
     flux_sum_.assign(conditions_.size(), 0.0);
     flux_links_.assign(conditions_.size(), 0);
-    for (const Link& l : links_) ++flux_links_[l.condition];
+    for (const Link& l : links_)
+        ++flux_links_[l.condition];
 }
 
 template <class Desc> void HeatLattice<Desc>::step() {
@@ -140,14 +157,25 @@ template <class Desc> void HeatLattice<Desc>::step() {
     time_ += dt_;
     ++steps_;
     apply_boundaries();
-    for (int q = 0; q < Q; ++q) std::swap(f_[q], f_next_[q]);
+    for (int q = 0; q < Q; ++q)
+        std::swap(f_[q], f_next_[q]);
 }
 
 template <class Desc> void HeatLattice<Desc>::collide_and_stream() {
+    if (uniform_)
+        stream_rows<true>();
+    else
+        stream_rows<false>();
+}
+
+/// The fused collide-and-push kernel. Uniform: one ω for every cell and C = C0 (no per-cell
+/// reads beyond the populations: 2·Q·8 bytes per cell); otherwise ω and C0/C per cell.
+template <class Desc> template <bool Uniform> void HeatLattice<Desc>::stream_rows() {
     const int rows = n_[1] * n_[2];
     const int nx = n_[0];
     const double* omega = omega_.data();
     const double* ratio = ratio_.data();
+    const double w_uniform = uniform_omega_;
 #pragma omp parallel for schedule(static)
     for (int row = 0; row < rows; ++row) {
         const std::int64_t start = padded(row * nx);
@@ -162,10 +190,13 @@ template <class Desc> void HeatLattice<Desc>::collide_and_stream() {
 #pragma omp simd
         for (int i = 0; i < nx; ++i) {
             double sum = 0.0;
-            for (int q = 0; q < Q; ++q) sum += in[q][i];
-            const double t = sum * r[i];
-            out[0][i] = in[0][i] + w[i] * (sum - (1.0 - Desc::w[0]) * t - in[0][i]);
-            for (int q = 1; q < Q; ++q) out[q][i] = in[q][i] + w[i] * (Desc::w[q] * t - in[q][i]);
+            for (int q = 0; q < Q; ++q)
+                sum += in[q][i];
+            const double om = Uniform ? w_uniform : w[i];
+            const double t = Uniform ? sum : sum * r[i];
+            out[0][i] = in[0][i] + om * (sum - (1.0 - Desc::w[0]) * t - in[0][i]);
+            for (int q = 1; q < Q; ++q)
+                out[q][i] = in[q][i] + om * (Desc::w[q] * t - in[q][i]);
         }
     }
 }
@@ -173,22 +204,29 @@ template <class Desc> void HeatLattice<Desc>::collide_and_stream() {
 template <class Desc> void HeatLattice<Desc>::apply_boundaries() {
     std::fill(flux_sum_.begin(), flux_sum_.end(), 0.0);
     std::vector<double> value(conditions_.size());
-    for (std::size_t c = 0; c < conditions_.size(); ++c) value[c] = conditions_[c].value(time_);
+    for (std::size_t c = 0; c < conditions_.size(); ++c)
+        value[c] = conditions_[c].value(time_);
     for (const Link& l : links_) {
         const double out = f_next_[l.q][l.neighbour];
         const int back = Desc::opposite[l.q];
         double in = out;
         switch (conditions_[l.condition].kind) {
-        case BoundaryKind::insulated: break;
-        case BoundaryKind::fixed_temperature: in = -out + 2.0 * Desc::w[l.q] * value[l.condition]; break;
-        case BoundaryKind::fixed_flux: in = out + value[l.condition] * dt_ / (c0_ * dx_); break;
+        case BoundaryKind::insulated:
+            break;
+        case BoundaryKind::fixed_temperature:
+            in = -out + 2.0 * Desc::w[l.q] * value[l.condition];
+            break;
+        case BoundaryKind::fixed_flux:
+            in = out + value[l.condition] * dt_ / (c0_ * dx_);
+            break;
         }
         f_next_[back][l.cell] = in;
         flux_sum_[l.condition] += c0_ * dx_ * (in - out) / dt_;
     }
     for (const auto& [p, condition] : fixed_) {
         const double t = value[condition];
-        for (int q = 1; q < Q; ++q) f_next_[q][p] = Desc::w[q] * t;
+        for (int q = 1; q < Q; ++q)
+            f_next_[q][p] = Desc::w[q] * t;
         f_next_[0][p] = t / ratio_[p] - (1.0 - Desc::w[0]) * t;
     }
 }
@@ -198,13 +236,15 @@ template <class Desc> double HeatLattice<Desc>::temperature(int cell) const {
     const std::int64_t p = padded(cell);
     if (!finalized_) return initial_[cell];
     double sum = 0.0;
-    for (int q = 0; q < Q; ++q) sum += f_[q][p];
+    for (int q = 0; q < Q; ++q)
+        sum += f_[q][p];
     return sum * ratio_[p];
 }
 
 template <class Desc> std::vector<double> HeatLattice<Desc>::temperatures() const {
     std::vector<double> t(cell_count());
-    for (int c = 0; c < cell_count(); ++c) t[c] = temperature(c);
+    for (int c = 0; c < cell_count(); ++c)
+        t[c] = temperature(c);
     return t;
 }
 
@@ -219,7 +259,8 @@ template <class Desc> double HeatLattice<Desc>::mean_flux(int condition) const {
     return flux_links_[condition] ? flux_sum_[condition] / flux_links_[condition] : 0.0;
 }
 
-template <class Desc> double HeatLattice<Desc>::temperature_at(const std::array<double, 3>& x) const {
+template <class Desc>
+double HeatLattice<Desc>::temperature_at(const std::array<double, 3>& x) const {
     int lo[3] = {0, 0, 0};
     double frac[3] = {0, 0, 0};
     for (int d = 0; d < D; ++d) {

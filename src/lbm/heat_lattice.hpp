@@ -48,8 +48,8 @@ template <class Desc> class HeatLattice {
     static constexpr int Q = Desc::Q;
 
     /// `cells` per axis (the third is ignored in 2D), node spacing δx (m), time step δt (s).
-    HeatLattice(std::array<int, 3> cells, double spacing, std::array<double, 3> origin, double time_step,
-                double initial_temperature);
+    HeatLattice(std::array<int, 3> cells, double spacing, std::array<double, 3> origin,
+                double time_step, double initial_temperature);
 
     // --- set-up (before the first step) ---------------------------------------------------
     /// Uniform material: κ = k/(ρ c_p) (m²/s) and ρ c_p (J/m³K).
@@ -101,13 +101,14 @@ template <class Desc> class HeatLattice {
 
   private:
     struct Link {
-        std::int64_t cell;     ///< padded index of the material cell
-        std::int64_t neighbour;///< padded index of the ghost/void cell it streams into
-        int q;                 ///< direction leaving the material cell
+        std::int64_t cell;      ///< padded index of the material cell
+        std::int64_t neighbour; ///< padded index of the ghost/void cell it streams into
+        int q;                  ///< direction leaving the material cell
         int condition;
     };
     std::int64_t padded(int cell) const;
     void collide_and_stream();
+    template <bool Uniform> void stream_rows();
     void apply_boundaries();
 
     std::array<int, 3> n_;
@@ -131,9 +132,11 @@ template <class Desc> class HeatLattice {
     std::vector<BoundaryCondition> conditions_;
     std::vector<std::pair<std::int64_t, int>> fixed_; ///< heater cells (padded index, condition)
     std::vector<Link> links_;
-    std::vector<double> flux_sum_;   ///< per condition, last step (W/m² summed over links)
+    std::vector<double> flux_sum_; ///< per condition, last step (W/m² summed over links)
     std::vector<int> flux_links_;
     bool finalized_ = false;
+    bool uniform_ = false; ///< one material everywhere, no void: the kernel reads no per-cell data
+    double uniform_omega_ = 0.0;
     double time_ = 0.0;
     long steps_ = 0;
 };

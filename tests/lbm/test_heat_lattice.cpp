@@ -3,8 +3,8 @@
 #include "lbm/heat_lattice.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -23,22 +23,27 @@ constexpr double k = 3.5, rho_cp = 2600.0 * 1015.0, kappa = k / rho_cp;
 /// along the mid-height row at each Fourier number.
 std::vector<double> slab_errors(double dx, const std::vector<double>& fourier) {
     const double L = 8.4, H = 2.1;
-    const int nx = static_cast<int>(std::lround(L / dx)), ny = static_cast<int>(std::lround(H / dx));
+    const int nx = static_cast<int>(std::lround(L / dx)),
+              ny = static_cast<int>(std::lround(H / dx));
     const double dt = time_step_for_tau<D2Q5>(1.0, kappa, dx);
     HeatLattice<D2Q5> lat({nx, ny, 1}, dx, {0, 0, 0}, dt, 100.0);
     lat.set_uniform_material(kappa, rho_cp);
-    lat.set_side(Side::left, lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::constant(400.0), "T1"}));
-    lat.set_side(Side::right, lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::constant(100.0), "T2"}));
+    lat.set_side(Side::left, lat.add_condition({BoundaryKind::fixed_temperature,
+                                                TimeFunction::constant(400.0), "T1"}));
+    lat.set_side(Side::right, lat.add_condition({BoundaryKind::fixed_temperature,
+                                                 TimeFunction::constant(100.0), "T2"}));
     std::vector<double> errors;
     for (double fo : fourier) {
         const long target = std::lround(fo * L * L / kappa / dt);
-        while (lat.steps() < target) lat.step();
+        while (lat.steps() < target)
+            lat.step();
         const double fo_now = lat.time() * kappa / (L * L);
         double err = 0.0;
         for (int i = 0; i < nx; ++i) {
             const int c = lat.cell(i, ny / 2);
             const double theta = (lat.temperature(c) - 100.0) / 300.0;
-            err = std::max(err, std::abs(theta - slab_fixed_temperature(lat.centre(c)[0] / L, fo_now)));
+            err = std::max(err,
+                           std::abs(theta - slab_fixed_temperature(lat.centre(c)[0] / L, fo_now)));
         }
         errors.push_back(err);
     }
@@ -61,8 +66,8 @@ TEST(HeatLattice, SecondOrderInSpace) {
     const double coarse = slab_errors(0.2, {0.05})[0];
     const double fine = slab_errors(0.1, {0.05})[0];
     const double finer = slab_errors(0.05, {0.05})[0];
-    std::printf("[ measured ] errors at dx = 0.2, 0.1, 0.05 m: %.3e %.3e %.3e (ratios %.2f %.2f)\n", coarse, fine,
-                finer, coarse / fine, fine / finer);
+    std::printf("[ measured ] errors at dx = 0.2, 0.1, 0.05 m: %.3e %.3e %.3e (ratios %.2f %.2f)\n",
+                coarse, fine, finer, coarse / fine, fine / finer);
     EXPECT_GT(coarse / fine, 3.5) << coarse << " " << fine;
     EXPECT_GT(fine / finer, 3.5) << fine << " " << finer;
 }
@@ -78,15 +83,18 @@ TEST(HeatLattice, FixedFluxMatchesSemiInfiniteSolution) {
     lat.set_side(Side::left, flux);
     for (double fo : {0.005, 0.01, 0.02}) {
         const long target = std::lround(fo * L * L / kappa / dt);
-        while (lat.steps() < target) lat.step();
+        while (lat.steps() < target)
+            lat.step();
         const double peak = semi_infinite_flux(0.0, lat.time(), q, k, kappa);
         double err = 0.0;
         for (int i = 0; i < nx; ++i) {
             const int c = lat.cell(i, ny / 2);
-            err = std::max(err, std::abs(lat.temperature(c) - semi_infinite_flux(lat.centre(c)[0], lat.time(), q, k, kappa)));
+            err = std::max(err,
+                           std::abs(lat.temperature(c) -
+                                    semi_infinite_flux(lat.centre(c)[0], lat.time(), q, k, kappa)));
         }
-        std::printf("[ measured ] Fo = %g: max error %.3e C = %.3f%% of the peak rise %.3f C\n", fo, err,
-                    100 * err / peak, peak);
+        std::printf("[ measured ] Fo = %g: max error %.3e C = %.3f%% of the peak rise %.3f C\n", fo,
+                    err, 100 * err / peak, peak);
         EXPECT_LT(err, 0.01 * peak) << "Fo = " << fo;
         EXPECT_LT(lat.temperature(lat.cell(nx - 1, ny / 2)), 1e-3 * peak); // far end still cold
         EXPECT_NEAR(lat.mean_flux(flux), q, 1e-9 * q);
@@ -97,17 +105,24 @@ TEST(HeatLattice, InsulatedBoxConservesHeatAndUniformStaysUniform) {
     HeatLattice<D2Q5> lat({40, 30, 1}, 0.01, {0, 0, 0}, 1.0, 20.0);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(0.5, 2.0);
-    for (int c = 0; c < lat.cell_count(); ++c) lat.set_cell_material(c, 1e-5 * u(rng), 2e6 * u(rng));
-    for (int c = 0; c < lat.cell_count(); ++c) lat.set_temperature(c, 20.0 + 100.0 * u(rng));
+    for (int c = 0; c < lat.cell_count(); ++c)
+        lat.set_cell_material(c, 1e-5 * u(rng), 2e6 * u(rng));
+    for (int c = 0; c < lat.cell_count(); ++c)
+        lat.set_temperature(c, 20.0 + 100.0 * u(rng));
     const double before = lat.heat_content();
-    for (int s = 0; s < 10000; ++s) lat.step();
-    std::printf("[ measured ] relative heat change over 1e4 steps: %.2e\n", (lat.heat_content() - before) / before);
+    for (int s = 0; s < 10000; ++s)
+        lat.step();
+    std::printf("[ measured ] relative heat change over 1e4 steps: %.2e\n",
+                (lat.heat_content() - before) / before);
     EXPECT_NEAR(lat.heat_content(), before, 1e-12 * before);
 
     HeatLattice<D2Q5> uniform({40, 30, 1}, 0.01, {0, 0, 0}, 1.0, 37.0);
-    for (int c = 0; c < uniform.cell_count(); ++c) uniform.set_cell_material(c, 1e-5 * u(rng), 2e6);
-    for (int s = 0; s < 1000; ++s) uniform.step();
-    for (int c = 0; c < uniform.cell_count(); ++c) EXPECT_NEAR(uniform.temperature(c), 37.0, 1e-10); // round-off only
+    for (int c = 0; c < uniform.cell_count(); ++c)
+        uniform.set_cell_material(c, 1e-5 * u(rng), 2e6);
+    for (int s = 0; s < 1000; ++s)
+        uniform.step();
+    for (int c = 0; c < uniform.cell_count(); ++c)
+        EXPECT_NEAR(uniform.temperature(c), 37.0, 1e-10); // round-off only
 }
 
 TEST(HeatLattice, TwoLayerWallConductsInSeries) {
@@ -116,13 +131,18 @@ TEST(HeatLattice, TwoLayerWallConductsInSeries) {
     const int nx = 40, ny = 4;
     const double dt = time_step_for_tau<D2Q5>(1.5, k2 / cap, dx);
     HeatLattice<D2Q5> lat({nx, ny, 1}, dx, {0, 0, 0}, dt, 0.0);
-    for (int c = 0; c < lat.cell_count(); ++c) lat.set_cell_material(c, (c % nx < nx / 2 ? k1 : k2) / cap, cap);
-    const int hot = lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::constant(100.0), "hot"});
+    for (int c = 0; c < lat.cell_count(); ++c)
+        lat.set_cell_material(c, (c % nx < nx / 2 ? k1 : k2) / cap, cap);
+    const int hot =
+        lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::constant(100.0), "hot"});
     lat.set_side(Side::left, hot);
-    lat.set_side(Side::right, lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::constant(0.0), "cold"}));
-    for (int s = 0; s < 200000; ++s) lat.step();
+    lat.set_side(Side::right, lat.add_condition({BoundaryKind::fixed_temperature,
+                                                 TimeFunction::constant(0.0), "cold"}));
+    for (int s = 0; s < 200000; ++s)
+        lat.step();
     const double expected = 100.0 / (0.2 / k1 + 0.2 / k2);
-    std::printf("[ measured ] two-layer flux %.6g W/m2, series law %.6g W/m2\n", lat.mean_flux(hot), expected);
+    std::printf("[ measured ] two-layer flux %.6g W/m2, series law %.6g W/m2\n", lat.mean_flux(hot),
+                expected);
     EXPECT_NEAR(lat.mean_flux(hot), expected, 0.01 * expected);
 }
 
@@ -133,16 +153,20 @@ TEST(HeatLattice, D3Q7CubeCoolingMatchesProductOfSeries) {
     const double dt = time_step_for_tau<D3Q7>(1.0, kap, dx);
     HeatLattice<D3Q7> lat({n, n, n}, dx, {0, 0, 0}, dt, 1.0);
     lat.set_uniform_material(kap, 1e6);
-    const int cold = lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::constant(0.0), "cold"});
-    for (Side s : {Side::left, Side::right, Side::bottom, Side::top, Side::back, Side::front}) lat.set_side(s, cold);
+    const int cold =
+        lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::constant(0.0), "cold"});
+    for (Side s : {Side::left, Side::right, Side::bottom, Side::top, Side::back, Side::front})
+        lat.set_side(s, cold);
     for (double fo : {0.02, 0.05}) {
         const long target = std::lround(fo * L * L / kap / dt);
-        while (lat.steps() < target) lat.step();
+        while (lat.steps() < target)
+            lat.step();
         const double fo_now = lat.time() * kap / (L * L);
         double err = 0.0;
         for (int c = 0; c < lat.cell_count(); ++c) {
             const auto x = lat.centre(c);
-            const double exact = slab_cooling(x[0], fo_now) * slab_cooling(x[1], fo_now) * slab_cooling(x[2], fo_now);
+            const double exact = slab_cooling(x[0], fo_now) * slab_cooling(x[1], fo_now) *
+                                 slab_cooling(x[2], fo_now);
             err = std::max(err, std::abs(lat.temperature(c) - exact));
         }
         std::printf("[ measured ] D3Q7 Fo = %g: max |T - T_exact| = %.2e\n", fo, err);
@@ -153,12 +177,15 @@ TEST(HeatLattice, D3Q7CubeCoolingMatchesProductOfSeries) {
 TEST(HeatLattice, HeaterCellsHoldTheirRampAndVoidIsInsulated) {
     HeatLattice<D2Q5> lat({20, 20, 1}, 0.01, {0, 0, 0}, 1.0, 20.0);
     lat.set_uniform_material(1e-5, 2e6);
-    const int ramp = lat.add_condition({BoundaryKind::fixed_temperature, TimeFunction::ramp(20.0, 0.5), "heater"});
+    const int ramp = lat.add_condition(
+        {BoundaryKind::fixed_temperature, TimeFunction::ramp(20.0, 0.5), "heater"});
     lat.set_fixed(lat.cell(10, 10), ramp);
-    const int hole = lat.add_condition({BoundaryKind::insulated, TimeFunction::constant(0.0), "hole"});
+    const int hole =
+        lat.add_condition({BoundaryKind::insulated, TimeFunction::constant(0.0), "hole"});
     lat.set_void(lat.cell(2, 2), hole);
     const double before = lat.heat_content();
-    for (int s = 0; s < 100; ++s) lat.step();
+    for (int s = 0; s < 100; ++s)
+        lat.step();
     EXPECT_NEAR(lat.temperature(lat.cell(10, 10)), 20.0 + 0.5 * 100.0, 1e-12);
     EXPECT_TRUE(std::isnan(lat.temperature(lat.cell(2, 2))));
     EXPECT_GT(lat.heat_content(), before); // the heater put heat in; nothing leaked at the void
