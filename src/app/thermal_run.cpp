@@ -155,7 +155,7 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     for (const std::string& side : t.report_flux)
         for (int s = 0; s < 6; ++s)
             if (side == kSideNames[s])
-                flux_ids.push_back(s + 1); // condition ids: 0 default, sides 1..2D
+                flux_ids.push_back(lat->side_condition(static_cast<lbm::Side>(s)));
 
     std::vector<std::string> columns = {"step", "time_s", "fourier_number", "heat_content_J"};
     for (const auto& p : t.probes)

@@ -308,6 +308,11 @@ Scenario load_scenario(const std::string& path) {
         top.finish();
         return sc;
     }
+    if (sc.thermal)
+        top.fail("thermal",
+                 "a scenario with both [thermal] and [specimen] needs the thermo-mechanical "
+                 "coupling, which this version does not have yet; run the heat solver alone "
+                 "(no [specimen]) or the mechanics alone (no [thermal])");
     read_run(top.table("run"), sc);
     for (Section& m : top.tables("material"))
         sc.materials.push_back(read_material(m));

@@ -59,6 +59,7 @@ template <class Desc> class HeatLattice {
     /// Registers a condition; returns its id.
     int add_condition(BoundaryCondition bc);
     void set_side(Side side, int condition);
+    int side_condition(Side side) const { return side_condition_[static_cast<int>(side)]; }
     /// Makes a cell void (no material); links into it use the given condition.
     void set_void(int cell, int condition);
     /// Holds the cell at the prescribed temperature (a heater).
