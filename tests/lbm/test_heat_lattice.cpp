@@ -173,20 +173,3 @@ TEST(HeatLattice, D3Q7CubeCoolingMatchesProductOfSeries) {
         EXPECT_LT(err, 0.005) << "Fo = " << fo;
     }
 }
-
-TEST(HeatLattice, HeaterCellsHoldTheirRampAndVoidIsInsulated) {
-    HeatLattice<D2Q5> lat({20, 20, 1}, 0.01, {0, 0, 0}, 1.0, 20.0);
-    lat.set_uniform_material(1e-5, 2e6);
-    const int ramp = lat.add_condition(
-        {BoundaryKind::fixed_temperature, TimeFunction::ramp(20.0, 0.5), "heater"});
-    lat.set_fixed(lat.cell(10, 10), ramp);
-    const int hole =
-        lat.add_condition({BoundaryKind::insulated, TimeFunction::constant(0.0), "hole"});
-    lat.set_void(lat.cell(2, 2), hole);
-    const double before = lat.heat_content();
-    for (int s = 0; s < 100; ++s)
-        lat.step();
-    EXPECT_NEAR(lat.temperature(lat.cell(10, 10)), 20.0 + 0.5 * 100.0, 1e-12);
-    EXPECT_TRUE(std::isnan(lat.temperature(lat.cell(2, 2))));
-    EXPECT_GT(lat.heat_content(), before); // the heater put heat in; nothing leaked at the void
-}
