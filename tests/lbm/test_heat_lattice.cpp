@@ -1,6 +1,7 @@
 // Lattice Boltzmann heat conduction against analytic solutions and conservation laws.
 #include "heat_analytic.hpp"
 #include "lbm/heat_lattice.hpp"
+#include "random_box.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -103,12 +104,7 @@ TEST(HeatLattice, FixedFluxMatchesSemiInfiniteSolution) {
 
 TEST(HeatLattice, InsulatedBoxConservesHeatAndUniformStaysUniform) {
     HeatLattice<D2Q5> lat({40, 30, 1}, 0.01, {0, 0, 0}, 1.0, 20.0);
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(0.5, 2.0);
-    for (int c = 0; c < lat.cell_count(); ++c)
-        lat.set_cell_material(c, 1e-5 * u(rng), 2e6 * u(rng));
-    for (int c = 0; c < lat.cell_count(); ++c)
-        lat.set_temperature(c, 20.0 + 100.0 * u(rng));
+    thermodem::testing::randomise(lat, 3);
     const double before = lat.heat_content();
     for (int s = 0; s < 10000; ++s)
         lat.step();
@@ -116,6 +112,8 @@ TEST(HeatLattice, InsulatedBoxConservesHeatAndUniformStaysUniform) {
                 (lat.heat_content() - before) / before);
     EXPECT_NEAR(lat.heat_content(), before, 1e-12 * before);
 
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(0.5, 2.0);
     HeatLattice<D2Q5> uniform({40, 30, 1}, 0.01, {0, 0, 0}, 1.0, 37.0);
     for (int c = 0; c < uniform.cell_count(); ++c)
         uniform.set_cell_material(c, 1e-5 * u(rng), 2e6);

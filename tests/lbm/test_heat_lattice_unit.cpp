@@ -1,6 +1,7 @@
 // Fast lattice checks that also run under ASan+UBSan (the analytic validations are in
 // test_heat_lattice.cpp, release build only).
 #include "lbm/heat_lattice.hpp"
+#include "random_box.hpp"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -11,12 +12,7 @@ using namespace thermodem::lbm;
 
 TEST(HeatLatticeUnit, HeterogeneousBoxConservesHeat) {
     HeatLattice<D3Q7> lat({8, 7, 6}, 0.01, {0, 0, 0}, 1.0, 20.0);
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<double> u(0.5, 2.0);
-    for (int c = 0; c < lat.cell_count(); ++c)
-        lat.set_cell_material(c, 1e-5 * u(rng), 2e6 * u(rng));
-    for (int c = 0; c < lat.cell_count(); ++c)
-        lat.set_temperature(c, 20.0 + 100.0 * u(rng));
+    thermodem::testing::randomise(lat, 5);
     const double before = lat.heat_content();
     for (int s = 0; s < 300; ++s)
         lat.step();
