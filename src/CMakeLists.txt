@@ -16,6 +16,12 @@ add_library(thermodem_core
   io/output.cpp
   app/simulation.cpp
   app/thermal_run.cpp
+  app/lattice_setup.cpp
+  app/coupled_run.cpp
+  coupling/thermal_expansion.cpp
+  coupling/grain_lattice_map.cpp
+  coupling/relaxation.cpp
+  specimen/material_assignment.cpp
   io/vti_writer.cpp
   lbm/heat_lattice.cpp
 )

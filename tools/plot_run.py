@@ -9,7 +9,15 @@ Writes, next to the data:
   cracks.png          the last grain outlines with broken bonds coloured by mode
   temperature_profiles.png  (heat-only runs) T(x) along the middle row at each snapshot,
                       against Eq. 21 (fixed temperatures) or Eq. 25 (fixed flux)
-Reads history.csv, cracks.csv and the last grains_*.vtu (VTK XML written by thermodem).
+  (coupled runs, with profiles.csv)
+  temperature_profiles.png  grain temperatures binned along x at each output time, against
+                      Eq. 21 (fixed temperatures, as Θ) or Eq. 25 (fixed flux)
+  thermal_stress_profiles.png  σ_y along x (compression positive) against Eq. 22,
+                      σ_y = E α (T(x, t) − T0), E from the run's modulus probe
+  thermal_expansion.png  (uniform heating) strain and mean stress against temperature, with
+                      α ΔT and E α ΔT
+Reads history.csv, cracks.csv, profiles.csv and the last grains_*.vtu (VTK XML written by
+thermodem).
 """
 import csv
 import glob
@@ -172,6 +180,103 @@ def plot_thermal(out, summary):
     plt.close(fig)
 
 
+def analytic_temperature(th, x, t):
+    """T(x, t) of Eq. 21 or Eq. 25 when the lattice sides are the paper's, else None."""
+    left, right = th["sides"]["left"], th["sides"]["right"]
+    L, kappa = th["length_m"], th["diffusivity_m2_s"]
+    if (left["type"] == right["type"] == "fixed_temperature" and not left.get("ramp_C_per_s")
+            and not right.get("ramp_C_per_s") and "table_s_C" not in left):
+        t1, t2 = left["temperature_C"], right["temperature_C"]
+        return t2 + (t1 - t2) * slab_theta(x / L, t * kappa / L ** 2)
+    if left["type"] == "fixed_flux":
+        k = kappa * th["heat_capacity_per_volume_J_m3K"]
+        return th["initial_temperature_C"] + semi_infinite(x, t, left["flux_W_m2"], k, kappa)
+    return None
+
+
+def single_alpha(summary):
+    alphas = {m["thermal_expansion_per_K"] for m in summary["materials"] if m["area_fraction"] > 0}
+    return alphas.pop() if len(alphas) == 1 else None
+
+
+def plot_coupled_profiles(out, summary):
+    prof = read_csv(os.path.join(out, "profiles.csv"))
+    if not prof:
+        return
+    th = summary["thermal"]
+    t0 = summary["reference_temperature_C"]
+    E, alpha = summary.get("youngs_modulus_Pa"), single_alpha(summary)
+    times = sorted(set(prof["time_s"]))
+    left, right = th["sides"]["left"], th["sides"]["right"]
+    fixed = left["type"] == right["type"] == "fixed_temperature"
+    figT, axT = plt.subplots(figsize=(6, 4.2))
+    figS, axS = plt.subplots(figsize=(6, 4.2))
+    L = th["length_m"]
+    fine = [L * j / 400 for j in range(401)]
+    for i, t in enumerate(times):
+        if t <= 0:
+            continue
+        rows = [j for j, tt in enumerate(prof["time_s"]) if tt == t]
+        xs = [prof["x_m"][j] for j in rows]
+        temps = [prof["temperature_C"][j] for j in rows]
+        sy = [-prof["stress_yy_Pa"][j] / 1e6 for j in rows]
+        fo, colour = prof["fourier_number"][rows[0]], f"C{i % 10}"
+        exact = [analytic_temperature(th, x, t) for x in fine]
+        if fixed:
+            t1, t2 = left["temperature_C"], right["temperature_C"]
+            axT.plot([x / L for x in xs], [(v - t2) / (t1 - t2) for v in temps], "o", color=colour,
+                     ms=3, label=f"Fo = {fo:.3g}")
+            if exact[0] is not None:
+                axT.plot([x / L for x in fine], [(v - t2) / (t1 - t2) for v in exact], "-",
+                         color=colour, lw=1)
+        else:
+            axT.plot(xs, temps, "o", color=colour, ms=3, label=f"Fo = {fo:.3g}")
+            if exact[0] is not None:
+                axT.plot(fine, exact, "-", color=colour, lw=1)
+        axS.plot(xs, sy, "o", color=colour, ms=3, label=f"Fo = {fo:.3g}")
+        if exact[0] is not None and E and alpha is not None:
+            axS.plot(fine, [E * alpha * (v - t0) / 1e6 for v in exact], "-", color=colour, lw=1)
+    if fixed:
+        axT.set(xlabel="X = x / L", ylabel="Θ = (T − T₂)/(T₁ − T₂)",
+                title="grain temperatures (dots) vs Eq. 21 (lines)")
+    else:
+        axT.set(xlabel="x (m)", ylabel="T (°C)", title="grain temperatures (dots) vs Eq. 25 (lines)")
+    e_text = f", E = {E / 1e9:.4g} GPa" if E else ""
+    axS.set(xlabel="x (m)", ylabel="σ_y (MPa, compression +)",
+            title=f"thermal stress (dots) vs Eq. 22 E α ΔT (lines){e_text}")
+    for fig, ax, name in ((figT, axT, "temperature_profiles.png"),
+                          (figS, axS, "thermal_stress_profiles.png")):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, name), dpi=150)
+        plt.close(fig)
+
+
+def plot_uniform_heating(out, hist, summary):
+    t0 = summary["reference_temperature_C"]
+    dT = [t - t0 for t in hist["temperature_mean_C"]]
+    E, alpha = summary.get("youngs_modulus_Pa"), single_alpha(summary)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    a1.plot(dT, hist["strain_xx"], "o", ms=4, label="ε_x")
+    a1.plot(dT, hist["strain_yy"], "s", ms=3, label="ε_y")
+    if alpha is not None:
+        a1.plot(dT, [alpha * d for d in dT], "k-", lw=1, label="α ΔT (Eq. 17)")
+    a1.set(xlabel="ΔT (°C)", ylabel="strain", title="specimen strain (best-fit affine)")
+    a2.plot(dT, [-s / 1e6 for s in hist["stress_yy_Pa"]], "o", ms=4, label="−σ_y")
+    a2.plot(dT, [-s / 1e6 for s in hist["stress_xx_Pa"]], "s", ms=3, label="−σ_x")
+    if E and alpha is not None:
+        a2.plot(dT, [E * alpha * d / 1e6 for d in dT], "k-", lw=1,
+                label=f"α ΔT E (Eq. 18), E = {E / 1e9:.4g} GPa")
+    a2.set(xlabel="ΔT (°C)", ylabel="stress (MPa, compression +)", title="mean stress")
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "thermal_expansion.png"), dpi=150)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: plot_run.py OUTDIR")
@@ -188,6 +293,14 @@ def main():
         return
     cracks_path = os.path.join(out, "cracks.csv")
     cracks = read_csv(cracks_path) if os.path.exists(cracks_path) else {}
+    if summary.get("kind") == "coupled":
+        if "thermal" in summary:
+            plot_coupled_profiles(out, summary)
+        else:
+            plot_uniform_heating(out, hist, summary)
+        plot_cracks(out, cracks)
+        print(f"figures written to {out}")
+        return
     plot_stress_strain(out, hist, summary)
     plot_history(out, hist)
     plot_cracks(out, cracks)

@@ -1,4 +1,5 @@
 // thermodem command line: run, check and figures.
+#include "app/coupled_run.hpp"
 #include "app/simulation.hpp"
 #include "app/thermal_run.hpp"
 #include "common/errors.hpp"
@@ -44,6 +45,13 @@ int main(int argc, char** argv) {
                 return 0;
             }
             return app::run_thermal(sc, {out_dir, threads, !quiet, !no_figures});
+        }
+        if (io::is_coupled(sc)) {
+            if (*check) {
+                fmt::print("{}: ok: {}\n", scenario_path, app::check_coupled(sc));
+                return 0;
+            }
+            return app::run_coupled(sc, {out_dir, threads, !quiet, !no_figures});
         }
         if (*check) {
             const app::PreparedWorld p = app::prepare_world(sc);

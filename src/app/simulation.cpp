@@ -5,6 +5,7 @@
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
 #include "specimen/gmsh_mesher.hpp"
+#include "specimen/material_assignment.hpp"
 #include "specimen/square_grid.hpp"
 
 #include <chrono>
@@ -70,25 +71,44 @@ template <class F> auto in_context(const std::string& context, F f) {
 
 } // namespace
 
+/// Material of every grain: [specimen] material, or random draws by material_fractions
+/// with [run] seed, then the materials of [[group]] tables in file order.
+std::vector<int> grain_materials(const io::Scenario& sc, const specimen::Specimen& spec,
+                                 const std::map<std::string, std::vector<int>>& groups) {
+    std::vector<int> material;
+    if (sc.specimen.material_fractions.empty()) {
+        material.assign(spec.grains.size(), material_index(sc, sc.specimen.material));
+    } else {
+        std::vector<std::pair<int, double>> fractions;
+        for (const auto& [name, x] : sc.specimen.material_fractions)
+            fractions.emplace_back(material_index(sc, name), x);
+        material = specimen::assign_by_fractions(spec, fractions, sc.seed);
+    }
+    for (const auto& [group, name] : sc.group_materials)
+        for (int g : groups.at(group))
+            material[g] = material_index(sc, name);
+    return material;
+}
+
 PreparedWorld prepare_world(const io::Scenario& sc) {
     const specimen::Specimen spec = in_context(sc.file + ": [specimen]", [&] {
         return specimen::build_specimen(make_tessellation(sc.specimen), sc.specimen.sweep_radius);
     });
-    const int material = material_index(sc, sc.specimen.material);
+    std::map<std::string, std::vector<int>> groups;
+    for (std::size_t i = 0; i < sc.groups.size(); ++i)
+        groups[sc.groups[i].name] = in_context(fmt::format("{}: [group[{}]]", sc.file, i), [&] {
+            return specimen::select_grains(spec, sc.groups[i]);
+        });
+    const std::vector<int> grain_material = grain_materials(sc, spec, groups);
+    const int material = material_index(sc, sc.specimen.material); // platens take its contact law
     dem::WorldConfig config;
     config.thickness = sc.thickness;
     config.verlet_skin = sc.verlet_skin;
     config.local_damping = sc.local_damping;
     config.contact_law = sc.contact_law;
     config.bond_law = sc.bond_law;
-    auto world = std::make_unique<dem::World>(spec, std::vector<int>(spec.grains.size(), material),
-                                              sc.materials, config);
+    auto world = std::make_unique<dem::World>(spec, grain_material, sc.materials, config);
 
-    std::map<std::string, std::vector<int>> groups;
-    for (std::size_t i = 0; i < sc.groups.size(); ++i)
-        groups[sc.groups[i].name] = in_context(fmt::format("{}: [group[{}]]", sc.file, i), [&] {
-            return specimen::select_grains(spec, sc.groups[i]);
-        });
     for (const auto& b : sc.boundaries) {
         std::uint8_t mask = 0;
         if (b.velocity_x) mask |= dem::kPrescribeX;
@@ -114,7 +134,17 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
         dt = *sc.time_step;
     }
     world->set_time_step(dt);
-    return {std::move(world), spec.source, crit.critical, crit.grain};
+    PreparedWorld prepared;
+    prepared.world = std::move(world);
+    prepared.specimen_source = spec.source;
+    prepared.critical_time_step = crit.critical;
+    prepared.critical_grain = crit.grain;
+    prepared.groups = std::move(groups);
+    prepared.lower = spec.lower;
+    prepared.upper = spec.upper;
+    prepared.material_fractions =
+        specimen::realised_fractions(spec, grain_material, static_cast<int>(sc.materials.size()));
+    return prepared;
 }
 
 namespace {

@@ -5,8 +5,10 @@
 #include "dem/world.hpp"
 #include "io/scenario.hpp"
 
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace thermodem::app {
 
@@ -15,6 +17,9 @@ struct PreparedWorld {
     std::string specimen_source;
     double critical_time_step;
     int critical_grain;
+    std::map<std::string, std::vector<int>> groups;  ///< [[group]] name -> grains
+    Vec2 lower = Vec2::Zero(), upper = Vec2::Zero(); ///< the specimen's bounding box (m)
+    std::vector<double> material_fractions;          ///< realised area fraction per material
 };
 
 /// Builds everything the scenario describes; throws InputError for what cannot be built

@@ -1,5 +1,6 @@
 #include "app/thermal_run.hpp"
 
+#include "app/lattice_setup.hpp"
 #include "common/errors.hpp"
 #include "io/output.hpp"
 #include "io/vti_writer.hpp"
@@ -16,94 +17,26 @@ namespace thermodem::app {
 
 namespace {
 
-const char* kSideNames[6] = {"left", "right", "bottom", "top", "back", "front"};
-
-lbm::BoundaryCondition condition(const io::ThermalConditionSpec& c, const std::string& name) {
-    lbm::BoundaryCondition bc;
-    bc.name = name;
-    if (c.kind == "insulated") bc.kind = lbm::BoundaryKind::insulated;
-    if (c.kind == "fixed_flux") {
-        bc.kind = lbm::BoundaryKind::fixed_flux;
-        bc.value = lbm::TimeFunction::constant(c.value);
-    }
-    if (c.kind == "fixed_temperature") {
-        bc.kind = lbm::BoundaryKind::fixed_temperature;
-        bc.value = c.table.empty() ? lbm::TimeFunction::ramp(c.value, c.ramp)
-                                   : lbm::TimeFunction::table(c.table);
-    }
-    return bc;
-}
-
-bool inside(const io::ThermalRegionSpec& r, const std::array<double, 3>& x) {
-    if (r.shape == "circle")
-        return std::hypot(x[0] - r.center.x(), x[1] - r.center.y()) <= r.radius;
-    return x[0] >= r.box_min.x() && x[0] <= r.box_max.x() && x[1] >= r.box_min.y() &&
-           x[1] <= r.box_max.y();
-}
-
-/// The thermal time step: the scenario's, checked against the τ range, or the one that gives
-/// the most diffusive material the target τ.
-template <class Desc> double thermal_time_step(const io::Scenario& sc) {
-    const io::ThermalSpec& t = *sc.thermal;
-    double c0 = t.density * t.heat_capacity, k_min = t.conductivity, k_max = t.conductivity;
-    for (const auto& r : t.regions)
-        if (r.role == "material") {
-            c0 = std::min(c0, r.density * r.heat_capacity);
-            k_min = std::min(k_min, r.conductivity);
-            k_max = std::max(k_max, r.conductivity);
-        }
-    const double lo = lbm::time_step_for_tau<Desc>(lbm::kTauMin, k_min / c0, t.spacing);
-    const double hi = lbm::time_step_for_tau<Desc>(lbm::kTauMax, k_max / c0, t.spacing);
-    const double dt =
-        t.time_step ? *t.time_step : lbm::time_step_for_tau<Desc>(t.tau, k_max / c0, t.spacing);
-    const double tau_lo = lbm::relaxation_time<Desc>(k_min / c0, dt, t.spacing);
-    const double tau_hi = lbm::relaxation_time<Desc>(k_max / c0, dt, t.spacing);
-    if (tau_lo < lbm::kTauMin || tau_hi > lbm::kTauMax) {
-        const std::string valid =
-            lo <= hi
-                ? fmt::format("valid thermal steps at this spacing are {:.4g} s to {:.4g} s", lo,
-                              hi)
-                : "no thermal step is valid: the diffusivity contrast is too large for one lattice";
-        throw InputError(fmt::format(
-            "{}: [thermal] {}: tau spans {:.4g} to {:.4g}, outside the stable, accurate "
-            "range [{}, {}]; {}",
-            sc.file, t.time_step ? "time_step_s" : "tau", tau_lo, tau_hi, lbm::kTauMin,
-            lbm::kTauMax, valid));
-    }
-    return dt;
-}
-
+/// The heat-only lattice: the [thermal] material everywhere, then sides and regions.
 template <class Desc>
 std::unique_ptr<lbm::HeatLattice<Desc>> build_lattice(const io::Scenario& sc) {
     const io::ThermalSpec& t = *sc.thermal;
+    ThermalRange range{t.conductivity, t.conductivity, t.density * t.heat_capacity};
+    for (const auto& r : t.regions)
+        if (r.role == "material") {
+            range.c0 = std::min(range.c0, r.density * r.heat_capacity);
+            range.k_min = std::min(range.k_min, r.conductivity);
+            range.k_max = std::max(range.k_max, r.conductivity);
+        }
     std::array<int, 3> cells{1, 1, 1};
     for (int d = 0; d < Desc::D; ++d)
         cells[d] = static_cast<int>(std::lround(t.size[d] / t.spacing));
     auto lat = std::make_unique<lbm::HeatLattice<Desc>>(
-        cells, t.spacing, t.origin, thermal_time_step<Desc>(sc), t.initial_temperature);
+        cells, t.spacing, t.origin, thermal_time_step<Desc>(sc, range, t.time_step),
+        t.initial_temperature);
     const double cap = t.density * t.heat_capacity;
     lat->set_uniform_material(t.conductivity / cap, cap);
-    for (int s = 0; s < 2 * Desc::D; ++s)
-        lat->set_side(static_cast<lbm::Side>(s),
-                      lat->add_condition(condition(t.sides[s], kSideNames[s])));
-    for (const auto& r : t.regions) {
-        int id = -1;
-        if (r.role != "material") id = lat->add_condition(condition(r.condition, r.where));
-        int selected = 0;
-        for (int c = 0; c < lat->cell_count(); ++c) {
-            if (!inside(r, lat->centre(c))) continue;
-            ++selected;
-            if (r.role == "material") {
-                const double rc = r.density * r.heat_capacity;
-                lat->set_cell_material(c, r.conductivity / rc, rc);
-            } else if (r.role == "void") {
-                lat->set_void(c, id);
-            } else {
-                lat->set_fixed(c, id);
-            }
-        }
-        if (selected == 0) throw InputError(fmt::format("{}: selects no lattice cell", r.where));
-    }
+    apply_sides_and_regions(sc, *lat);
     try {
         lat->finalize();
     } catch (const InputError& e) {
@@ -111,25 +44,6 @@ std::unique_ptr<lbm::HeatLattice<Desc>> build_lattice(const io::Scenario& sc) {
             fmt::format("{}: [[thermal.region]]: {} (an empty mask)", sc.file, e.what()));
     }
     return lat;
-}
-
-template <class Desc> std::string describe(const lbm::HeatLattice<Desc>& lat) {
-    return fmt::format(
-        "{} lattice {} x {}{} cells of {:g} m, time step {:.6g} s, tau {:.4g} to {:.4g}",
-        Desc::name, lat.cells()[0], lat.cells()[1],
-        Desc::D == 3 ? fmt::format(" x {}", lat.cells()[2]) : "", lat.spacing(), lat.time_step(),
-        lat.min_tau(), lat.max_tau());
-}
-
-nlohmann::json condition_json(const io::ThermalConditionSpec& c) {
-    nlohmann::json j = {{"type", c.kind}};
-    if (c.kind == "fixed_temperature") {
-        j["temperature_C"] = c.value;
-        j["ramp_C_per_s"] = c.ramp;
-        if (!c.table.empty()) j["table_s_C"] = c.table;
-    }
-    if (c.kind == "fixed_flux") j["flux_W_m2"] = c.value;
-    return j;
 }
 
 template <class Desc> int run(const io::Scenario& sc, const RunOptions& options) {
@@ -141,7 +55,7 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
                         options.out_dir));
     auto lat = build_lattice<Desc>(sc);
     if (options.threads > 0) omp_set_num_threads(options.threads);
-    out.log(describe(*lat));
+    out.log(describe_lattice(*lat));
 
     const double dt = lat->time_step();
     const long steps = std::max(1L, std::lround(t.end_time / dt));
@@ -154,7 +68,7 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     std::vector<int> flux_ids;
     for (const std::string& side : t.report_flux)
         for (int s = 0; s < 6; ++s)
-            if (side == kSideNames[s])
+            if (side == kLatticeSideNames[s])
                 flux_ids.push_back(lat->side_condition(static_cast<lbm::Side>(s)));
 
     std::vector<std::string> columns = {"step", "time_s", "fourier_number", "heat_content_J"};
@@ -205,7 +119,7 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
     const double wall = std::chrono::duration<double>(clock::now() - start).count();
     nlohmann::json sides = nlohmann::json::object();
     for (int s = 0; s < 2 * Desc::D; ++s)
-        sides[kSideNames[s]] = condition_json(t.sides[s]);
+        sides[kLatticeSideNames[s]] = thermal_condition_json(t.sides[s]);
     nlohmann::json summary = {
         {"scenario", sc.file},
         {"version", THERMODEM_VERSION},
@@ -241,8 +155,8 @@ template <class Desc> int run(const io::Scenario& sc, const RunOptions& options)
 } // namespace
 
 std::string check_thermal(const io::Scenario& sc) {
-    if (sc.thermal->dimension == 2) return describe(*build_lattice<lbm::D2Q5>(sc));
-    return describe(*build_lattice<lbm::D3Q7>(sc));
+    if (sc.thermal->dimension == 2) return describe_lattice(*build_lattice<lbm::D2Q5>(sc));
+    return describe_lattice(*build_lattice<lbm::D3Q7>(sc));
 }
 
 int run_thermal(const io::Scenario& sc, const RunOptions& options) {

@@ -21,12 +21,15 @@ struct Grains {
     std::vector<Vec2> force;              ///< net interaction force of this step (N), undamped
     std::vector<double> torque;           ///< net torque of this step (N m)
     std::vector<double> radius;           ///< current sweep radius r (m)
+    std::vector<double> temperature;      ///< T (°C) projected from the heat solver; empty
+                                          ///< when the run has no thermal coupling
 
     // --- cold per-grain constants ------------------------------------------------------------
     std::vector<double> mass;           ///< m = ρ t A (kg), constant under heating
     std::vector<double> inertia;        ///< I = ρ t J (kg m²)
     std::vector<double> radius0;        ///< r at the reference temperature (m)
     std::vector<double> area;           ///< sphero-polygon area at r0 (m²)
+    std::vector<double> cell_area;      ///< area of the tessellation cell, voids included (m²)
     std::vector<double> char_length;    ///< L_c = 2A/P of the uneroded cell (m)
     std::vector<double> bound_radius;   ///< max distance of a core vertex from the centre (m)
     std::vector<int> material;          ///< index into the materials table

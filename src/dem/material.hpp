@@ -1,4 +1,4 @@
-// Mechanical parameters of one material (SI units). Thermal ones join in the coupling work.
+// Mechanical and thermal parameters of one material (SI units).
 #pragma once
 
 #include <string>
@@ -15,6 +15,9 @@ struct Material {
     double bond_normal_modulus = 2e9;          ///< M_n (Pa), Eq. 2
     double bond_tangential_modulus = 4.17e9;   ///< M_t (Pa), Eq. 2
     double bond_strain_threshold = 0.024;      ///< ε_th, Eq. 3
+    double thermal_expansion = 0.0;            ///< α (1/K), Eq. 8: r = r0 + α L_c ΔT
+    double conductivity = 0.0;                 ///< k (W/m K), Eq. 10; 0 = not given
+    double heat_capacity = 0.0;                ///< c_p (J/kg K), Eq. 10; 0 = not given
 };
 
 } // namespace thermodem::dem

@@ -63,6 +63,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         grains_.mass.push_back(m.density * t * s.area);
         grains_.inertia.push_back(m.density * t * s.polar_moment);
         grains_.area.push_back(s.area);
+        grains_.cell_area.push_back(s.cell_area);
         grains_.char_length.push_back(s.characteristic_length);
         grains_.bound_radius.push_back(bound);
         grains_.material.push_back(grain_material[g]);
@@ -73,6 +74,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         mean_radius += s.sweep_radius / n;
     }
     grains_.world_vertex = grains_.local_vertex;
+    update_world_vertices(); // angle 0: body frame + centre, valid before the first step
 
     const double gauss = 0.5 / std::sqrt(3.0); // Gauss points at s = ±L/(2√3) from the midpoint
     for (const specimen::BondSeed& seed : spec.bonds) {
@@ -128,6 +130,11 @@ void World::prescribe(int g, std::uint8_t mask, const Vec2& velocity, double ang
         grains_.prescribed_angular_velocity[g] = angular_velocity;
         grains_.angular_velocity[g] = angular_velocity;
     }
+}
+
+void World::displace(const std::vector<int>& grains, const Vec2& displacement) {
+    for (int g : grains)
+        grains_.position[g] += displacement;
 }
 
 int World::add_platen(Platen platen) {
@@ -307,6 +314,9 @@ void World::record_breakage() {
         crack.grain_a = bonds_.grain_a[b];
         crack.grain_b = bonds_.grain_b[b];
         crack.bond = b;
+        if (!grains_.temperature.empty())
+            crack.temperature =
+                0.5 * (grains_.temperature[crack.grain_a] + grains_.temperature[crack.grain_b]);
         cracks_.push_back(crack);
     }
 }

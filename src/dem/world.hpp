@@ -37,7 +37,8 @@ struct Crack {
     CrackMode mode; ///< tensile when ε_n > 0 dominates at the failing Gauss point
     int grain_a, grain_b;
     int bond;
-    double temperature = std::numeric_limits<double>::quiet_NaN(); ///< (°C) when coupled
+    double temperature =
+        std::numeric_limits<double>::quiet_NaN(); ///< mean of the two grains (°C), coupled runs
 };
 
 class World {
@@ -55,6 +56,9 @@ class World {
     /// Adds a platen; its contact parameters default to those of the first material.
     int add_platen(Platen platen);
     void set_time_step(double dt) { config_.time_step = dt; }
+    /// Moves the given grains rigidly (a quasi-static boundary displacement); the broad phase
+    /// notices the motion by itself.
+    void displace(const std::vector<int>& grains, const Vec2& displacement);
 
     // --- read access ------------------------------------------------------------------------
     const Grains& grains() const { return grains_; }
@@ -66,6 +70,8 @@ class World {
     std::vector<Platen>& platens() { return platens_; }
     const std::vector<Crack>& cracks() const { return cracks_; }
     const std::vector<Material>& materials() const { return materials_; }
+    /// Bond parameters per material pair; Bonds::pair_params indexes this table.
+    const std::vector<BondParams>& bond_params() const { return bond_params_; }
     const WorldConfig& config() const { return config_; }
     long step_count() const { return step_; }
     double time() const { return time_; }

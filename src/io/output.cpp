@@ -1,6 +1,7 @@
 #include "io/output.hpp"
 
 #include "common/errors.hpp"
+#include "io/vti_writer.hpp"
 
 #include <chrono>
 #include <ctime>
@@ -21,9 +22,11 @@ RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();
         const bool ours = name == "history.csv" || name == "cracks.csv" || name == "summary.json" ||
-                          name == "series.pvd" || name.ends_with(".partial") ||
+                          name == "series.pvd" || name == "profiles.csv" ||
+                          name.ends_with(".partial") ||
                           (name.ends_with(".vtu") &&
-                           (name.starts_with("grains_") || name.starts_with("cracks_")));
+                           (name.starts_with("grains_") || name.starts_with("cracks_"))) ||
+                          (name.ends_with(".vti") && name.starts_with("temperature_"));
         if (ours) fs::remove(entry.path(), ec);
     }
     log_.open(path("run.log"));
@@ -59,23 +62,43 @@ void RunOutput::history_row(const std::vector<double>& values) {
 }
 
 void RunOutput::vtk(const dem::World& world) {
+    vtk(world, world.time());
+}
+
+void RunOutput::vtk(const dem::World& world, double time) {
     const std::string grains = fmt::format("grains_{:06d}.vtu", vtk_index_);
     const std::string cracks = fmt::format("cracks_{:06d}.vtu", vtk_index_);
     write_grains_vtu(path(grains), world);
     write_cracks_vtu(path(cracks), world);
-    pvd_.push_back({world.time(), 0, grains});
-    pvd_.push_back({world.time(), 1, cracks});
+    pvd_.push_back({time, 0, grains});
+    pvd_.push_back({time, 1, cracks});
     write_pvd(path("series.pvd"), pvd_);
     ++vtk_index_;
 }
 
+void RunOutput::lattice_vtk(double time, const std::array<int, 3>& nodes,
+                            const std::array<double, 3>& first_node, double spacing,
+                            const std::vector<double>& temperature) {
+    const std::string name = fmt::format("temperature_{:06d}.vti", lattice_index_++);
+    write_temperature_vti(path(name), nodes, first_node, spacing, temperature);
+    pvd_.push_back({time, 2, name});
+    write_pvd(path("series.pvd"), pvd_);
+}
+
+void RunOutput::write_text(const std::string& name, const std::string& text) {
+    write_file_atomic(path(name), text);
+}
+
 std::string cracks_csv(const dem::World& world) {
+    const bool thermal = !world.grains().temperature.empty();
     std::ostringstream o;
-    o << "step,time_s,x_m,y_m,mode,grain_a,grain_b,bond\n";
-    for (const dem::Crack& c : world.cracks())
-        o << fmt::format("{},{},{},{},{},{},{},{}\n", c.step, c.time, c.position.x(),
-                         c.position.y(), c.mode == dem::CrackMode::tensile ? "tensile" : "shear",
-                         c.grain_a, c.grain_b, c.bond);
+    o << "step,time_s,x_m,y_m,mode,grain_a,grain_b,bond" << (thermal ? ",temperature_C\n" : "\n");
+    for (const dem::Crack& c : world.cracks()) {
+        o << fmt::format("{},{},{},{},{},{},{},{}", c.step, c.time, c.position.x(), c.position.y(),
+                         c.mode == dem::CrackMode::tensile ? "tensile" : "shear", c.grain_a,
+                         c.grain_b, c.bond);
+        o << (thermal ? fmt::format(",{}\n", c.temperature) : "\n");
+    }
     return o.str();
 }
 

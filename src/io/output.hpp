@@ -7,6 +7,7 @@
 #include "dem/world.hpp"
 #include "io/vtk_writer.hpp"
 
+#include <array>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,6 +26,14 @@ class RunOutput {
     void history_header(const std::vector<std::string>& columns);
     void history_row(const std::vector<double>& values);
     void vtk(const dem::World& world);
+    /// Grains and cracks listed in series.pvd at `time` (a coupled run's thermal time).
+    void vtk(const dem::World& world, double time);
+    /// One temperature-lattice snapshot (temperature_NNNNNN.vti), listed in series.pvd.
+    void lattice_vtk(double time, const std::array<int, 3>& nodes,
+                     const std::array<double, 3>& first_node, double spacing,
+                     const std::vector<double>& temperature);
+    /// Writes a whole result file at once (temporary name, then rename).
+    void write_text(const std::string& name, const std::string& text);
     /// Writes cracks.csv and summary.json and renames history.csv into place.
     void finish(const dem::World& world, const nlohmann::json& summary);
     /// Renames history.csv into place and writes summary.json (runs without grains).
@@ -38,10 +47,12 @@ class RunOutput {
     std::ofstream history_;
     std::size_t columns_ = 0;
     int vtk_index_ = 0;
+    int lattice_index_ = 0;
     std::vector<PvdEntry> pvd_;
 };
 
-/// cracks.csv text: step,time_s,x_m,y_m,mode,grain_a,grain_b,bond
+/// cracks.csv text: step,time_s,x_m,y_m,mode,grain_a,grain_b,bond (+ temperature_C when the
+/// run is thermally coupled)
 std::string cracks_csv(const dem::World& world);
 
 } // namespace thermodem::io

@@ -33,10 +33,12 @@ Side parse_side(Section& s, const std::string& key) {
                          : Side::right;
 }
 
-void read_run(Section s, Scenario& sc) {
+void read_run(Section s, Scenario& sc, bool coupled) {
     sc.time_step = s.optional_number("time_step_s", Bounds::positive());
     sc.time_step_fraction = s.number("time_step_fraction", 0.25, {0.0, 0.5, true, false});
-    sc.steps = s.integer("steps", 1, 2'000'000'000);
+    // A coupled run ends with its thermal time; `steps` then only caps the DEM steps.
+    sc.steps = coupled ? s.integer("steps", 2'000'000'000, 1, 2'000'000'000)
+                       : s.integer("steps", 1, 2'000'000'000);
     sc.output_interval = s.integer("output_interval_steps", 100, 1, 2'000'000'000);
     sc.vtk_interval = s.integer("vtk_interval_steps", 0, 0, 2'000'000'000);
     sc.seed = s.integer("seed", 1, 0, 2'000'000'000);
@@ -74,6 +76,22 @@ void read_specimen(Section s, Scenario& sc) {
     }
     sp.sweep_radius = s.number("sweep_radius_m", Bounds::positive());
     sp.material = s.string("material", "");
+    if (s.has("material_fractions")) {
+        if (!sp.material.empty())
+            s.fail("material_fractions", "give either material or material_fractions, not both");
+        Section f = s.table("material_fractions");
+        double sum = 0.0;
+        for (const std::string& name : f.keys()) {
+            const double x = f.number(name, {0.0, 1.0, true, false});
+            sp.material_fractions.emplace_back(name, x);
+            sum += x;
+        }
+        if (sp.material_fractions.empty())
+            s.fail("material_fractions", "needs at least one name = fraction");
+        if (std::abs(sum - 1.0) > 1e-6)
+            s.fail("material_fractions", fmt::format("the fractions sum to {:g}, not 1", sum));
+        f.finish();
+    }
     s.finish();
 }
 
@@ -89,6 +107,9 @@ dem::Material read_material(Section s) {
     m.bond_normal_modulus = s.number("bond_normal_modulus_Pa", Bounds::positive());
     m.bond_tangential_modulus = s.number("bond_tangential_modulus_Pa", Bounds::positive());
     m.bond_strain_threshold = s.number("bond_strain_threshold", Bounds::positive());
+    m.thermal_expansion = s.number("thermal_expansion_per_K", 0.0, {-1e-3, 1e-3, false, false});
+    m.conductivity = s.number("conductivity_W_mK", 0.0, Bounds::positive());
+    m.heat_capacity = s.number("heat_capacity_J_kgK", 0.0, Bounds::positive());
     s.finish();
     return m;
 }
@@ -106,9 +127,17 @@ void read_mechanics(Section s, Scenario& sc) {
     s.finish();
 }
 
-GroupSelector read_group(Section s) {
+GroupSelector read_group(Section s, Scenario& sc) {
     GroupSelector g;
     g.name = s.string("name");
+    if (s.has("material")) {
+        const std::string m = s.string("material");
+        bool found = false;
+        for (const auto& mat : sc.materials)
+            found |= mat.name == m;
+        if (!found) s.fail("material", fmt::format("no [[material]] is named '{}'", m));
+        sc.group_materials.emplace_back(g.name, m);
+    }
     const std::string sel =
         s.choice("select", {"box", "band", "circle", "annulus", "physical_group", "all"});
     using Kind = GroupSelector::Kind;
@@ -209,19 +238,25 @@ std::array<double, 3> read_point(Section& s, const std::string& key, int dim) {
     return out;
 }
 
-ThermalSpec read_thermal(Section s) {
+ThermalSpec read_thermal(Section s, bool coupled) {
     ThermalSpec t;
     const std::string lattice = s.choice("lattice", {"D2Q5", "D3Q7"}, "D2Q5");
     t.dimension = lattice == "D2Q5" ? 2 : 3;
-    t.size = read_point(s, "size_m", t.dimension);
-    for (int d = 0; d < t.dimension; ++d)
-        if (!(t.size[d] > 0)) s.fail("size_m", "every size must be > 0");
+    if (coupled && t.dimension != 2)
+        s.fail("lattice", "the grains are 2D sphero-polygons: a coupled run needs D2Q5");
+    if (coupled && !s.has("size_m")) {
+        s.numbers("size_m"); // the lattice covers the specimen's bounding box
+    } else {
+        t.size = read_point(s, "size_m", t.dimension);
+        for (int d = 0; d < t.dimension; ++d)
+            if (!(t.size[d] > 0)) s.fail("size_m", "every size must be > 0");
+    }
     if (s.has("origin_m"))
         t.origin = read_point(s, "origin_m", t.dimension);
     else
         s.numbers("origin_m");
     t.spacing = s.number("spacing_m", Bounds::positive());
-    for (int d = 0; d < t.dimension; ++d) {
+    for (int d = 0; d < t.dimension && t.size[0] > 0; ++d) {
         const double cells = t.size[d] / t.spacing;
         if (std::abs(cells - std::round(cells)) > 1e-6 * cells || std::round(cells) < 2)
             s.fail("spacing_m",
@@ -238,9 +273,16 @@ ThermalSpec read_thermal(Section s) {
         if (!(x >= 0 && x <= t.end_time))
             s.fail("output_times_s", fmt::format("{:g} is outside [0, end_time_s]", x));
     t.initial_temperature = s.number("initial_temperature_C", {-273.15, 1e308, true, false});
-    t.conductivity = s.number("conductivity_W_mK", Bounds::positive());
-    t.density = s.number("density_kg_m3", Bounds::positive());
-    t.heat_capacity = s.number("heat_capacity_J_kgK", Bounds::positive());
+    if (coupled) {
+        for (const char* key : {"conductivity_W_mK", "density_kg_m3", "heat_capacity_J_kgK"})
+            if (s.has(key))
+                s.fail(key, "in a coupled scenario the grains' [[material]] tables give k, rho "
+                            "and c_p (lattice cells take the material of the grain they lie in)");
+    } else {
+        t.conductivity = s.number("conductivity_W_mK", Bounds::positive());
+        t.density = s.number("density_kg_m3", Bounds::positive());
+        t.heat_capacity = s.number("heat_capacity_J_kgK", Bounds::positive());
+    }
     const std::vector<std::string> sides(kSides.begin(), kSides.begin() + 2 * t.dimension);
     if (auto b = s.optional_table("boundary")) {
         for (std::size_t i = 0; i < kSides.size(); ++i) {
@@ -295,6 +337,67 @@ ThermalSpec read_thermal(Section s) {
     return t;
 }
 
+HeatingSpec read_heating(Section s) {
+    HeatingSpec h;
+    const Bounds above_zero_kelvin{-273.15, 1e308, true, false};
+    h.initial_temperature = s.number("initial_temperature_C", above_zero_kelvin);
+    h.final_temperature = s.number("final_temperature_C", above_zero_kelvin);
+    h.duration = s.number("duration_s", 1.0, Bounds::positive());
+    s.finish();
+    return h;
+}
+
+CouplingSpec read_coupling(Section s) {
+    CouplingSpec c;
+    c.mode = s.choice("mode", {"quasi_static", "dynamic"}, "quasi_static");
+    c.increments = static_cast<int>(s.integer("increments", 50, 1, 10'000'000));
+    c.relax_tolerance = s.number("relax_tolerance", 1e-5, {0.0, 1.0, true, true});
+    c.relax_max_steps = s.integer("relax_max_steps", 100000, 1, 2'000'000'000);
+    c.relax_check_interval = s.integer("relax_check_interval_steps", 50, 1, 1'000'000);
+    c.profile_bins = static_cast<int>(s.integer("profile_bins", 0, 0, 100000));
+    s.finish();
+    return c;
+}
+
+ModulusProbeSpec read_modulus_probe(Section s, const Scenario& sc) {
+    ModulusProbeSpec p;
+    p.moving_group = s.string("moving_group");
+    const BoundarySpec* boundary = nullptr;
+    for (const auto& b : sc.boundaries)
+        if (b.group == p.moving_group) boundary = &b;
+    p.axis = s.choice("axis", {"x", "y"}, "y") == "x" ? 0 : 1;
+    if (!boundary || !(p.axis == 0 ? boundary->velocity_x : boundary->velocity_y))
+        s.fail("moving_group",
+               fmt::format("'{}' must be the group of a [[boundary]] that prescribes "
+                           "velocity_{}_m_s (the probe moves those grains)",
+                           p.moving_group, p.axis == 0 ? "x" : "y"));
+    p.strain = s.number("strain", 1e-5, {0.0, 1e-3, true, false});
+    s.finish();
+    return p;
+}
+
+/// Every material of a conduction run needs k and c_p.
+void check_thermal_materials(const Scenario& sc, Section& top) {
+    for (const auto& m : sc.materials)
+        if (m.conductivity <= 0.0 || m.heat_capacity <= 0.0)
+            top.fail("material",
+                     fmt::format("material '{}' needs conductivity_W_mK and heat_capacity_J_kgK: "
+                                 "the scenario has [thermal] heat conduction",
+                                 m.name));
+}
+
+void check_material_fractions(const Scenario& sc) {
+    for (const auto& [name, x] : sc.specimen.material_fractions) {
+        bool found = false;
+        for (const auto& m : sc.materials)
+            found |= m.name == name;
+        if (!found)
+            throw InputError(
+                fmt::format("{}: [specimen.material_fractions] {}: no [[material]] is named '{}'",
+                            sc.file, name, name));
+    }
+}
+
 } // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -302,22 +405,33 @@ Scenario load_scenario(const std::string& path) {
     Scenario sc;
     sc.file = path;
     Section top(root, path, "");
-    if (auto th = top.optional_table("thermal")) sc.thermal = read_thermal(*th);
-    if (sc.thermal && !top.has("specimen")) {
+    const bool with_specimen = top.has("specimen");
+    if (auto th = top.optional_table("thermal")) sc.thermal = read_thermal(*th, with_specimen);
+    if (sc.thermal && !with_specimen) {
         sc.has_mechanics = false;
         top.finish();
         return sc;
     }
-    if (sc.thermal)
-        top.fail("thermal",
-                 "a scenario with both [thermal] and [specimen] needs the thermo-mechanical "
-                 "coupling, which this version does not have yet; run the heat solver alone "
-                 "(no [specimen]) or the mechanics alone (no [thermal])");
-    read_run(top.table("run"), sc);
+    if (auto h = top.optional_table("heating")) {
+        if (sc.thermal)
+            h->fail("initial_temperature_C",
+                    "give either [thermal] (heat conduction) or [heating] (a prescribed uniform "
+                    "temperature), not both");
+        sc.heating = read_heating(*h);
+    }
+    if (auto c = top.optional_table("coupling")) {
+        if (!sc.thermal && !sc.heating)
+            c->fail("mode", "[coupling] needs [thermal] or [heating] to drive the temperature");
+        sc.coupling = read_coupling(*c);
+    } else if (sc.thermal || sc.heating) {
+        sc.coupling = CouplingSpec{};
+    }
+    read_run(top.table("run"), sc, sc.coupling.has_value());
     for (Section& m : top.tables("material"))
         sc.materials.push_back(read_material(m));
     if (sc.materials.empty())
         top.fail("[[material]]", "missing: define at least one [[material]] table");
+    if (sc.thermal) check_thermal_materials(sc, top);
     for (std::size_t i = 0; i < sc.materials.size(); ++i)
         for (std::size_t j = 0; j < i; ++j)
             if (sc.materials[i].name == sc.materials[j].name)
@@ -326,6 +440,7 @@ Scenario load_scenario(const std::string& path) {
     {
         Section spec = top.table("specimen");
         read_specimen(spec, sc);
+        check_material_fractions(sc);
         if (sc.specimen.material.empty()) sc.specimen.material = sc.materials.front().name;
         bool found = false;
         for (const auto& m : sc.materials)
@@ -336,7 +451,7 @@ Scenario load_scenario(const std::string& path) {
     }
     if (auto m = top.optional_table("mechanics")) read_mechanics(*m, sc);
     for (Section& g : top.tables("group")) {
-        sc.groups.push_back(read_group(g));
+        sc.groups.push_back(read_group(g, sc));
         for (std::size_t j = 0; j + 1 < sc.groups.size(); ++j)
             if (sc.groups[j].name == sc.groups.back().name)
                 g.fail("name", fmt::format("two groups are named '{}'", sc.groups.back().name));
@@ -345,6 +460,12 @@ Scenario load_scenario(const std::string& path) {
         sc.boundaries.push_back(read_boundary(b, sc));
     for (Section& p : top.tables("platen"))
         sc.platens.push_back(read_platen(p));
+    if (auto p = top.optional_table("modulus_probe")) {
+        if (!sc.coupling)
+            p->fail("moving_group", "the modulus probe belongs to a thermally coupled run "
+                                    "([thermal] or [heating])");
+        sc.modulus_probe = read_modulus_probe(*p, sc);
+    }
     if (auto s = top.optional_table("stop")) {
         sc.stop_after_peak_fraction =
             s->optional_number("after_peak_stress_fraction", {0.0, 1.0, true, true});

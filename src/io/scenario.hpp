@@ -22,6 +22,9 @@ struct SpecimenSpec {
     std::string mesh_path; ///< mesh_file: resolved against the scenario's folder
     double sweep_radius = 0;
     std::string material;
+    /// (material name, volume fraction) when grains are drawn at random ([run] seed); empty:
+    /// every grain has `material`.
+    std::vector<std::pair<std::string, double>> material_fractions;
 };
 
 struct BoundarySpec {
@@ -64,7 +67,7 @@ struct ThermalProbeSpec {
 
 struct ThermalSpec {
     int dimension = 2;
-    std::array<double, 3> size{0, 0, 0};
+    std::array<double, 3> size{0, 0, 0}; ///< zeros in a coupled scenario: the specimen's box
     std::array<double, 3> origin{0, 0, 0};
     double spacing = 0;
     std::optional<double> time_step;
@@ -73,11 +76,38 @@ struct ThermalSpec {
     double history_interval = 0;
     std::vector<double> output_times;
     double initial_temperature = 0;
-    double conductivity = 0, density = 0, heat_capacity = 0;
+    double conductivity = 0, density = 0, heat_capacity = 0; ///< heat-only runs; coupled runs
+                                                             ///< take them from the grains
     std::array<ThermalConditionSpec, 6> sides; ///< left, right, bottom, top, back, front
     std::vector<ThermalRegionSpec> regions;
     std::vector<ThermalProbeSpec> probes;
     std::vector<std::string> report_flux; ///< side names
+};
+
+/// [heating]: a prescribed uniform temperature of every grain, changing linearly from the
+/// initial to the final value over the duration (no heat conduction).
+struct HeatingSpec {
+    double initial_temperature = 0; ///< T0 (°C), the stress-free reference
+    double final_temperature = 0;   ///< (°C)
+    double duration = 1.0;          ///< (s); in quasi-static runs only a parameter of the path
+};
+
+/// [coupling]: how the mechanics follows the temperature.
+struct CouplingSpec {
+    std::string mode = "quasi_static"; ///< quasi_static | dynamic
+    int increments = 50;               ///< quasi-static: thermal increments over the run
+    double relax_tolerance = 1e-5;     ///< equilibrium when the force ratio is below this
+    long relax_max_steps = 100000;     ///< cap of DEM steps per increment (warning when hit)
+    long relax_check_interval = 50;    ///< DEM steps between equilibrium checks
+    int profile_bins = 0;              ///< bins along x of profiles.csv; 0: one per grain size
+};
+
+/// [modulus_probe]: before heating, compress the specimen elastically by moving one boundary
+/// group and measure Young's modulus on the same specimen (for σ = α ΔT E).
+struct ModulusProbeSpec {
+    std::string moving_group;
+    int axis = 1;         ///< 0 = x, 1 = y
+    double strain = 1e-5; ///< imposed compressive strain
 };
 
 struct Scenario {
@@ -85,6 +115,9 @@ struct Scenario {
     std::optional<ThermalSpec>
         thermal;               ///< [thermal]; a scenario with only this runs the heat solver alone
     bool has_mechanics = true; ///< false for a thermal-only scenario
+    std::optional<HeatingSpec> heating;   ///< [heating]
+    std::optional<CouplingSpec> coupling; ///< set when [thermal] or [heating] drives grains
+    std::optional<ModulusProbeSpec> modulus_probe;
     // [run]
     std::optional<double> time_step; ///< absent: a safe fraction of the critical step
     double time_step_fraction = 0.25;
@@ -103,6 +136,7 @@ struct Scenario {
     double verlet_skin = 0.0;
     // [[group]], [[boundary]], [[platen]]
     std::vector<specimen::GroupSelector> groups;
+    std::vector<std::pair<std::string, std::string>> group_materials; ///< (group, material)
     std::vector<BoundarySpec> boundaries;
     std::vector<PlatenSpec> platens;
     // [stop]
@@ -113,5 +147,10 @@ struct Scenario {
 };
 
 Scenario load_scenario(const std::string& path);
+
+/// True when the grains' temperatures are driven ([thermal] or [heating] with [specimen]).
+inline bool is_coupled(const Scenario& sc) {
+    return sc.has_mechanics && sc.coupling.has_value();
+}
 
 } // namespace thermodem::io

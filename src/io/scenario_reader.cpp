@@ -194,6 +194,13 @@ std::vector<std::pair<double, double>> Section::pairs(const std::string& key) {
     return out;
 }
 
+std::vector<std::string> Section::keys() const {
+    std::vector<std::string> out;
+    for (const auto& [k, v] : *table_)
+        out.emplace_back(k.str());
+    return out;
+}
+
 Section Section::table(const std::string& key) {
     auto t = optional_table(key);
     if (!t) fail(key, "missing required table");

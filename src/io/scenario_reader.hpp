@@ -52,6 +52,9 @@ class Section {
     /// Array of [a, b] number pairs; absent: empty.
     std::vector<std::pair<double, double>> pairs(const std::string& key);
 
+    /// The keys of this table, in the file's order.
+    std::vector<std::string> keys() const;
+
     Section table(const std::string& key);
     std::optional<Section> optional_table(const std::string& key);
     std::vector<Section>

@@ -110,6 +110,9 @@ void write_grains_vtu(const std::string& path, const dem::World& world) {
                [&](int i) { return fmt::format("{:.8g}", g.radius[i]); });
     data_array(o, "Int32", "broken_bonds", 1, g.size(),
                [&](int i) { return std::to_string(broken[i]); });
+    if (!g.temperature.empty())
+        data_array(o, "Float64", "temperature_C", 1, g.size(),
+                   [&](int i) { return fmt::format("{:.8g}", g.temperature[i]); });
     o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
     write_file_atomic(path, o.str());
 }

@@ -10,7 +10,8 @@
 namespace thermodem::io {
 
 /// Writes grains (.vtu, VTK_POLYGON cells) with fields grain_id, material, velocity,
-/// angular_velocity, stress (Love–Weber, 3×3 tensor), sweep_radius, broken_bonds.
+/// angular_velocity, stress (Love–Weber, 3×3 tensor), sweep_radius, broken_bonds, and
+/// temperature_C in thermally coupled runs.
 void write_grains_vtu(const std::string& path, const dem::World& world);
 /// Writes the cracks so far (.vtu, VTK_VERTEX cells) with fields mode (0 tensile, 1 shear),
 /// time_s, step, grain_a, grain_b.

@@ -1,5 +1,6 @@
 #include "measure/measurements.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 
@@ -30,15 +31,13 @@ std::vector<Mat2> grain_stresses(const dem::World& world) {
     }
     const double t = world.config().thickness;
     for (int i = 0; i < g.size(); ++i) {
-        const Mat2 s = sigma[i] / (g.area[i] * t);
+        const Mat2 s = sigma[i] / (g.cell_area[i] * t);
         sigma[i] = 0.5 * (s + s.transpose());
     }
     return sigma;
 }
 
-namespace {
-
-double unbalanced_force_ratio(const dem::World& world) {
+ForceBalance force_balance(const dem::World& world) {
     const dem::Grains& g = world.grains();
     double net = 0.0;
     int free_grains = 0;
@@ -72,8 +71,39 @@ double unbalanced_force_ratio(const dem::World& world) {
             total += p.force[k].norm();
             ++count;
         }
-    if (free_grains == 0 || count == 0 || total == 0.0) return 0.0;
-    return (net / free_grains) / (total / count);
+    return {free_grains ? net / free_grains : 0.0, count ? total / count : 0.0};
+}
+
+Mat2 affine_strain(const std::vector<Vec2>& reference, const std::vector<Vec2>& current) {
+    // Least squares x = F X + c: with X, x centred on their means, F = (Σ x Xᵀ)(Σ X Xᵀ)⁻¹.
+    const std::size_t n = reference.size();
+    Vec2 mean_ref = Vec2::Zero(), mean_cur = Vec2::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+        mean_ref += reference[i] / static_cast<double>(n);
+        mean_cur += current[i] / static_cast<double>(n);
+    }
+    Mat2 xX = Mat2::Zero(), XX = Mat2::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 X = reference[i] - mean_ref, x = current[i] - mean_cur;
+        xX += x * X.transpose();
+        XX += X * X.transpose();
+    }
+    const Mat2 F = xX * XX.inverse();
+    return 0.5 * (F + F.transpose()) - Mat2::Identity();
+}
+
+Vec2 group_force(const dem::World& world, const std::vector<int>& grains) {
+    Vec2 f = Vec2::Zero();
+    for (int g : grains)
+        f += world.grains().force[g];
+    return f;
+}
+
+namespace {
+
+double unbalanced_force_ratio(const dem::World& world) {
+    const ForceBalance b = force_balance(world);
+    return b.mean_interaction > 0.0 ? b.mean_unbalanced / b.mean_interaction : 0.0;
 }
 
 } // namespace
@@ -97,8 +127,9 @@ Snapshot snapshot(const dem::World& world) {
     double volume = 0.0;
     s.mean_stress = Mat2::Zero();
     for (int i = 0; i < g.size(); ++i) {
-        s.mean_stress += sigma[i] * g.area[i];
-        volume += g.area[i];
+        if (g.dof_mask[i] != dem::kFree) continue; // the support's reaction is not in σ
+        s.mean_stress += sigma[i] * g.cell_area[i];
+        volume += g.cell_area[i];
     }
     if (volume > 0.0) s.mean_stress /= volume;
 

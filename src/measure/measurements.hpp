@@ -27,15 +27,32 @@ struct Snapshot {
     int bonds_intact;
     int cracks_tensile;
     int cracks_shear;
-    Mat2 mean_stress; ///< volume average of the grain stresses (Pa), tension > 0
+    Mat2 mean_stress; ///< volume average of the stresses of grains without prescribed motion
+                      ///< (a held grain's support reaction is not an interaction) (Pa), tension > 0
     std::vector<PlatenReading> platens;
     double axial_strain; ///< between the first two platens, compression > 0; NaN if none
 };
 
 Snapshot snapshot(const dem::World& world);
 
+struct ForceBalance {
+    double mean_unbalanced;  ///< mean |net force| over the free degrees of freedom of grains (N)
+    double mean_interaction; ///< mean |force| over touching contacts and intact bonds (N)
+};
+ForceBalance force_balance(const dem::World& world);
+
+/// Best-fit homogeneous strain ε = ½(F + Fᵀ) − I of the map X → x = F X + c that takes the
+/// reference grain centres to the current ones (least squares; needs 3 non-collinear grains).
+Mat2 affine_strain(const std::vector<Vec2>& reference, const std::vector<Vec2>& current);
+
+/// Sum of the interaction forces on the given grains (N): for a prescribed boundary group, the
+/// force the rest of the specimen exerts on it (the opposite of the support's reaction).
+Vec2 group_force(const dem::World& world, const std::vector<int>& grains);
+
 /// Love–Weber stress of each grain, σ = (1/V) Σ_c (x_c − x) ⊗ f_c over its contacts, bonds and
-/// platen contacts, with V = A t (Pa, tension positive).
+/// platen contacts, with V = A_cell t, A_cell the grain's tessellation cell (its share of the
+/// specimen, pores included, so that volume averages are averages over the specimen)
+/// (Pa, tension positive).
 std::vector<Mat2> grain_stresses(const dem::World& world);
 
 } // namespace thermodem::measure

@@ -73,7 +73,8 @@ Specimen build_specimen(const Tessellation& tess, double sweep_radius) {
         g.sweep_radius = sweep_radius;
         g.area = mp.area;
         g.polar_moment = mp.polar_moment;
-        g.characteristic_length = 2.0 * geometry::signed_area(cell) / geometry::perimeter(cell);
+        g.cell_area = geometry::signed_area(cell);
+        g.characteristic_length = 2.0 * g.cell_area / geometry::perimeter(cell);
         g.physical_group = tess.cell_group[c];
         spec.grains.push_back(std::move(g));
     }

@@ -15,6 +15,7 @@ struct GrainShape {
     double sweep_radius;          ///< r0 (m)
     double area;                  ///< sphero-polygon area A_core + P r + π r² (m²)
     double polar_moment;          ///< ∫|x - c|² dA (m⁴)
+    double cell_area;             ///< area of the uneroded tessellation cell (m²)
     double characteristic_length; ///< L_c = 2A/P of the uneroded cell (m), Eq. 8
     int physical_group;           ///< index into Specimen::physical_groups, -1 when none
 };

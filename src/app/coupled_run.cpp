@@ -1,0 +1,674 @@
+#include "app/coupled_run.hpp"
+
+#include "app/lattice_setup.hpp"
+#include "common/errors.hpp"
+#include "coupling/grain_lattice_map.hpp"
+#include "coupling/relaxation.hpp"
+#include "coupling/thermal_expansion.hpp"
+#include "io/output.hpp"
+#include "measure/measurements.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <omp.h>
+#include <sstream>
+
+namespace thermodem::app {
+
+namespace {
+
+using coupling::Lattice2D;
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t) {
+    return std::chrono::duration<double>(clock_type::now() - t).count();
+}
+
+const dem::Material& specimen_material(const io::Scenario& sc) {
+    for (const auto& m : sc.materials)
+        if (m.name == sc.specimen.material) return m;
+    return sc.materials.front();
+}
+
+/// The lattice box: [thermal] size_m/origin_m, or the specimen's bounding box.
+void lattice_box(const io::Scenario& sc, const PreparedWorld& p, std::array<double, 3>& origin,
+                 std::array<int, 3>& cells) {
+    const io::ThermalSpec& t = *sc.thermal;
+    std::array<double, 3> size = t.size;
+    origin = t.origin;
+    if (size[0] == 0.0) {
+        origin = {p.lower.x(), p.lower.y(), 0.0};
+        size = {p.upper.x() - p.lower.x(), p.upper.y() - p.lower.y(), 0.0};
+        for (int d = 0; d < 2; ++d) {
+            const double n = size[d] / t.spacing;
+            if (std::abs(n - std::round(n)) > 1e-6 * n || std::round(n) < 2)
+                throw InputError(fmt::format(
+                    "{}: [thermal] spacing_m: the specimen's box is {:g} x {:g} m, not a whole "
+                    "number (>= 2) of spacings {:g} m in each direction; choose a spacing that "
+                    "divides both, or give size_m and origin_m",
+                    sc.file, size[0], size[1], t.spacing));
+        }
+    }
+    cells = {1, 1, 1};
+    for (int d = 0; d < 2; ++d)
+        cells[d] = static_cast<int>(std::lround(size[d] / t.spacing));
+}
+
+/// The coupled lattice: each cell takes the material of the grain it lies in (cells outside
+/// the specimen are void, insulated), then the [thermal] sides and regions. With
+/// `dem_time_step` (dynamic mode) the thermal step is rounded to a whole number of DEM steps.
+std::unique_ptr<Lattice2D> build_coupled_lattice(const io::Scenario& sc, const PreparedWorld& p,
+                                                 std::optional<double> dem_time_step) {
+    const io::ThermalSpec& t = *sc.thermal;
+    std::array<double, 3> origin;
+    std::array<int, 3> cells;
+    lattice_box(sc, p, origin, cells);
+    ThermalRange range{1e300, 0.0, 1e300};
+    for (const auto& m : sc.materials) {
+        range.k_min = std::min(range.k_min, m.conductivity);
+        range.k_max = std::max(range.k_max, m.conductivity);
+        range.c0 = std::min(range.c0, m.density * m.heat_capacity);
+    }
+    double dt = thermal_time_step<lbm::D2Q5>(sc, range, t.time_step);
+    if (dem_time_step) {
+        dt = std::max(1.0, std::round(dt / *dem_time_step)) * *dem_time_step;
+        dt = thermal_time_step<lbm::D2Q5>(sc, range, dt);
+    }
+    auto lat = std::make_unique<Lattice2D>(cells, t.spacing, origin, dt, t.initial_temperature);
+    const dem::Material& first = specimen_material(sc);
+    lat->set_uniform_material(first.conductivity / (first.density * first.heat_capacity),
+                              first.density * first.heat_capacity);
+    const dem::Grains& g = p.world->grains();
+    const std::vector<int> owner = coupling::cell_owners(g, *lat, 0.5 * t.spacing);
+    lbm::BoundaryCondition surface;
+    surface.name = "specimen surface";
+    const int surface_id = lat->add_condition(surface);
+    for (int c = 0; c < lat->cell_count(); ++c) {
+        if (owner[c] < 0) {
+            lat->set_void(c, surface_id);
+            continue;
+        }
+        const dem::Material& m = sc.materials[g.material[owner[c]]];
+        const double capacity = m.density * m.heat_capacity;
+        lat->set_cell_material(c, m.conductivity / capacity, capacity);
+    }
+    apply_sides_and_regions(sc, *lat);
+    lat->finalize();
+    return lat;
+}
+
+/// What drives the grains' temperatures: the heat lattice or the prescribed uniform heating.
+class TemperatureDriver {
+  public:
+    TemperatureDriver(const io::Scenario& sc, const PreparedWorld& p,
+                      std::optional<double> dem_time_step)
+        : sc_(sc) {
+        if (sc.thermal) lattice_ = build_coupled_lattice(sc, p, dem_time_step);
+    }
+
+    Lattice2D* lattice() const { return lattice_.get(); }
+    double reference_temperature() const {
+        return sc_.thermal ? sc_.thermal->initial_temperature : sc_.heating->initial_temperature;
+    }
+    double end_time() const { return sc_.thermal ? sc_.thermal->end_time : sc_.heating->duration; }
+    double time() const { return time_; }
+    /// Time step of the temperature field (s): the lattice's, or 0 (continuous) for heating.
+    double time_step() const { return lattice_ ? lattice_->time_step() : 0.0; }
+
+    /// Advances the field to time t (the lattice by whole steps, to the step nearest t) and
+    /// writes every grain's temperature.
+    void advance_to(double t, dem::Grains& grains) {
+        if (lattice_) {
+            const long target = std::lround(t / lattice_->time_step());
+            while (lattice_->steps() < target)
+                lattice_->step();
+            time_ = lattice_->time();
+            coupling::project_temperatures(grains, *lattice_);
+            return;
+        }
+        time_ = t;
+        const io::HeatingSpec& h = *sc_.heating;
+        const double s = std::clamp(t / h.duration, 0.0, 1.0);
+        grains.temperature.assign(grains.size(),
+                                  h.initial_temperature +
+                                      s * (h.final_temperature - h.initial_temperature));
+    }
+
+  private:
+    const io::Scenario& sc_;
+    std::unique_ptr<Lattice2D> lattice_;
+    double time_ = 0.0;
+};
+
+/// Profiles along x (the paper's Figs. 7, 8, 10): grains binned by their reference centre.
+class ProfileTable {
+  public:
+    ProfileTable(const PreparedWorld& p, int bins_requested) : lower_(p.lower), upper_(p.upper) {
+        const dem::Grains& g = p.world->grains();
+        double area = 0.0;
+        for (int i = 0; i < g.size(); ++i)
+            area += g.area[i] / g.size();
+        const double width = upper_.x() - lower_.x();
+        bins_ = bins_requested > 0
+                    ? bins_requested
+                    : std::max(1, static_cast<int>(std::lround(width / std::sqrt(area))));
+        bin_of_.resize(g.size());
+        for (int i = 0; i < g.size(); ++i)
+            bin_of_[i] = std::clamp(
+                static_cast<int>((g.position[i].x() - lower_.x()) / width * bins_), 0, bins_ - 1);
+        text_ << "time_s,fourier_number,x_m,grains,temperature_C,lattice_temperature_C,"
+                 "stress_xx_Pa,stress_yy_Pa,stress_xy_Pa\n";
+    }
+
+    void add(double time, double fourier, const dem::World& world, const Lattice2D* lattice) {
+        const dem::Grains& g = world.grains();
+        const std::vector<Mat2> sigma = measure::grain_stresses(world);
+        std::vector<double> area(bins_, 0.0), temperature(bins_, 0.0);
+        std::vector<Mat2> stress(bins_, Mat2::Zero());
+        std::vector<int> count(bins_, 0);
+        for (int i = 0; i < g.size(); ++i) {
+            if (g.dof_mask[i] != dem::kFree) continue; // held grains miss their reaction
+            const int b = bin_of_[i];
+            area[b] += g.cell_area[i];
+            temperature[b] += g.cell_area[i] * g.temperature[i];
+            stress[b] += g.cell_area[i] * sigma[i];
+            ++count[b];
+        }
+        const double width = (upper_.x() - lower_.x()) / bins_;
+        const double y_mid = 0.5 * (lower_.y() + upper_.y());
+        for (int b = 0; b < bins_; ++b) {
+            if (count[b] == 0) continue;
+            const double x = lower_.x() + (b + 0.5) * width;
+            const double lattice_t = lattice ? lattice->temperature_at({x, y_mid, 0.0})
+                                             : std::numeric_limits<double>::quiet_NaN();
+            const Mat2 s = stress[b] / area[b];
+            text_ << fmt::format("{},{},{},{},{},{},{},{},{}\n", time, fourier, x, count[b],
+                                 temperature[b] / area[b], lattice_t, s(0, 0), s(1, 1), s(0, 1));
+        }
+    }
+    std::string text() const { return text_.str(); }
+
+  private:
+    Vec2 lower_, upper_;
+    int bins_;
+    std::vector<int> bin_of_;
+    std::ostringstream text_;
+};
+
+struct ProbeResult {
+    double modulus = std::numeric_limits<double>::quiet_NaN(); ///< E (Pa)
+    double stress = 0.0;                                       ///< compressive stress (Pa)
+    long steps = 0;
+    bool converged = true;
+};
+
+class CoupledRun {
+  public:
+    CoupledRun(const io::Scenario& sc, const RunOptions& options)
+        : sc_(sc), options_(options), start_(clock_type::now()), out_(options.out_dir),
+          prepared_(prepare_world(sc)), world_(*prepared_.world),
+          driver_(sc, prepared_,
+                  dynamic() ? std::optional(world_.config().time_step) : std::nullopt),
+          profiles_(prepared_, sc.coupling->profile_bins) {
+        settings_.tolerance = sc.coupling->relax_tolerance;
+        settings_.max_steps = sc.coupling->relax_max_steps;
+        settings_.check_interval = sc.coupling->relax_check_interval;
+        for (const auto& b : sc.boundaries)
+            if (std::find(boundary_groups_.begin(), boundary_groups_.end(), b.group) ==
+                boundary_groups_.end())
+                boundary_groups_.push_back(b.group);
+        reference_positions_ = world_.grains().position;
+        const dem::Material& m = specimen_material(sc);
+        if (driver_.lattice()) {
+            capacity_ = m.density * m.heat_capacity;
+            diffusivity_ = m.conductivity / capacity_;
+            length_ = driver_.lattice()->cells()[0] * driver_.lattice()->spacing();
+        }
+        for (const auto& p : world_.platens())
+            if (!dynamic() && p.velocity.norm() > 0.0)
+                throw InputError(fmt::format(
+                    "{}: [[platen]] {}: a quasi-static coupled run needs platens at rest "
+                    "(speed_m_s = 0); use [coupling] mode = \"dynamic\" for moving platens",
+                    sc.file, p.name));
+    }
+
+    int run() {
+        if (options_.threads > 0) omp_set_num_threads(options_.threads);
+        log_setup();
+        driver_.advance_to(0.0, world_.grains());
+        coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
+                                          driver_.reference_temperature());
+        world_.step(); // fills the contact lists and the forces of the reference state
+        if (sc_.modulus_probe) probe_ = probe_modulus();
+        out_.history_header(columns());
+        record(0, {});
+        output_snapshot();
+        if (dynamic())
+            run_dynamic();
+        else
+            run_quasi_static();
+        finish();
+        return 0;
+    }
+
+  private:
+    bool dynamic() const { return sc_.coupling->mode == "dynamic"; }
+    double fourier(double t) const {
+        return length_ > 0 ? t * diffusivity_ / (length_ * length_) : 0;
+    }
+
+    void log(const std::string& line, bool also_stderr = false) {
+        out_.log(line);
+        if (also_stderr && options_.progress) fmt::print(stderr, "{}\n", line);
+    }
+
+    void log_setup() {
+        log(fmt::format("thermodem {} run {} -> {} (coupled, {})", THERMODEM_VERSION, sc_.file,
+                        options_.out_dir, sc_.coupling->mode));
+        log(fmt::format("specimen: {} -> {} grains, {} bonds", prepared_.specimen_source,
+                        world_.grains().size(), world_.bonds().size()));
+        for (std::size_t m = 0; m < sc_.materials.size(); ++m)
+            log(fmt::format("material {}: area fraction {:.4f}, alpha {:g} 1/K",
+                            sc_.materials[m].name, prepared_.material_fractions[m],
+                            sc_.materials[m].thermal_expansion));
+        log(fmt::format("DEM time step {:.4g} s (critical {:.4g} s); {} threads",
+                        world_.config().time_step, prepared_.critical_time_step,
+                        omp_get_max_threads()));
+        if (driver_.lattice()) log(describe_lattice(*driver_.lattice()));
+    }
+
+    /// Mean position of a group's grains along an axis (m).
+    double group_centre(const std::vector<int>& grains, int axis) const {
+        double c = 0.0;
+        for (int g : grains)
+            c += world_.grains().position[g][axis] / grains.size();
+        return c;
+    }
+
+    /// Length the probe strain refers to: from the moving group's centre to the centre of the
+    /// other groups held along the same axis (the constrained length of the specimen), or
+    /// the specimen's extent when no other group is held.
+    double probe_length(const io::ModulusProbeSpec& p) const {
+        const double moving = group_centre(prepared_.groups.at(p.moving_group), p.axis);
+        std::vector<int> held;
+        for (const auto& b : sc_.boundaries)
+            if (b.group != p.moving_group && (p.axis == 0 ? b.velocity_x : b.velocity_y))
+                for (int g : prepared_.groups.at(b.group))
+                    held.push_back(g);
+        if (held.empty()) return prepared_.upper[p.axis] - prepared_.lower[p.axis];
+        return std::abs(moving - group_centre(held, p.axis));
+    }
+
+    /// Elastic compression of the same specimen by moving one boundary group: E = σ / ε with
+    /// σ the group's reaction over the specimen's cross-section (width × thickness).
+    ProbeResult probe_modulus() {
+        const io::ModulusProbeSpec& p = *sc_.modulus_probe;
+        const std::vector<int>& moving = prepared_.groups.at(p.moving_group);
+        const int axis = p.axis;
+        const double centre = 0.5 * (prepared_.lower[axis] + prepared_.upper[axis]);
+        const double toward = centre > group_centre(moving, axis) ? 1.0 : -1.0;
+        const double length = probe_length(p);
+        Vec2 shift = Vec2::Zero();
+        shift[axis] = toward * p.strain * length;
+
+        ProbeResult r;
+        world_.displace(moving, shift);
+        const coupling::RelaxationResult loaded = coupling::relax(world_, settings_);
+        const double force = -toward * measure::group_force(world_, moving)[axis];
+        const double width = (prepared_.upper - prepared_.lower)[1 - axis];
+        r.stress = force / (width * world_.config().thickness);
+        r.modulus = r.stress / p.strain;
+        const double loaded_force = measure::force_balance(world_).mean_interaction;
+        world_.displace(moving, -shift);
+        const coupling::RelaxationResult unloaded =
+            coupling::relax(world_, settings_, loaded_force);
+        r.steps = loaded.steps + unloaded.steps;
+        r.converged = loaded.converged && unloaded.converged;
+        log(fmt::format("modulus probe: strain {:g} along {} over {:g} m by group '{}': stress "
+                        "{:.6g} Pa, E = {:.6g} Pa ({} DEM steps{})",
+                        p.strain, axis == 0 ? "x" : "y", length, p.moving_group, r.stress,
+                        r.modulus, r.steps, r.converged ? "" : ", NOT in equilibrium"),
+            true);
+        return r;
+    }
+
+    std::vector<std::string> columns() const {
+        std::vector<std::string> c = {"increment",         "time_s",
+                                      "fourier_number",    "dem_steps",
+                                      "relax_steps",       "equilibrium_ratio",
+                                      "in_equilibrium",    "temperature_mean_C",
+                                      "temperature_min_C", "temperature_max_C",
+                                      "kinetic_energy_J",  "contacts_touching",
+                                      "bonds_intact",      "cracks_tensile",
+                                      "cracks_shear",      "stress_xx_Pa",
+                                      "stress_yy_Pa",      "stress_xy_Pa",
+                                      "strain_xx",         "strain_yy",
+                                      "strain_xy"};
+        for (const std::string& g : boundary_groups_) {
+            c.push_back(fmt::format("boundary_{}_force_x_N", g));
+            c.push_back(fmt::format("boundary_{}_force_y_N", g));
+        }
+        if (const Lattice2D* lat = driver_.lattice()) {
+            (void)lat;
+            for (const auto& p : sc_.thermal->probes)
+                c.push_back(fmt::format("probe_{}_C", p.name));
+        }
+        return c;
+    }
+
+    void record(long relax_steps, const coupling::RelaxationResult& relax) {
+        const dem::Grains& g = world_.grains();
+        const measure::Snapshot s = measure::snapshot(world_);
+        double t_mean = 0.0, t_min = 1e300, t_max = -1e300, area = 0.0;
+        for (int i = 0; i < g.size(); ++i) {
+            t_mean += g.area[i] * g.temperature[i];
+            area += g.area[i];
+            t_min = std::min(t_min, g.temperature[i]);
+            t_max = std::max(t_max, g.temperature[i]);
+        }
+        const Mat2 strain = measure::affine_strain(reference_positions_, g.position);
+        std::vector<double> v = {static_cast<double>(increment_),
+                                 driver_.time(),
+                                 fourier(driver_.time()),
+                                 static_cast<double>(world_.step_count()),
+                                 static_cast<double>(relax_steps),
+                                 relax.ratio,
+                                 relax.converged || relax_steps == 0 ? 1.0 : 0.0,
+                                 t_mean / area,
+                                 t_min,
+                                 t_max,
+                                 s.kinetic_energy,
+                                 static_cast<double>(s.contacts_touching),
+                                 static_cast<double>(s.bonds_intact),
+                                 static_cast<double>(s.cracks_tensile),
+                                 static_cast<double>(s.cracks_shear),
+                                 s.mean_stress(0, 0),
+                                 s.mean_stress(1, 1),
+                                 s.mean_stress(0, 1),
+                                 strain(0, 0),
+                                 strain(1, 1),
+                                 strain(0, 1)};
+        for (const std::string& name : boundary_groups_) {
+            const Vec2 f = measure::group_force(world_, prepared_.groups.at(name));
+            v.push_back(f.x());
+            v.push_back(f.y());
+        }
+        if (const Lattice2D* lat = driver_.lattice())
+            for (const auto& p : sc_.thermal->probes)
+                v.push_back(lat->temperature_at(p.position));
+        out_.history_row(v);
+    }
+
+    /// Profiles, grains and lattice VTK at an output time.
+    void output_snapshot() {
+        profiles_.add(driver_.time(), fourier(driver_.time()), world_, driver_.lattice());
+        out_.vtk(world_, driver_.time());
+        if (const Lattice2D* lat = driver_.lattice())
+            out_.lattice_vtk(driver_.time(), lat->cells(), lat->centre(0), lat->spacing(),
+                             lat->temperatures());
+    }
+
+    /// Output times of the run: [thermal] output_times_s (or the end for [heating]).
+    std::vector<double> output_times() const {
+        std::vector<double> t;
+        if (sc_.thermal) t = sc_.thermal->output_times;
+        if (t.empty()) t = {driver_.end_time()};
+        std::sort(t.begin(), t.end());
+        return t;
+    }
+
+    /// Snaps t to the temperature field's step (the lattice advances in whole steps).
+    double on_thermal_step(double t) const {
+        const double dt = driver_.time_step();
+        return dt > 0.0 ? std::round(t / dt) * dt : t;
+    }
+
+    // -------------------------------------------------------------------------------------
+    // Quasi-static coupling: for each thermal increment
+    //   1. advance the temperature field to the increment's end time,
+    //   2. project it to the grains and set their sweep radii (Eq. 8),
+    //   3. relax the mechanics until equilibrium (or the step cap: a warning),
+    //   4. record the equilibrium state (history row; profiles and VTK at output times).
+    // -------------------------------------------------------------------------------------
+    void run_quasi_static() {
+        const double end = driver_.end_time();
+        const std::vector<double> outputs = output_times();
+        std::vector<double> times;
+        for (int k = 1; k <= sc_.coupling->increments; ++k)
+            times.push_back(on_thermal_step(end * k / sc_.coupling->increments));
+        for (double t : outputs)
+            if (t > 0.0) times.push_back(on_thermal_step(t));
+        std::sort(times.begin(), times.end());
+        times.erase(std::unique(times.begin(), times.end()), times.end());
+        std::size_t next_output = 0;
+        while (next_output < outputs.size() && on_thermal_step(outputs[next_output]) <= 0.0)
+            ++next_output; // the state at t = 0 was written already
+        auto last_progress = clock_type::now();
+        for (double t : times) {
+            if (world_.step_count() >= sc_.steps) {
+                stop_reason_ = "steps";
+                break;
+            }
+            ++increment_;
+            const auto thermal_start = clock_type::now();
+            driver_.advance_to(t, world_.grains());
+            coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
+                                              driver_.reference_temperature());
+            thermal_wall_ += seconds_since(thermal_start);
+            const coupling::RelaxationResult r = coupling::relax(world_, settings_);
+            note_relaxation(r);
+            record(r.steps, r);
+            while (next_output < outputs.size() && on_thermal_step(outputs[next_output]) <= t) {
+                output_snapshot();
+                ++next_output;
+            }
+            if (options_.progress && seconds_since(last_progress) > 2.0) {
+                progress(increment_, static_cast<long>(times.size()));
+                last_progress = clock_type::now();
+            }
+        }
+    }
+
+    void note_relaxation(const coupling::RelaxationResult& r) {
+        relax_steps_total_ += r.steps;
+        relax_steps_max_ = std::max(relax_steps_max_, r.steps);
+        if (r.converged) return;
+        ++capped_;
+        log(fmt::format("warning: increment {} (t = {:.6g} s) not in equilibrium after {} DEM "
+                        "steps: ratio {:.3g} > relax_tolerance {:g}; raise [coupling] "
+                        "relax_max_steps or use more increments",
+                        increment_, driver_.time(), r.steps, r.ratio, settings_.tolerance),
+            true);
+    }
+
+    void progress(long done, long total) {
+        const double elapsed = seconds_since(start_);
+        log(fmt::format("increment {}/{}, t = {:.6g} s, {} DEM steps, {} cracks, {:.0f} s left",
+                        done, total, driver_.time(), world_.step_count(), world_.cracks().size(),
+                        elapsed / done * (total - done)),
+            true);
+    }
+
+    // -------------------------------------------------------------------------------------
+    // Dynamic coupling, one clock: every DEM step advances the mechanics by Δt; every n-th
+    // step (n Δt = the lattice step) the lattice advances and the grains take its
+    // temperature. Uniform heating updates the temperature every step.
+    // -------------------------------------------------------------------------------------
+    void run_dynamic() {
+        const double dt = world_.config().time_step;
+        const long every =
+            driver_.lattice() ? std::max(1L, std::lround(driver_.time_step() / dt)) : 1L;
+        const long total = std::min(sc_.steps, std::lround(driver_.end_time() / dt));
+        const std::vector<double> outputs = output_times();
+        std::size_t next_output = 0;
+        while (next_output < outputs.size() && outputs[next_output] <= 0.0)
+            ++next_output;
+        auto last_progress = clock_type::now();
+        for (long step = 1; step <= total; ++step) {
+            world_.step();
+            if (step % every == 0) {
+                const auto thermal_start = clock_type::now();
+                driver_.advance_to(step * dt, world_.grains());
+                coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
+                                                  driver_.reference_temperature());
+                thermal_wall_ += seconds_since(thermal_start);
+            }
+            if (step % sc_.output_interval == 0 || step == total) {
+                ++increment_;
+                record(0, {});
+            }
+            while (next_output < outputs.size() && outputs[next_output] <= step * dt + 0.5 * dt) {
+                output_snapshot();
+                ++next_output;
+            }
+            if (options_.progress && seconds_since(last_progress) > 2.0) {
+                progress(step, total);
+                last_progress = clock_type::now();
+            }
+        }
+        if (total < std::lround(driver_.end_time() / dt)) stop_reason_ = "steps";
+    }
+
+    nlohmann::json summary(double wall) const {
+        nlohmann::json materials = nlohmann::json::array();
+        for (std::size_t m = 0; m < sc_.materials.size(); ++m) {
+            const dem::Material& mat = sc_.materials[m];
+            materials.push_back({{"name", mat.name},
+                                 {"area_fraction", prepared_.material_fractions[m]},
+                                 {"thermal_expansion_per_K", mat.thermal_expansion},
+                                 {"conductivity_W_mK", mat.conductivity},
+                                 {"heat_capacity_J_kgK", mat.heat_capacity},
+                                 {"density_kg_m3", mat.density}});
+        }
+        const measure::Snapshot last = measure::snapshot(world_);
+        nlohmann::json j = {
+            {"scenario", sc_.file},
+            {"version", THERMODEM_VERSION},
+            {"kind", "coupled"},
+            {"mode", sc_.coupling->mode},
+            {"grains", world_.grains().size()},
+            {"bonds", world_.bonds().size()},
+            {"bonds_broken", world_.bonds().size() - world_.bonds_intact()},
+            {"cracks_tensile", last.cracks_tensile},
+            {"cracks_shear", last.cracks_shear},
+            {"increments", increment_},
+            {"dem_steps", world_.step_count()},
+            {"increments_not_in_equilibrium", capped_},
+            {"relax_steps_max", relax_steps_max_},
+            {"relax_steps_mean", increment_ > 0 && !dynamic()
+                                     ? static_cast<double>(relax_steps_total_) / increment_
+                                     : 0.0},
+            {"relax_tolerance", settings_.tolerance},
+            {"stop_reason", stop_reason_},
+            {"simulated_time_s", driver_.time()},
+            {"time_step_s", world_.config().time_step},
+            {"critical_time_step_s", prepared_.critical_time_step},
+            {"reference_temperature_C", driver_.reference_temperature()},
+            {"materials", materials},
+            {"threads", omp_get_max_threads()},
+            {"wall_time_s", wall},
+            {"wall_time_thermal_s", thermal_wall_},
+            {"youngs_modulus_Pa", nlohmann::json()},
+        };
+        if (sc_.modulus_probe) {
+            j["youngs_modulus_Pa"] =
+                std::isfinite(probe_.modulus) ? nlohmann::json(probe_.modulus) : nlohmann::json();
+            j["modulus_probe"] = {{"group", sc_.modulus_probe->moving_group},
+                                  {"axis", sc_.modulus_probe->axis == 0 ? "x" : "y"},
+                                  {"strain", sc_.modulus_probe->strain},
+                                  {"stress_Pa", probe_.stress},
+                                  {"dem_steps", probe_.steps},
+                                  {"in_equilibrium", probe_.converged}};
+        }
+        if (const Lattice2D* lat = driver_.lattice()) {
+            nlohmann::json sides = nlohmann::json::object();
+            for (int s = 0; s < 4; ++s)
+                sides[kLatticeSideNames[s]] = thermal_condition_json(sc_.thermal->sides[s]);
+            j["thermal"] = {{"lattice", "D2Q5"},
+                            {"cells", {lat->cells()[0], lat->cells()[1]}},
+                            {"spacing_m", lat->spacing()},
+                            {"origin_m", {lat->origin()[0], lat->origin()[1]}},
+                            {"time_step_s", lat->time_step()},
+                            {"tau_min", lat->min_tau()},
+                            {"tau_max", lat->max_tau()},
+                            {"steps", lat->steps()},
+                            {"diffusivity_m2_s", diffusivity_},
+                            {"heat_capacity_per_volume_J_m3K", capacity_},
+                            {"length_m", length_},
+                            {"initial_temperature_C", sc_.thermal->initial_temperature},
+                            {"sides", sides}};
+        } else {
+            j["heating"] = {{"initial_temperature_C", sc_.heating->initial_temperature},
+                            {"final_temperature_C", sc_.heating->final_temperature},
+                            {"duration_s", sc_.heating->duration}};
+        }
+        return j;
+    }
+
+    void finish() {
+        if (stop_reason_ == "steps")
+            log(fmt::format("warning: stopped at the [run] steps cap ({} DEM steps) at t = {:.6g} "
+                            "s, before the end of the thermal run",
+                            world_.step_count(), driver_.time()),
+                true);
+        const double wall = seconds_since(start_);
+        out_.write_text("profiles.csv", profiles_.text());
+        out_.finish(world_, summary(wall));
+        log(fmt::format("done: {} increments, {} DEM steps in {:.1f} s ({:.1f} s thermal), {} "
+                        "bonds broken",
+                        increment_, world_.step_count(), wall, thermal_wall_,
+                        world_.bonds().size() - world_.bonds_intact()));
+        if (options_.progress)
+            fmt::print(stderr, "done: {} increments, {} DEM steps, results in {}\n", increment_,
+                       world_.step_count(), options_.out_dir);
+        if (options_.figures && sc_.figures && make_figures(options_.out_dir) != 0)
+            fmt::print(stderr, "warning: making the figures failed; the results are complete\n");
+    }
+
+    const io::Scenario& sc_;
+    RunOptions options_;
+    clock_type::time_point start_;
+    io::RunOutput out_;
+    PreparedWorld prepared_;
+    dem::World& world_;
+    TemperatureDriver driver_;
+    ProfileTable profiles_;
+    coupling::RelaxationSettings settings_;
+    std::vector<std::string> boundary_groups_;
+    std::vector<Vec2> reference_positions_;
+    ProbeResult probe_;
+    double diffusivity_ = 0.0, capacity_ = 0.0, length_ = 0.0; ///< of the specimen's material
+    long increment_ = 0;
+    long relax_steps_total_ = 0, relax_steps_max_ = 0;
+    int capped_ = 0;
+    double thermal_wall_ = 0.0;
+    std::string stop_reason_ = "end_time";
+};
+
+} // namespace
+
+int run_coupled(const io::Scenario& sc, const RunOptions& options) {
+    CoupledRun run(sc, options);
+    return run.run();
+}
+
+std::string check_coupled(const io::Scenario& sc) {
+    const PreparedWorld p = prepare_world(sc);
+    std::string text =
+        fmt::format("{} grains, {} bonds, DEM time step {:.4g} s (critical {:.4g} s), "
+                    "coupling {}",
+                    p.world->grains().size(), p.world->bonds().size(), p.world->config().time_step,
+                    p.critical_time_step, sc.coupling->mode);
+    if (sc.thermal) {
+        const bool dynamic = sc.coupling->mode == "dynamic";
+        const auto lat = build_coupled_lattice(
+            sc, p, dynamic ? std::optional(p.world->config().time_step) : std::nullopt);
+        text += "; " + describe_lattice(*lat);
+    }
+    return text;
+}
+
+} // namespace thermodem::app

@@ -1,0 +1,51 @@
+#include "coupling/relaxation.hpp"
+
+#include "measure/measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace thermodem::coupling {
+
+double thermal_reference_force(const dem::World& world) {
+    const dem::Grains& g = world.grains();
+    const dem::Bonds& b = world.bonds();
+    double sum = 0.0;
+    int count = 0;
+    for (int k = 0; k < b.size(); ++k) {
+        if (b.broken[k]) continue;
+        const int a = b.grain_a[k], c = b.grain_b[k];
+        const double growth = (g.radius[a] - g.radius0[a]) + (g.radius[c] - g.radius0[c]);
+        const double stiffness =
+            world.bond_params()[b.pair_params[k]].normal_modulus * b.area[k] / b.length0[k];
+        sum += stiffness * std::abs(growth);
+        ++count;
+    }
+    return count ? sum / count : 0.0;
+}
+
+double equilibrium_ratio(const dem::World& world, double reference_force) {
+    const measure::ForceBalance f = measure::force_balance(world);
+    const double scale = std::max(f.mean_interaction, reference_force);
+    return scale > 0.0 ? f.mean_unbalanced / scale : 0.0;
+}
+
+RelaxationResult relax(dem::World& world, const RelaxationSettings& settings,
+                       std::optional<double> reference_force) {
+    const double reference = reference_force ? *reference_force : thermal_reference_force(world);
+    RelaxationResult r;
+    while (r.steps < settings.max_steps) {
+        const long n = std::min(settings.check_interval, settings.max_steps - r.steps);
+        for (long i = 0; i < n; ++i)
+            world.step();
+        r.steps += n;
+        r.ratio = equilibrium_ratio(world, reference);
+        if (r.ratio < settings.tolerance) {
+            r.converged = true;
+            break;
+        }
+    }
+    return r;
+}
+
+} // namespace thermodem::coupling

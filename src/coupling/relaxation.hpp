@@ -1,0 +1,41 @@
+// Quasi-static relaxation: after each thermal increment the mechanics is stepped with its
+// (local) damping until it is in equilibrium again.
+//
+// Equilibrium measure (dimensionless):
+//   R = mean |F_unbalanced| / max(mean |F_interaction|, F_ref)
+// with F_unbalanced the net force on each grain's free degrees of freedom, F_interaction the
+// forces of touching contacts and intact bonds (the classic unbalanced-force ratio), and
+//   F_ref = mean over intact bonds of k_b |Δr_a + Δr_b|,   k_b = M_n A / L0,   Δr = r − r0,
+// the force the thermal growth of the grains would cause if it were fully constrained. F_ref
+// keeps R meaningful for a free expansion, whose forces all vanish at equilibrium: there R
+// measures the residual forces against those a constrained expansion would carry.
+#pragma once
+
+#include "dem/world.hpp"
+
+#include <optional>
+
+namespace thermodem::coupling {
+
+struct RelaxationSettings {
+    double tolerance = 1e-5;  ///< R below this is equilibrium
+    long max_steps = 100000;  ///< cap; the result says when it was hit
+    long check_interval = 50; ///< DEM steps between evaluations of R (R is O(grains + bonds))
+};
+
+struct RelaxationResult {
+    long steps = 0;
+    double ratio = 0.0; ///< R at the end
+    bool converged = false;
+};
+
+double thermal_reference_force(const dem::World& world);
+double equilibrium_ratio(const dem::World& world, double reference_force);
+
+/// Steps the world (at least one check interval) until R < tolerance or the cap. F_ref is
+/// `reference_force` when given (e.g. the forces of a load just removed), else
+/// thermal_reference_force().
+RelaxationResult relax(dem::World& world, const RelaxationSettings& settings,
+                       std::optional<double> reference_force = std::nullopt);
+
+} // namespace thermodem::coupling
