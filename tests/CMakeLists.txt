@@ -20,9 +20,11 @@ thermodem_unit_test(test_specimen specimen/test_specimen.cpp)
 thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bonds.cpp dem/test_broad_phase.cpp)
 thermodem_unit_test(test_io io/test_scenario.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp)
+thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp)
 
 # Physics tests: longer quasi-static runs (label "physics"), release build only.
-add_executable(test_physics dem/test_quasi_static.cpp lbm/test_heat_lattice.cpp)
+add_executable(test_physics dem/test_quasi_static.cpp lbm/test_heat_lattice.cpp
+               coupling/test_coupled_benchmarks.cpp)
 target_link_libraries(test_physics PRIVATE thermodem_core GTest::gtest_main)
 target_include_directories(test_physics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(test_physics PROPERTIES LABELS physics ENVIRONMENT ${THERMODEM_TEST_ENV}

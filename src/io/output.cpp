@@ -59,6 +59,7 @@ void RunOutput::history_row(const std::vector<double>& values) {
     for (std::size_t i = 0; i < values.size(); ++i)
         history_ << (i ? "," : "") << fmt::format("{}", values[i]);
     history_ << '\n';
+    history_.flush(); // a long run's progress can be followed in history.csv.partial
 }
 
 void RunOutput::vtk(const dem::World& world) {

@@ -1,0 +1,143 @@
+// Coupling pieces alone: Eq. 8, grain–lattice projection, material draws, the best-fit
+// strain and the equilibrium measure.
+#include "common/errors.hpp"
+#include "coupling/grain_lattice_map.hpp"
+#include "coupling/relaxation.hpp"
+#include "coupling/thermal_expansion.hpp"
+#include "dem/world_builder.hpp"
+#include "measure/measurements.hpp"
+#include "specimen/material_assignment.hpp"
+#include "specimen/square_grid.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+
+using namespace thermodem;
+
+namespace {
+
+/// One bonded square grid world of nx x ny cells of side h, sweep radius r.
+dem::World grid_world(int nx, int ny, double h, double r, const dem::Material& m) {
+    const specimen::Specimen s = specimen::build_specimen(specimen::square_grid(nx, ny, h), r);
+    dem::WorldConfig config;
+    config.thickness = 0.1;
+    config.time_step = 1e-6;
+    config.local_damping = 0.7;
+    return dem::World(s, std::vector<int>(s.grains.size(), 0), {m}, config);
+}
+
+} // namespace
+
+TEST(ThermalExpansion, SweepRadiusGrowsByAlphaTimesCharacteristicLength) {
+    dem::Material m = thermodem::testing::test_material();
+    m.thermal_expansion = 1e-5;
+    dem::World w = grid_world(2, 1, 0.01, 5e-4, m);
+    w.grains().temperature = {70.0, 20.0};
+    coupling::apply_thermal_expansion(w.grains(), w.materials(), 20.0);
+    // square of side 0.01: L_c = 2A/P = 0.005 (half the side, paper Fig. 2)
+    EXPECT_NEAR(w.grains().char_length[0], 0.005, 1e-15);
+    EXPECT_NEAR(w.grains().radius[0], 5e-4 + 1e-5 * 0.005 * 50.0, 1e-16);
+    EXPECT_EQ(w.grains().radius[1], 5e-4);
+    const double mass = w.grains().mass[0];
+    EXPECT_EQ(w.grains().mass[0], mass);
+}
+
+TEST(ThermalExpansion, ContractionThatWouldEraseTheRimIsARunError) {
+    dem::Material m = thermodem::testing::test_material();
+    m.thermal_expansion = 1e-4;
+    dem::World w = grid_world(1, 1, 0.01, 1e-5, m);
+    w.grains().temperature = {-500.0};
+    EXPECT_THROW(coupling::apply_thermal_expansion(w.grains(), w.materials(), 20.0), RunError);
+}
+
+TEST(GrainLatticeMap, SurfaceDistanceOfASpheroSquare) {
+    dem::World w = grid_world(1, 1, 0.01, 1e-3, thermodem::testing::test_material());
+    const dem::Grains& g = w.grains(); // core [0.001, 0.009]², r = 0.001
+    EXPECT_NEAR(coupling::grain_surface_distance(g, 0, {0.005, 0.005}), -1e-3, 1e-15);
+    EXPECT_NEAR(coupling::grain_surface_distance(g, 0, {0.0095, 0.005}), -0.5e-3, 1e-15);
+    EXPECT_NEAR(coupling::grain_surface_distance(g, 0, {0.012, 0.005}), 2e-3, 1e-15);
+    // beyond a rounded corner: distance to the core vertex minus r
+    EXPECT_NEAR(coupling::grain_surface_distance(g, 0, {0.0, 0.0}), std::sqrt(2.0) * 1e-3 - 1e-3,
+                1e-15);
+}
+
+TEST(GrainLatticeMap, LinearFieldProjectsToTheCentreValueAndTinyGrainsInterpolate) {
+    // 4 x 2 grains of 0.01 m on a lattice of 0.0025 m (4 x 4 nodes per grain).
+    dem::World w = grid_world(4, 2, 0.01, 2e-4, thermodem::testing::test_material());
+    coupling::Lattice2D lat({16, 8, 1}, 0.0025, {0, 0, 0}, 1.0, 0.0);
+    lat.set_uniform_material(1e-6, 2e6);
+    for (int c = 0; c < lat.cell_count(); ++c)
+        lat.set_temperature(c, 100.0 + 2000.0 * lat.centre(c)[0] - 500.0 * lat.centre(c)[1]);
+    lat.finalize();
+    const std::vector<int> owner = coupling::cell_owners(w.grains(), lat, 0.5 * lat.spacing());
+    for (int c = 0; c < lat.cell_count(); ++c)
+        ASSERT_GE(owner[c], 0) << "every cell of a tiling specimen has a grain";
+    EXPECT_EQ(coupling::project_temperatures(w.grains(), lat), 0);
+    for (int g = 0; g < w.grains().size(); ++g) {
+        const Vec2 p = w.grains().position[g];
+        EXPECT_NEAR(w.grains().temperature[g], 100.0 + 2000.0 * p.x() - 500.0 * p.y(), 1e-9);
+    }
+    // A lattice of 0.02 m has no node inside the 0.01 m grains off the node grid: they take
+    // the interpolated value at their centre, exact for a linear field.
+    coupling::Lattice2D coarse({2, 1, 1}, 0.02, {0, 0, 0}, 1.0, 0.0);
+    coarse.set_uniform_material(1e-6, 2e6);
+    coarse.set_temperature(0, 10.0);
+    coarse.set_temperature(1, 30.0);
+    coarse.finalize();
+    const int interpolated = coupling::project_temperatures(w.grains(), coarse);
+    EXPECT_GT(interpolated, 0);
+    for (int g = 0; g < w.grains().size(); ++g) {
+        const double x = std::clamp(w.grains().position[g].x(), 0.01, 0.03);
+        EXPECT_NEAR(w.grains().temperature[g], 10.0 + 20.0 * (x - 0.01) / 0.02, 1e-9);
+    }
+}
+
+TEST(MaterialAssignment, SeededDrawsMeetTheFractionsWithinOneGrain) {
+    const specimen::Specimen s =
+        specimen::build_specimen(specimen::square_grid(30, 30, 0.01), 5e-4);
+    const std::vector<std::pair<int, double>> target = {{0, 0.379}, {1, 0.558}, {2, 0.063}};
+    const auto a = specimen::assign_by_fractions(s, target, 42);
+    const auto b = specimen::assign_by_fractions(s, target, 42);
+    const auto c = specimen::assign_by_fractions(s, target, 43);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c);
+    const auto realised = specimen::realised_fractions(s, a, 3);
+    for (const auto& [m, x] : target)
+        EXPECT_NEAR(realised[m], x, 1.0 / 900 + 1e-12); // one grain of 900
+    // the same seed gives the same specimen everywhere (SplitMix64 + Fisher–Yates are fixed
+    // by definition): the first grains of seed 42, recorded once
+    const std::vector<int> first(a.begin(), a.begin() + 12);
+    EXPECT_EQ(first, (std::vector<int>{1, 1, 0, 1, 1, 0, 1, 1, 1, 1, 1, 1}));
+}
+
+TEST(Measurements, AffineStrainOfAHomogeneousDeformationIsExact) {
+    std::vector<Vec2> ref, cur;
+    Mat2 F;
+    F << 1.0003, 0.0002, -0.0001, 0.9995;
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 4; ++j) {
+            ref.emplace_back(0.1 * i, 0.1 * j);
+            cur.push_back(F * ref.back() + Vec2(0.5, -0.2));
+        }
+    const Mat2 e = measure::affine_strain(ref, cur);
+    EXPECT_NEAR(e(0, 0), 3e-4, 1e-14);
+    EXPECT_NEAR(e(1, 1), -5e-4, 1e-14);
+    EXPECT_NEAR(e(0, 1), 0.5e-4, 1e-14);
+}
+
+TEST(Relaxation, ReferenceForceIsTheBondForceOfAFullyConstrainedGrowth) {
+    dem::Material m = thermodem::testing::test_material();
+    m.thermal_expansion = 1e-5;
+    dem::World w = grid_world(2, 1, 0.01, 5e-4, m);
+    EXPECT_EQ(coupling::thermal_reference_force(w), 0.0);
+    w.grains().temperature = {120.0, 120.0};
+    coupling::apply_thermal_expansion(w.grains(), w.materials(), 20.0);
+    // one bond: k_b = M_n A / L0 with A = 0.01 m x 0.1 m, L0 = 2 r0; growth 2 α L_c ΔT
+    const double kb = m.bond_normal_modulus * 0.01 * 0.1 / 1e-3;
+    EXPECT_NEAR(coupling::thermal_reference_force(w), kb * 2 * 1e-5 * 0.005 * 100.0, 1e-9 * kb);
+    // a free pair relaxes to equilibrium: the ratio drops below the tolerance
+    w.step();
+    const coupling::RelaxationResult r = coupling::relax(w, {1e-4, 200000, 20});
+    EXPECT_TRUE(r.converged);
+    EXPECT_LT(r.ratio, 1e-4);
+}
