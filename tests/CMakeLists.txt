@@ -50,3 +50,7 @@ add_test(NAME cli.thermal_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/thermal_outputs.sh $<TARGET_FILE:thermodem>
                  ${CMAKE_SOURCE_DIR}/examples/heat_fixed_temperature.toml ${CMAKE_CURRENT_BINARY_DIR}/thermal_outputs)
 set_tests_properties(cli.thermal_outputs PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})
+add_test(NAME cli.coupled_outputs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/coupled_outputs.sh $<TARGET_FILE:thermodem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_coupled.toml ${CMAKE_CURRENT_BINARY_DIR}/coupled_outputs)
+set_tests_properties(cli.coupled_outputs PROPERTIES LABELS cli PROCESSORS 2)

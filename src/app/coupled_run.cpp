@@ -227,12 +227,6 @@ class CoupledRun {
             diffusivity_ = m.conductivity / capacity_;
             length_ = driver_.lattice()->cells()[0] * driver_.lattice()->spacing();
         }
-        for (const auto& p : world_.platens())
-            if (!dynamic() && p.velocity.norm() > 0.0)
-                throw InputError(fmt::format(
-                    "{}: [[platen]] {}: a quasi-static coupled run needs platens at rest "
-                    "(speed_m_s = 0); use [coupling] mode = \"dynamic\" for moving platens",
-                    sc.file, p.name));
     }
 
     int run() {
@@ -455,10 +449,12 @@ class CoupledRun {
             ++increment_;
             const auto thermal_start = clock_type::now();
             driver_.advance_to(t, world_.grains());
-            coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
-                                              driver_.reference_temperature());
+            const std::vector<double> target = expanded_radii();
             thermal_wall_ += seconds_since(thermal_start);
-            const coupling::RelaxationResult r = coupling::relax(world_, settings_);
+            const long ramp = sc_.coupling->expansion_ramp_steps;
+            coupling::ramp_sweep_radii(world_, target, ramp);
+            coupling::RelaxationResult r = coupling::relax(world_, settings_);
+            r.steps += ramp;
             note_relaxation(r);
             record(r.steps, r);
             while (next_output < outputs.size() && on_thermal_step(outputs[next_output]) <= t) {
@@ -470,6 +466,17 @@ class CoupledRun {
                 last_progress = clock_type::now();
             }
         }
+    }
+
+    /// The sweep radii of the grains' current temperatures (Eq. 8), leaving the world's radii
+    /// as they are.
+    std::vector<double> expanded_radii() {
+        dem::Grains& g = world_.grains();
+        const std::vector<double> current = g.radius;
+        coupling::apply_thermal_expansion(g, world_.materials(), driver_.reference_temperature());
+        std::vector<double> target = g.radius;
+        g.radius = current;
+        return target;
     }
 
     void note_relaxation(const coupling::RelaxationResult& r) {

@@ -7,6 +7,19 @@
 
 namespace thermodem::coupling {
 
+void ramp_sweep_radii(dem::World& world, const std::vector<double>& target, long steps) {
+    const std::vector<double> start = world.grains().radius;
+    const int n = world.grains().size();
+    for (long s = 1; s <= steps; ++s) {
+        const double f = static_cast<double>(s) / steps;
+        std::vector<double>& r = world.grains().radius;
+        for (int g = 0; g < n; ++g)
+            r[g] = start[g] + f * (target[g] - start[g]);
+        world.step();
+    }
+    world.grains().radius = target;
+}
+
 double thermal_reference_force(const dem::World& world) {
     const dem::Grains& g = world.grains();
     const dem::Bonds& b = world.bonds();

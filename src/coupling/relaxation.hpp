@@ -14,6 +14,7 @@
 #include "dem/world.hpp"
 
 #include <optional>
+#include <vector>
 
 namespace thermodem::coupling {
 
@@ -28,6 +29,13 @@ struct RelaxationResult {
     double ratio = 0.0; ///< R at the end
     bool converged = false;
 };
+
+/// Moves every grain's sweep radius linearly from its current value to `target` over `steps`
+/// DEM steps. A thermal increment applied at once would load every bond with the whole
+/// unrelaxed expansion jump α L_c ΔT / L0 before its neighbours could follow, and break bonds
+/// that the quasi-static state keeps; a ramp of many grain oscillation periods (≈ 13 steps at
+/// a quarter of the critical step) lets the neighbourhood follow.
+void ramp_sweep_radii(dem::World& world, const std::vector<double>& target, long steps);
 
 double thermal_reference_force(const dem::World& world);
 double equilibrium_ratio(const dem::World& world, double reference_force);

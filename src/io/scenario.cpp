@@ -354,6 +354,7 @@ CouplingSpec read_coupling(Section s) {
     c.relax_tolerance = s.number("relax_tolerance", 1e-5, {0.0, 1.0, true, true});
     c.relax_max_steps = s.integer("relax_max_steps", 100000, 1, 2'000'000'000);
     c.relax_check_interval = s.integer("relax_check_interval_steps", 50, 1, 1'000'000);
+    c.expansion_ramp_steps = s.integer("expansion_ramp_steps", 200, 0, 100'000'000);
     c.profile_bins = static_cast<int>(s.integer("profile_bins", 0, 0, 100000));
     s.finish();
     return c;
@@ -377,13 +378,24 @@ ModulusProbeSpec read_modulus_probe(Section s, const Scenario& sc) {
 }
 
 /// Every material of a conduction run needs k and c_p.
-void check_thermal_materials(const Scenario& sc, Section& top) {
+void check_thermal_materials(const Scenario& sc) {
     for (const auto& m : sc.materials)
         if (m.conductivity <= 0.0 || m.heat_capacity <= 0.0)
-            top.fail("material",
-                     fmt::format("material '{}' needs conductivity_W_mK and heat_capacity_J_kgK: "
-                                 "the scenario has [thermal] heat conduction",
-                                 m.name));
+            throw InputError(fmt::format("{}: [[material]] {}: needs conductivity_W_mK and "
+                                         "heat_capacity_J_kgK (the scenario has [thermal] heat "
+                                         "conduction)",
+                                         sc.file, m.name));
+}
+
+/// Quasi-static relaxation would move a moving platen during every relaxation.
+void check_platens_at_rest(const Scenario& sc) {
+    if (!sc.coupling || sc.coupling->mode != "quasi_static") return;
+    for (const auto& p : sc.platens)
+        if (p.speed != 0.0)
+            throw InputError(fmt::format(
+                "{}: [[platen]] {}: speed_m_s: a quasi-static coupled run needs platens at rest "
+                "(speed_m_s = 0); use [coupling] mode = \"dynamic\" for moving platens",
+                sc.file, p.name));
 }
 
 void check_material_fractions(const Scenario& sc) {
@@ -431,7 +443,7 @@ Scenario load_scenario(const std::string& path) {
         sc.materials.push_back(read_material(m));
     if (sc.materials.empty())
         top.fail("[[material]]", "missing: define at least one [[material]] table");
-    if (sc.thermal) check_thermal_materials(sc, top);
+    if (sc.thermal) check_thermal_materials(sc);
     for (std::size_t i = 0; i < sc.materials.size(); ++i)
         for (std::size_t j = 0; j < i; ++j)
             if (sc.materials[i].name == sc.materials[j].name)
@@ -460,6 +472,7 @@ Scenario load_scenario(const std::string& path) {
         sc.boundaries.push_back(read_boundary(b, sc));
     for (Section& p : top.tables("platen"))
         sc.platens.push_back(read_platen(p));
+    check_platens_at_rest(sc);
     if (auto p = top.optional_table("modulus_probe")) {
         if (!sc.coupling)
             p->fail("moving_group", "the modulus probe belongs to a thermally coupled run "

@@ -99,6 +99,7 @@ struct CouplingSpec {
     double relax_tolerance = 1e-5;     ///< equilibrium when the force ratio is below this
     long relax_max_steps = 100000;     ///< cap of DEM steps per increment (warning when hit)
     long relax_check_interval = 50;    ///< DEM steps between equilibrium checks
+    long expansion_ramp_steps = 200;   ///< DEM steps over which an increment's growth is applied
     int profile_bins = 0;              ///< bins along x of profiles.csv; 0: one per grain size
 };
 

@@ -77,3 +77,72 @@ TEST(Scenario, SyntaxErrorGivesLineAndColumn) {
     EXPECT_NE(e.find("thermodem_bad.toml:1:"), std::string::npos) << e;
     EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
 }
+
+TEST(Scenario, CoupledKeysAndTheirDefaults) {
+    const std::string text = std::string(kMinimal) + R"(
+thermal_expansion_per_K = 7.7e-6
+[[material]]
+name = "mica"
+density_kg_m3 = 2800
+contact_normal_stiffness_N_m = 1e8
+bond_normal_modulus_Pa = 2e9
+bond_tangential_modulus_Pa = 1e9
+bond_strain_threshold = 0.02
+thermal_expansion_per_K = 3e-6
+[heating]
+initial_temperature_C = 20
+final_temperature_C = 220
+[coupling]
+increments = 7
+[[group]]
+name = "top"
+select = "band"
+side = "top"
+width_m = 0.005
+material = "mica"
+[[boundary]]
+group = "top"
+velocity_y_m_s = 0.0
+[modulus_probe]
+moving_group = "top"
+)";
+    const io::Scenario sc = io::load_scenario(write("coupled.toml", text));
+    ASSERT_TRUE(io::is_coupled(sc));
+    EXPECT_EQ(sc.materials[0].thermal_expansion, 7.7e-6);
+    EXPECT_EQ(sc.materials[0].conductivity, 0.0); // not needed without [thermal]
+    EXPECT_EQ(sc.heating->final_temperature, 220.0);
+    EXPECT_EQ(sc.heating->duration, 1.0);
+    EXPECT_EQ(sc.coupling->mode, "quasi_static");
+    EXPECT_EQ(sc.coupling->increments, 7);
+    EXPECT_EQ(sc.coupling->relax_tolerance, 1e-5);
+    EXPECT_EQ(sc.coupling->expansion_ramp_steps, 200);
+    EXPECT_EQ(sc.steps, 10); // in a coupled run `steps` only caps the DEM steps
+    ASSERT_EQ(sc.group_materials.size(), 1u);
+    EXPECT_EQ(sc.group_materials[0].second, "mica");
+    EXPECT_EQ(sc.modulus_probe->axis, 1);
+    EXPECT_EQ(sc.modulus_probe->strain, 1e-5);
+}
+
+TEST(Scenario, MaterialFractionsAreReadInFileOrder) {
+    std::string text = kMinimal;
+    text.replace(text.find("sweep_radius_m = 1e-4"), 21,
+                 "sweep_radius_m = 1e-4\nmaterial_fractions = { rock = 0.25, other = 0.75 }");
+    text += R"(
+[[material]]
+name = "other"
+density_kg_m3 = 2650
+contact_normal_stiffness_N_m = 1e8
+bond_normal_modulus_Pa = 2e9
+bond_tangential_modulus_Pa = 1e9
+bond_strain_threshold = 0.02
+)";
+    const io::Scenario sc = io::load_scenario(write("fractions.toml", text));
+    ASSERT_EQ(sc.specimen.material_fractions.size(), 2u);
+    double sum = 0.0;
+    for (const auto& [name, x] : sc.specimen.material_fractions) {
+        sum += x;
+        EXPECT_EQ(x, name == "rock" ? 0.25 : 0.75);
+    }
+    EXPECT_EQ(sum, 1.0);
+    EXPECT_FALSE(io::is_coupled(sc));
+}
