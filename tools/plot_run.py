@@ -263,12 +263,16 @@ def plot_uniform_heating(out, hist, summary):
     if alpha is not None:
         a1.plot(dT, [alpha * d for d in dT], "k-", lw=1, label="α ΔT (Eq. 17)")
     a1.set(xlabel="ΔT (°C)", ylabel="strain", title="specimen strain (best-fit affine)")
-    a2.plot(dT, [-s / 1e6 for s in hist["stress_yy_Pa"]], "o", ms=4, label="−σ_y")
-    a2.plot(dT, [-s / 1e6 for s in hist["stress_xx_Pa"]], "s", ms=3, label="−σ_x")
+    # With a modulus probe the run is a constrained expansion (MPa against α ΔT E); without
+    # one the specimen is free and the stress is the residual of the relaxation (Pa).
+    unit, scale = ("MPa", 1e6) if E else ("Pa", 1.0)
+    a2.plot(dT, [-s / scale for s in hist["stress_yy_Pa"]], "o", ms=4, label="−σ_y")
+    a2.plot(dT, [-s / scale for s in hist["stress_xx_Pa"]], "s", ms=3, label="−σ_x")
     if E and alpha is not None:
         a2.plot(dT, [E * alpha * d / 1e6 for d in dT], "k-", lw=1,
                 label=f"α ΔT E (Eq. 18), E = {E / 1e9:.4g} GPa")
-    a2.set(xlabel="ΔT (°C)", ylabel="stress (MPa, compression +)", title="mean stress")
+    title = "mean stress" if E else "mean stress (free: zero up to the relaxation residual)"
+    a2.set(xlabel="ΔT (°C)", ylabel=f"stress ({unit}, compression +)", title=title)
     for ax in (a1, a2):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)

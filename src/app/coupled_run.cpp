@@ -238,7 +238,9 @@ class CoupledRun {
         world_.step(); // fills the contact lists and the forces of the reference state
         if (sc_.modulus_probe) probe_ = probe_modulus();
         out_.history_header(columns());
-        record(0, {});
+        coupling::RelaxationResult reference_state;
+        reference_state.converged = true; // built stress-free (after the probe: relaxed)
+        record(0, reference_state);
         output_snapshot();
         if (dynamic())
             run_dynamic();
@@ -345,11 +347,9 @@ class CoupledRun {
             c.push_back(fmt::format("boundary_{}_force_x_N", g));
             c.push_back(fmt::format("boundary_{}_force_y_N", g));
         }
-        if (const Lattice2D* lat = driver_.lattice()) {
-            (void)lat;
+        if (driver_.lattice())
             for (const auto& p : sc_.thermal->probes)
                 c.push_back(fmt::format("probe_{}_C", p.name));
-        }
         return c;
     }
 
@@ -370,7 +370,7 @@ class CoupledRun {
                                  static_cast<double>(world_.step_count()),
                                  static_cast<double>(relax_steps),
                                  relax.ratio,
-                                 relax.converged || relax_steps == 0 ? 1.0 : 0.0,
+                                 relax.converged ? 1.0 : 0.0,
                                  t_mean / area,
                                  t_min,
                                  t_max,
@@ -525,7 +525,11 @@ class CoupledRun {
             }
             if (step % sc_.output_interval == 0 || step == total) {
                 ++increment_;
-                record(0, {});
+                coupling::RelaxationResult state; // how far from equilibrium the run is
+                state.ratio =
+                    coupling::equilibrium_ratio(world_, coupling::thermal_reference_force(world_));
+                state.converged = state.ratio < settings_.tolerance;
+                record(0, state);
             }
             while (next_output < outputs.size() && outputs[next_output] <= step * dt + 0.5 * dt) {
                 output_snapshot();

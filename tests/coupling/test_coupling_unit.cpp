@@ -1,15 +1,19 @@
 // Coupling pieces alone: Eq. 8, grain–lattice projection, material draws, the best-fit
 // strain and the equilibrium measure.
+#include "app/simulation.hpp"
 #include "common/errors.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
 #include "dem/world_builder.hpp"
+#include "io/scenario.hpp"
 #include "measure/measurements.hpp"
 #include "specimen/material_assignment.hpp"
 #include "specimen/square_grid.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
 
 using namespace thermodem;
@@ -140,4 +144,60 @@ TEST(Relaxation, ReferenceForceIsTheBondForceOfAFullyConstrainedGrowth) {
     const coupling::RelaxationResult r = coupling::relax(w, {1e-4, 200000, 20});
     EXPECT_TRUE(r.converged);
     EXPECT_LT(r.ratio, 1e-4);
+}
+
+TEST(MaterialAssignment, GroupMaterialOverridesTheDrawnMaterials) {
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "thermodem_group_material.toml").string();
+    std::ofstream(path) << R"(
+[run]
+steps = 1
+thickness_m = 0.01
+[specimen]
+type = "square_grid"
+nx = 6
+ny = 6
+cell_size_m = 0.01
+sweep_radius_m = 5e-4
+material_fractions = { a = 0.5, b = 0.5 }
+[[material]]
+name = "a"
+density_kg_m3 = 2650
+contact_normal_stiffness_N_m = 1e8
+bond_normal_modulus_Pa = 2e9
+bond_tangential_modulus_Pa = 4e9
+bond_strain_threshold = 0.02
+[[material]]
+name = "b"
+density_kg_m3 = 2650
+contact_normal_stiffness_N_m = 1e8
+bond_normal_modulus_Pa = 2e9
+bond_tangential_modulus_Pa = 4e9
+bond_strain_threshold = 0.02
+[[material]]
+name = "inclusion"
+density_kg_m3 = 3000
+contact_normal_stiffness_N_m = 1e8
+bond_normal_modulus_Pa = 2e9
+bond_tangential_modulus_Pa = 4e9
+bond_strain_threshold = 0.02
+[[group]]
+name = "centre"
+select = "circle"
+center_m = [0.03, 0.03]
+radius_m = 0.011
+material = "inclusion"
+)";
+    const app::PreparedWorld p = app::prepare_world(io::load_scenario(path));
+    const dem::Grains& g = p.world->grains();
+    int inclusion = 0, a = 0;
+    for (int i = 0; i < g.size(); ++i) {
+        const bool inside = (g.position[i] - Vec2(0.03, 0.03)).norm() <= 0.011;
+        EXPECT_EQ(g.material[i] == 2, inside) << "grain " << i;
+        inclusion += g.material[i] == 2;
+        a += g.material[i] == 0;
+    }
+    EXPECT_EQ(inclusion, 4); // the four cells around the centre
+    EXPECT_NEAR(p.material_fractions[2], 4.0 / 36.0, 1e-12);
+    EXPECT_NEAR(p.material_fractions[0], a / 36.0, 1e-12);
 }
