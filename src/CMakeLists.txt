@@ -6,6 +6,7 @@ add_library(thermodem_core
   specimen/specimen_builder.cpp
   specimen/grain_groups.cpp
   dem/world.cpp
+  dem/guard.cpp
   dem/laws/law_table.cpp
   dem/broad_phase.cpp
   dem/time_step.cpp

@@ -17,7 +17,8 @@ endfunction()
 
 thermodem_unit_test(test_geometry geometry/test_sphero_polygon.cpp)
 thermodem_unit_test(test_specimen specimen/test_specimen.cpp)
-thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bonds.cpp dem/test_broad_phase.cpp)
+thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bonds.cpp dem/test_broad_phase.cpp
+                    dem/test_guard.cpp)
 thermodem_unit_test(test_io io/test_scenario.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp)
 thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp)
@@ -54,3 +55,7 @@ add_test(NAME cli.coupled_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/coupled_outputs.sh $<TARGET_FILE:thermodem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/app/small_coupled.toml ${CMAKE_CURRENT_BINARY_DIR}/coupled_outputs)
 set_tests_properties(cli.coupled_outputs PROPERTIES LABELS cli PROCESSORS 2)
+add_test(NAME cli.guard_stops_unstable
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/guard_stops_unstable.sh $<TARGET_FILE:thermodem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/unstable.toml ${CMAKE_CURRENT_BINARY_DIR}/guard_stops_unstable)
+set_tests_properties(cli.guard_stops_unstable PROPERTIES LABELS "cli;unit" ENVIRONMENT ${THERMODEM_TEST_ENV})

@@ -230,6 +230,16 @@ class CoupledRun {
     }
 
     int run() {
+        try {
+            return run_stages();
+        } catch (const RunError& e) {
+            out_.log(fmt::format("run stopped: {}", e.what()));
+            throw;
+        }
+    }
+
+  private:
+    int run_stages() {
         if (options_.threads > 0) omp_set_num_threads(options_.threads);
         log_setup();
         driver_.advance_to(0.0, world_.grains());
@@ -250,7 +260,6 @@ class CoupledRun {
         return 0;
     }
 
-  private:
     bool dynamic() const { return sc_.coupling->mode == "dynamic"; }
     double fourier(double t) const {
         return length_ > 0 ? t * diffusivity_ / (length_ * length_) : 0;

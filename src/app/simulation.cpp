@@ -107,6 +107,7 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
     config.local_damping = sc.local_damping;
     config.contact_law = sc.contact_law;
     config.bond_law = sc.bond_law;
+    config.guard = sc.guard;
     auto world = std::make_unique<dem::World>(spec, grain_material, sc.materials, config);
 
     for (const auto& b : sc.boundaries) {
@@ -125,7 +126,7 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
     const double limit = dem::kSafeTimeStepFraction * crit.critical;
     double dt = sc.time_step_fraction * crit.critical;
     if (sc.time_step) {
-        if (*sc.time_step > limit)
+        if (*sc.time_step > limit && !sc.allow_unsafe_time_step)
             throw InputError(fmt::format(
                 "{}: [run] time_step_s: {:g} s exceeds the safe limit {:.4g} s ({} x the critical "
                 "step {:.4g} s set by grain {}); use at most {:.4g} s or omit the key",
@@ -235,11 +236,12 @@ std::string duration(double seconds) {
 
 } // namespace
 
-int run_scenario(const io::Scenario& sc, const RunOptions& options) {
+namespace {
+
+int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& options) {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     if (options.threads > 0) omp_set_num_threads(options.threads);
-    io::RunOutput out(options.out_dir);
     out.log(fmt::format("thermodem {} run {} -> {}", THERMODEM_VERSION, sc.file, options.out_dir));
     PreparedWorld prepared = prepare_world(sc);
     dem::World& world = *prepared.world;
@@ -340,6 +342,18 @@ int run_scenario(const io::Scenario& sc, const RunOptions& options) {
         }
     }
     return 0;
+}
+
+} // namespace
+
+int run_scenario(const io::Scenario& sc, const RunOptions& options) {
+    io::RunOutput out(options.out_dir);
+    try {
+        return run_into(out, sc, options);
+    } catch (const RunError& e) {
+        out.log(fmt::format("run stopped: {}", e.what()));
+        throw;
+    }
 }
 
 int make_figures(const std::string& out_dir) {

@@ -31,7 +31,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
              std::vector<Material> materials, const WorldConfig& config)
     : config_(config), materials_(std::move(materials)),
       contact_law_(&contact_law(config.contact_law)), bond_law_(&bond_law(config.bond_law)),
-      broad_phase_(0.0) {
+      broad_phase_(0.0), guard_(config.guard) {
     if (materials_.empty()) throw InputError("no material defined");
     const int nm = static_cast<int>(materials_.size());
     for (int a = 0; a < nm; ++a)
@@ -156,8 +156,8 @@ int World::contact_pair_params(int a, int b) const {
 //   3. contact forces (vertex–core pairs), 4. bond forces (+ breakage test),
 //   5. boundary forces (platens), 6. gather per grain in a fixed order,
 //   7. local damping + semi-implicit integration (prescribed DOFs follow their velocity),
-//   8. platens move, 9. breakage recorded as cracks.
-// Thermal update and projection join as stage 0 in the coupled solver.
+//   8. platens move, 9. breakage recorded as cracks, 10. numerical guards (every few steps).
+// A coupled run changes the sweep radii between steps (app/coupled_run.cpp).
 // ---------------------------------------------------------------------------------------------
 void World::step() {
     update_world_vertices();
@@ -171,6 +171,7 @@ void World::step() {
     record_breakage();
     ++step_;
     time_ += config_.time_step;
+    if (step_ % guard_.settings().check_interval == 0) guard_.check(*this);
 }
 
 void World::update_world_vertices() {

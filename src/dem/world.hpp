@@ -6,6 +6,7 @@
 #include "dem/broad_phase.hpp"
 #include "dem/contacts.hpp"
 #include "dem/grains.hpp"
+#include "dem/guard.hpp"
 #include "dem/laws/law_table.hpp"
 #include "dem/material.hpp"
 #include "dem/platen.hpp"
@@ -25,6 +26,7 @@ struct WorldConfig {
     double local_damping = 0.0; ///< η of local non-viscous damping (0 = none)
     std::string contact_law = "linear_spring";
     std::string bond_law = "strain_threshold";
+    GuardSettings guard;        ///< numerical guards checked by step() (dem/guard.hpp)
 };
 
 enum class CrackMode { tensile, shear };
@@ -112,6 +114,7 @@ class World {
     long step_ = 0;
     double time_ = 0.0;
     bool contacts_dirty_ = true;
+    Guard guard_;
 };
 
 } // namespace thermodem::dem

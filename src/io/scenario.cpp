@@ -36,6 +36,7 @@ Side parse_side(Section& s, const std::string& key) {
 void read_run(Section s, Scenario& sc, bool coupled) {
     sc.time_step = s.optional_number("time_step_s", Bounds::positive());
     sc.time_step_fraction = s.number("time_step_fraction", 0.25, {0.0, 0.5, true, false});
+    sc.allow_unsafe_time_step = s.boolean("allow_unsafe_time_step", false);
     // A coupled run ends with its thermal time; `steps` then only caps the DEM steps.
     sc.steps = coupled ? s.integer("steps", 2'000'000'000, 1, 2'000'000'000)
                        : s.integer("steps", 1, 2'000'000'000);
@@ -410,6 +411,19 @@ void check_material_fractions(const Scenario& sc) {
     }
 }
 
+dem::GuardSettings read_guard(Section s) {
+    dem::GuardSettings g;
+    g.enabled = s.boolean("enabled", true);
+    g.check_interval = s.integer("check_interval_steps", 10, 1, 1'000'000'000);
+    g.max_step_displacement =
+        s.number("max_step_displacement_fraction", 0.1, {0.0, 1.0, true, false});
+    g.max_overlap = s.number("max_overlap_fraction", 1.0, {0.0, 2.0, true, false});
+    g.energy_growth = s.number("energy_growth_factor", 10.0, {1.0, 1e300, true, false});
+    g.energy_growth_checks = static_cast<int>(s.integer("energy_growth_checks", 5, 1, 1000));
+    s.finish();
+    return g;
+}
+
 } // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -462,6 +476,7 @@ Scenario load_scenario(const std::string& path) {
                                          path, sc.specimen.material));
     }
     if (auto m = top.optional_table("mechanics")) read_mechanics(*m, sc);
+    if (auto g = top.optional_table("guard")) sc.guard = read_guard(*g);
     for (Section& g : top.tables("group")) {
         sc.groups.push_back(read_group(g, sc));
         for (std::size_t j = 0; j + 1 < sc.groups.size(); ++j)

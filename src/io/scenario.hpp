@@ -3,6 +3,7 @@
 // ranges, unknown keys, references between tables) before anything runs.
 #pragma once
 
+#include "dem/guard.hpp"
 #include "dem/material.hpp"
 #include "specimen/grain_groups.hpp"
 
@@ -122,6 +123,8 @@ struct Scenario {
     // [run]
     std::optional<double> time_step; ///< absent: a safe fraction of the critical step
     double time_step_fraction = 0.25;
+    bool allow_unsafe_time_step = false; ///< skip the Δt ≤ 0.5 Δt_crit check (guard tests)
+    dem::GuardSettings guard;           ///< [guard]
     long steps = 0;
     long output_interval = 100;
     long vtk_interval = 0;

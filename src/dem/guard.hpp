@@ -1,0 +1,49 @@
+// Guards against a run going numerically wrong. Checked by World::step() every
+// `check_interval` steps; a failed check throws RunError naming the step, the grain or the
+// pair, and the quantity, so a bad run stops with a diagnostic instead of writing NaN.
+//
+//  - finite state: position, velocity, angle, angular velocity, force, torque, sweep radius;
+//  - step displacement |v| Δt ≤ max_step_displacement × (grain size = bound radius + r);
+//  - contact overlap δ = r_i + r_j − d ≤ max_overlap × (r_i + r_j), with δ = r_i + r_j + depth
+//    for a vertex inside the other core (by default 1: a vertex must not enter the other
+//    core, where the contact normal is no longer defined);
+//  - kinetic energy not growing by more than `energy_growth` between each of
+//    `energy_growth_checks` consecutive checks (the signature of an explicit-integration
+//    instability: it grows geometrically; loading and heating do not, once started).
+#pragma once
+
+#include <vector>
+
+namespace thermodem::dem {
+
+class World;
+
+struct GuardSettings {
+    bool enabled = true;
+    long check_interval = 10;           ///< steps between checks
+    double max_step_displacement = 0.1; ///< fraction of the grain size per step
+    double max_overlap = 1.0;           ///< fraction of r_i + r_j (1: the cores touch)
+    double energy_growth = 10.0;        ///< factor between two checks ...
+    int energy_growth_checks = 5;       ///< ... in this many consecutive checks
+    long energy_grace_steps = 100;      ///< energy is not judged in the first steps of a run
+};
+
+class Guard {
+  public:
+    explicit Guard(GuardSettings settings = {}) : settings_(settings) {}
+    const GuardSettings& settings() const { return settings_; }
+    /// Throws RunError when the world fails a check.
+    void check(const World& world);
+
+  private:
+    void check_finite(const World& world) const;
+    void check_displacement(const World& world) const;
+    void check_overlap(const World& world) const;
+    void check_energy(const World& world);
+
+    GuardSettings settings_;
+    double last_energy_ = -1.0;
+    int growing_ = 0;
+};
+
+} // namespace thermodem::dem
