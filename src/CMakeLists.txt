@@ -1,4 +1,5 @@
 add_library(thermodem_core
+  common/interrupt.cpp
   geometry/sphero_polygon.cpp
   specimen/tessellation.cpp
   specimen/square_grid.cpp
@@ -15,6 +16,7 @@ add_library(thermodem_core
   io/scenario.cpp
   io/vtk_writer.cpp
   io/output.cpp
+  io/checkpoint.cpp
   app/simulation.cpp
   app/thermal_run.cpp
   app/lattice_setup.cpp
@@ -28,7 +30,7 @@ add_library(thermodem_core
 )
 target_include_directories(thermodem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
 target_link_libraries(thermodem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
-  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX ${GMSH_LIBRARY})
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX HDF5::HDF5 ${GMSH_LIBRARY})
 target_compile_definitions(thermodem_core PUBLIC THERMODEM_TOOLS_DIR="${THERMODEM_TOOLS_DIR}"
   THERMODEM_VERSION="${PROJECT_VERSION}")
 

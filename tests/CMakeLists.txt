@@ -59,3 +59,7 @@ add_test(NAME cli.guard_stops_unstable
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/guard_stops_unstable.sh $<TARGET_FILE:thermodem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/app/unstable.toml ${CMAKE_CURRENT_BINARY_DIR}/guard_stops_unstable)
 set_tests_properties(cli.guard_stops_unstable PROPERTIES LABELS "cli;unit" ENVIRONMENT ${THERMODEM_TEST_ENV})
+add_test(NAME cli.resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/resume.sh $<TARGET_FILE:thermodem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs_checkpoints.toml ${CMAKE_CURRENT_BINARY_DIR}/resume)
+set_tests_properties(cli.resume PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})

@@ -2,6 +2,7 @@
 
 #include "app/lattice_setup.hpp"
 #include "common/errors.hpp"
+#include "common/interrupt.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
@@ -257,7 +258,7 @@ class CoupledRun {
         else
             run_quasi_static();
         finish();
-        return 0;
+        return stop_reason_ == "interrupted" ? kExitInterrupted : 0;
     }
 
     bool dynamic() const { return sc_.coupling->mode == "dynamic"; }
@@ -455,6 +456,10 @@ class CoupledRun {
                 stop_reason_ = "steps";
                 break;
             }
+            if (interrupt_requested()) {
+                stop_reason_ = "interrupted";
+                break;
+            }
             ++increment_;
             const auto thermal_start = clock_type::now();
             driver_.advance_to(t, world_.grains());
@@ -548,8 +553,14 @@ class CoupledRun {
                 progress(step, total);
                 last_progress = clock_type::now();
             }
+            if (interrupt_requested()) {
+                stop_reason_ = "interrupted";
+                record(0, {});
+                break;
+            }
         }
-        if (total < std::lround(driver_.end_time() / dt)) stop_reason_ = "steps";
+        if (stop_reason_ != "interrupted" && total < std::lround(driver_.end_time() / dt))
+            stop_reason_ = "steps";
     }
 
     nlohmann::json summary(double wall) const {
@@ -644,6 +655,11 @@ class CoupledRun {
         if (options_.progress)
             fmt::print(stderr, "done: {} increments, {} DEM steps, results in {}\n", increment_,
                        world_.step_count(), options_.out_dir);
+        if (stop_reason_ == "interrupted") {
+            fmt::print(stderr, "interrupted at t = {:.6g} s: the outputs so far are in {}\n",
+                       driver_.time(), options_.out_dir);
+            return;
+        }
         if (options_.figures && sc_.figures && make_figures(options_.out_dir) != 0)
             fmt::print(stderr, "warning: making the figures failed; the results are complete\n");
     }

@@ -3,6 +3,7 @@
 #include "app/simulation.hpp"
 #include "app/thermal_run.hpp"
 #include "common/errors.hpp"
+#include "common/interrupt.hpp"
 #include "dem/time_step.hpp"
 #include "io/scenario.hpp"
 
@@ -26,6 +27,12 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     run->add_flag("--quiet", quiet, "no progress lines");
     run->add_flag("--no-figures", no_figures, "do not make the PNG figures");
+    bool resume = false;
+    long max_steps = 0;
+    run->add_flag("--resume", resume, "continue from OUTPUT/checkpoint.h5 (same scenario file)");
+    run->add_option("--max-steps", max_steps,
+                    "stop after this step as if interrupted (checkpoint written, exit code 4)")
+        ->check(CLI::Range(1L, 2'000'000'000L));
 
     CLI::App* check =
         cli.add_subcommand("check", "validate a scenario (build it, check the time step)");
@@ -36,6 +43,7 @@ int main(int argc, char** argv) {
     figures->add_option("output", figures_dir, "run folder")->required();
 
     CLI11_PARSE(cli, argc, argv);
+    install_interrupt_handlers();
     try {
         if (*figures) return app::make_figures(figures_dir);
         const io::Scenario sc = io::load_scenario(scenario_path);
@@ -51,6 +59,11 @@ int main(int argc, char** argv) {
                 fmt::print("{}: ok: {}\n", scenario_path, app::check_coupled(sc));
                 return 0;
             }
+            if (resume || max_steps > 0)
+                throw InputError(fmt::format("{}: --resume and --max-steps are not available for "
+                                             "coupled runs yet (their checkpoints would need the "
+                                             "lattice state)",
+                                             scenario_path));
             return app::run_coupled(sc, {out_dir, threads, !quiet, !no_figures});
         }
         if (*check) {
@@ -61,7 +74,7 @@ int main(int argc, char** argv) {
                 p.world->config().time_step, p.critical_time_step, sc.steps);
             return 0;
         }
-        return app::run_scenario(sc, {out_dir, threads, !quiet, !no_figures});
+        return app::run_scenario(sc, {out_dir, threads, !quiet, !no_figures, resume, max_steps});
     } catch (const InputError& e) {
         fmt::print(stderr, "error: {}\n", e.what());
         return 2;

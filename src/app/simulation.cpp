@@ -1,7 +1,9 @@
 #include "app/simulation.hpp"
 
 #include "common/errors.hpp"
+#include "common/interrupt.hpp"
 #include "dem/time_step.hpp"
+#include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
 #include "specimen/gmsh_mesher.hpp"
@@ -252,7 +254,6 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
                         world.config().time_step, prepared.critical_time_step,
                         prepared.critical_grain, threads));
 
-    out.history_header(history_columns(world));
     CompressionCurve curve;
     std::string stop_reason = "steps";
     auto record = [&](const measure::Snapshot& s) {
@@ -260,13 +261,39 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         if (s.platens.size() >= 2)
             curve.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
     };
-    world.step(); // the first step fills the contact lists; record the state it starts from
-    record(measure::snapshot(world));
-    if (sc.vtk_interval > 0) out.vtk(world);
+    const std::string checkpoint =
+        (std::filesystem::path(options.out_dir) / "checkpoint.h5").string();
+    const std::uint64_t digest = io::file_digest(sc.file);
+    auto save_checkpoint = [&] {
+        io::RunLoopState st;
+        st.scenario_digest = digest;
+        st.history_bytes = out.history_bytes();
+        st.vtk_index = out.vtk_index();
+        st.pvd = out.pvd();
+        st.curve_strain = curve.strain;
+        st.curve_stress = curve.stress;
+        st.curve_peak = static_cast<std::int64_t>(curve.peak);
+        io::write_checkpoint(checkpoint, world, st);
+        out.log(fmt::format("checkpoint at step {}", world.step_count()));
+    };
+    if (options.resume) {
+        const io::RunLoopState st = io::read_checkpoint(checkpoint, world, digest);
+        out.resume(st.history_bytes, history_columns(world).size(), st.vtk_index, st.pvd);
+        curve.strain = st.curve_strain;
+        curve.stress = st.curve_stress;
+        curve.peak = static_cast<std::size_t>(st.curve_peak);
+        out.log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
+    } else {
+        out.history_header(history_columns(world));
+        world.step(); // the first step fills the contact lists; record the state it starts from
+        record(measure::snapshot(world));
+        if (sc.vtk_interval > 0) out.vtk(world);
+    }
 
     auto last_progress = clock::now();
-    long done = 1;
-    for (long step = 2; step <= sc.steps; ++step) {
+    auto last_checkpoint = clock::now();
+    long done = world.step_count();
+    for (long step = world.step_count() + 1; step <= sc.steps; ++step) {
         world.step();
         done = step;
         const bool output = step % sc.output_interval == 0 || step == sc.steps;
@@ -281,6 +308,17 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
                 stop_reason = "axial_strain";
         }
         if (sc.vtk_interval > 0 && step % sc.vtk_interval == 0) out.vtk(world);
+        if (interrupt_requested() || (options.max_steps > 0 && step >= options.max_steps))
+            stop_reason = "interrupted";
+        const bool by_steps =
+            sc.checkpoint_interval_steps > 0 && step % sc.checkpoint_interval_steps == 0;
+        const bool by_wall = sc.checkpoint_interval_wall > 0 &&
+                             clock::now() - last_checkpoint >
+                                 std::chrono::duration<double>(sc.checkpoint_interval_wall);
+        if (by_steps || by_wall || stop_reason == "interrupted") {
+            save_checkpoint(); // before the rows an interrupted run adds, so a resume matches
+            last_checkpoint = clock::now();
+        }
         if (stop_reason != "steps") {
             if (!output) record(measure::snapshot(world));
             break;
@@ -333,6 +371,11 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
     if (options.progress)
         fmt::print(stderr, "done: {} steps in {}, results in {}\n", world.step_count(),
                    duration(wall), options.out_dir);
+    if (stop_reason == "interrupted") {
+        fmt::print(stderr, "interrupted at step {}: the outputs so far are in {}\n",
+                   world.step_count(), options.out_dir);
+        return kExitInterrupted;
+    }
     if (options.figures && sc.figures) {
         const int rc = make_figures(options.out_dir);
         if (rc != 0) {
@@ -347,7 +390,10 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
 } // namespace
 
 int run_scenario(const io::Scenario& sc, const RunOptions& options) {
-    io::RunOutput out(options.out_dir);
+    if (options.resume) // before the run folder is touched
+        io::check_checkpoint((std::filesystem::path(options.out_dir) / "checkpoint.h5").string(),
+                             io::file_digest(sc.file));
+    io::RunOutput out(options.out_dir, options.resume);
     try {
         return run_into(out, sc, options);
     } catch (const RunError& e) {

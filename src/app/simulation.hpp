@@ -31,6 +31,8 @@ struct RunOptions {
     int threads = 0;      ///< 0: OpenMP's default
     bool progress = true; ///< progress lines on stderr
     bool figures = true;  ///< run tools/plot_run.py at the end
+    bool resume = false;  ///< continue from OUTDIR/checkpoint.h5
+    long max_steps = 0;   ///< > 0: stop as if interrupted after this step (checkpoint, exit 4)
 };
 
 /// Runs the scenario and writes the run folder. Returns the process exit code.

@@ -1,5 +1,6 @@
 #include "coupling/relaxation.hpp"
 
+#include "common/interrupt.hpp"
 #include "measure/measurements.hpp"
 
 #include <algorithm>
@@ -57,6 +58,7 @@ RelaxationResult relax(dem::World& world, const RelaxationSettings& settings,
             r.converged = true;
             break;
         }
+        if (interrupt_requested()) break; // the run writes what it has and stops
     }
     return r;
 }

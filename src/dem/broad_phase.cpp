@@ -1,4 +1,5 @@
 #include "dem/broad_phase.hpp"
+#include "dem/state_io.hpp"
 
 #include <cmath>
 
@@ -130,6 +131,26 @@ std::vector<std::pair<int, int>> BroadPhase::grain_pairs(const Grains& grains) c
             }
     }
     return pairs;
+}
+
+} // namespace thermodem::dem
+
+namespace thermodem::dem {
+
+void BroadPhase::save(StateSink& sink) const {
+    sink.put("broad_phase/ref_position", flatten(ref_position_));
+    sink.put("broad_phase/ref_angle", ref_angle_);
+    sink.put("broad_phase/ref_radius", ref_radius_);
+    sink.put("broad_phase/ref_platen", flatten(ref_platen_));
+    sink.put("broad_phase/rebuilds", std::vector<std::int64_t>{rebuilds_});
+}
+
+void BroadPhase::restore(StateSource& source) {
+    ref_position_ = unflatten(source.doubles("broad_phase/ref_position"));
+    ref_angle_ = source.doubles("broad_phase/ref_angle");
+    ref_radius_ = source.doubles("broad_phase/ref_radius");
+    ref_platen_ = unflatten(source.doubles("broad_phase/ref_platen"));
+    rebuilds_ = static_cast<int>(source.integers("broad_phase/rebuilds", 1)[0]);
 }
 
 } // namespace thermodem::dem

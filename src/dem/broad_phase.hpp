@@ -30,6 +30,10 @@ class BroadPhase {
     void rebuild(const Grains& grains, const std::vector<Platen>& platens, ContactList& contacts,
                  PlatenContactList& platen_contacts, PairParams pair_params);
 
+    /// The references of the last rebuild (checkpoints: the next rebuild step depends on them).
+    void save(class StateSink& sink) const;
+    void restore(class StateSource& source);
+
   private:
     std::vector<std::pair<int, int>> grain_pairs(const Grains& grains) const;
     void remember(const Grains& grains, const std::vector<Platen>& platens);

@@ -34,6 +34,12 @@ class Guard {
     const GuardSettings& settings() const { return settings_; }
     /// Throws RunError when the world fails a check.
     void check(const World& world);
+    /// The energy history of the growth check, for checkpoints.
+    std::vector<double> state() const { return {last_energy_, static_cast<double>(growing_)}; }
+    void set_state(const std::vector<double>& s) {
+        last_energy_ = s.at(0);
+        growing_ = static_cast<int>(s.at(1));
+    }
 
   private:
     void check_finite(const World& world) const;

@@ -323,3 +323,129 @@ void World::record_breakage() {
 }
 
 } // namespace thermodem::dem
+
+namespace thermodem::dem {
+
+// ---------------------------------------------------------------------------------------------
+// Checkpoints. The saved state is everything the next steps read: the grains' state, the
+// bonds' broken flags, the candidate lists with their tangential springs (the gather lists
+// are rebuilt from them), the broad phase's references (they decide the next rebuild), the
+// platens, the cracks and the counters. Per-step results are recomputed by the next step.
+// ---------------------------------------------------------------------------------------------
+void World::save(StateSink& sink) const {
+    const Grains& g = grains_;
+    sink.put("grains/position", flatten(g.position));
+    sink.put("grains/velocity", flatten(g.velocity));
+    sink.put("grains/angle", g.angle);
+    sink.put("grains/angular_velocity", g.angular_velocity);
+    sink.put("grains/radius", g.radius);
+    sink.put("grains/temperature", g.temperature);
+    sink.put("grains/prescribed_velocity", flatten(g.prescribed_velocity));
+    sink.put("grains/prescribed_angular_velocity", g.prescribed_angular_velocity);
+    sink.put("grains/dof_mask", widen(g.dof_mask));
+    sink.put("bonds/broken", widen(bonds_.broken));
+    const ContactList& c = contacts_;
+    sink.put("contacts/vertex_grain", widen(c.vertex_grain));
+    sink.put("contacts/edge_grain", widen(c.edge_grain));
+    sink.put("contacts/vertex", widen(c.vertex));
+    sink.put("contacts/edge", widen(c.edge));
+    sink.put("contacts/pair_params", widen(c.pair_params));
+    sink.put("contacts/spring", flatten(c.spring));
+    sink.put("contacts/touching", widen(c.touching));
+    const PlatenContactList& p = platen_contacts_;
+    sink.put("platen_contacts/grain", widen(p.grain));
+    sink.put("platen_contacts/vertex", widen(p.vertex));
+    sink.put("platen_contacts/platen", widen(p.platen));
+    sink.put("platen_contacts/spring", flatten(p.spring));
+    sink.put("platen_contacts/touching", widen(p.touching));
+    std::vector<Vec2> platen_point, platen_reaction;
+    for (const Platen& pl : platens_)
+        platen_point.push_back(pl.point), platen_reaction.push_back(pl.reaction);
+    sink.put("platens/point", flatten(platen_point));
+    sink.put("platens/reaction", flatten(platen_reaction));
+    std::vector<std::int64_t> crack_int;
+    std::vector<double> crack_real;
+    for (const Crack& k : cracks_) {
+        crack_int.insert(crack_int.end(),
+                         {k.step, static_cast<std::int64_t>(k.mode), k.grain_a, k.grain_b, k.bond});
+        crack_real.insert(crack_real.end(),
+                          {k.time, k.position.x(), k.position.y(), k.temperature});
+    }
+    sink.put("cracks/integers", crack_int);
+    sink.put("cracks/reals", crack_real);
+    broad_phase_.save(sink);
+    sink.put("world/counters",
+             std::vector<std::int64_t>{step_, bonds_intact_, contacts_dirty_ ? 1 : 0});
+    sink.put("world/time", std::vector<double>{time_, config_.time_step});
+    sink.put("world/guard", guard_.state());
+}
+
+void World::restore(StateSource& source) {
+    Grains& g = grains_;
+    const long n = g.size();
+    g.position = unflatten(source.doubles("grains/position", 2 * n));
+    g.velocity = unflatten(source.doubles("grains/velocity", 2 * n));
+    g.angle = source.doubles("grains/angle", n);
+    g.angular_velocity = source.doubles("grains/angular_velocity", n);
+    g.radius = source.doubles("grains/radius", n);
+    g.temperature = source.doubles("grains/temperature");
+    g.prescribed_velocity = unflatten(source.doubles("grains/prescribed_velocity", 2 * n));
+    g.prescribed_angular_velocity = source.doubles("grains/prescribed_angular_velocity", n);
+    g.dof_mask = narrow<std::uint8_t>(source.integers("grains/dof_mask", n));
+    bonds_.broken = narrow<std::uint8_t>(source.integers("bonds/broken", bonds_.size()));
+
+    ContactList& c = contacts_;
+    const std::vector<std::int64_t> vertex = source.integers("contacts/vertex");
+    const long nc = static_cast<long>(vertex.size());
+    c.resize(static_cast<int>(nc));
+    c.vertex = narrow<int>(vertex);
+    c.vertex_grain = narrow<int>(source.integers("contacts/vertex_grain", nc));
+    c.edge_grain = narrow<int>(source.integers("contacts/edge_grain", nc));
+    c.edge = narrow<int>(source.integers("contacts/edge", nc));
+    c.pair_params = narrow<int>(source.integers("contacts/pair_params", nc));
+    c.spring = unflatten(source.doubles("contacts/spring", 2 * nc));
+    c.touching = narrow<std::uint8_t>(source.integers("contacts/touching", nc));
+    PlatenContactList& p = platen_contacts_;
+    const std::vector<std::int64_t> pv = source.integers("platen_contacts/vertex");
+    const long np = static_cast<long>(pv.size());
+    p.resize(static_cast<int>(np));
+    p.vertex = narrow<int>(pv);
+    p.grain = narrow<int>(source.integers("platen_contacts/grain", np));
+    p.platen = narrow<int>(source.integers("platen_contacts/platen", np));
+    p.spring = unflatten(source.doubles("platen_contacts/spring", 2 * np));
+    p.touching = narrow<std::uint8_t>(source.integers("platen_contacts/touching", np));
+    const long npl = static_cast<long>(platens_.size());
+    const std::vector<Vec2> point = unflatten(source.doubles("platens/point", 2 * npl));
+    const std::vector<Vec2> reaction = unflatten(source.doubles("platens/reaction", 2 * npl));
+    for (long k = 0; k < npl; ++k)
+        platens_[k].point = point[k], platens_[k].reaction = reaction[k];
+
+    const std::vector<std::int64_t> ci = source.integers("cracks/integers");
+    const std::vector<double> cr = source.doubles("cracks/reals", 4 * (ci.size() / 5));
+    cracks_.clear();
+    for (std::size_t k = 0; k < ci.size() / 5; ++k) {
+        Crack crack;
+        crack.step = ci[5 * k];
+        crack.mode = static_cast<CrackMode>(ci[5 * k + 1]);
+        crack.grain_a = static_cast<int>(ci[5 * k + 2]);
+        crack.grain_b = static_cast<int>(ci[5 * k + 3]);
+        crack.bond = static_cast<int>(ci[5 * k + 4]);
+        crack.time = cr[4 * k];
+        crack.position = Vec2(cr[4 * k + 1], cr[4 * k + 2]);
+        crack.temperature = cr[4 * k + 3];
+        cracks_.push_back(crack);
+    }
+    broad_phase_.restore(source);
+    const std::vector<std::int64_t> counters = source.integers("world/counters", 3);
+    step_ = counters[0];
+    bonds_intact_ = static_cast<int>(counters[1]);
+    contacts_dirty_ = counters[2] != 0;
+    const std::vector<double> time = source.doubles("world/time", 2);
+    time_ = time[0];
+    config_.time_step = time[1];
+    guard_.set_state(source.doubles("world/guard", 2));
+    update_world_vertices();
+    build_gather_lists();
+}
+
+} // namespace thermodem::dem

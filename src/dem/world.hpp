@@ -10,6 +10,7 @@
 #include "dem/laws/law_table.hpp"
 #include "dem/material.hpp"
 #include "dem/platen.hpp"
+#include "dem/state_io.hpp"
 #include "specimen/specimen_builder.hpp"
 
 #include <cmath>
@@ -26,7 +27,7 @@ struct WorldConfig {
     double local_damping = 0.0; ///< η of local non-viscous damping (0 = none)
     std::string contact_law = "linear_spring";
     std::string bond_law = "strain_threshold";
-    GuardSettings guard;        ///< numerical guards checked by step() (dem/guard.hpp)
+    GuardSettings guard; ///< numerical guards checked by step() (dem/guard.hpp)
 };
 
 enum class CrackMode { tensile, shear };
@@ -61,6 +62,13 @@ class World {
     /// Moves the given grains rigidly (a quasi-static boundary displacement); the broad phase
     /// notices the motion by itself.
     void displace(const std::vector<int>& grains, const Vec2& displacement);
+
+    // --- checkpoints ------------------------------------------------------------------------
+    /// Writes everything the next steps depend on (state, contact history, broad-phase
+    /// references, cracks, counters); per-step results are recomputed by the next step.
+    void save(StateSink& sink) const;
+    /// Restores a state saved from a world built from the same scenario.
+    void restore(StateSource& source);
 
     // --- read access ------------------------------------------------------------------------
     const Grains& grains() const { return grains_; }

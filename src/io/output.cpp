@@ -13,17 +13,29 @@ namespace thermodem::io {
 
 namespace fs = std::filesystem;
 
-RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
+RunOutput::RunOutput(const std::string& dir, bool resume) : dir_(dir) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir))
         throw InputError(fmt::format("{}: cannot create the output folder: {}", dir,
                                      ec ? ec.message() : "a file of that name exists"));
+    if (resume) {
+        // an interrupted run finished its files: take history.csv back, the rest is rewritten
+        if (!fs::exists(path("history.csv.partial")) && fs::exists(path("history.csv")))
+            fs::rename(path("history.csv"), path("history.csv.partial"));
+        if (!fs::exists(path("history.csv.partial")))
+            throw InputError(fmt::format("{}: nothing to resume (no history.csv)", dir));
+        fs::remove(path("summary.json"), ec);
+        fs::remove(path("cracks.csv"), ec);
+        log_.open(path("run.log"), std::ios::app);
+        if (!log_) throw InputError(fmt::format("{}: the output folder is not writable", dir));
+        return;
+    }
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();
         const bool ours = name == "history.csv" || name == "cracks.csv" || name == "summary.json" ||
                           name == "series.pvd" || name == "profiles.csv" ||
-                          name.ends_with(".partial") ||
+                          name == "checkpoint.h5" || name.ends_with(".partial") ||
                           (name.ends_with(".vtu") &&
                            (name.starts_with("grains_") || name.starts_with("cracks_"))) ||
                           (name.ends_with(".vti") && name.starts_with("temperature_"));
@@ -33,6 +45,24 @@ RunOutput::RunOutput(const std::string& dir) : dir_(dir) {
     history_.open(path("history.csv.partial"));
     if (!log_ || !history_)
         throw InputError(fmt::format("{}: the output folder is not writable", dir));
+}
+
+void RunOutput::resume(std::int64_t history_bytes, std::size_t columns, int vtk_index,
+                       const std::vector<PvdEntry>& pvd) {
+    const std::string partial = path("history.csv.partial");
+    if (static_cast<std::int64_t>(fs::file_size(partial)) < history_bytes)
+        throw InputError(fmt::format("{}: shorter than at the checkpoint; cannot resume", partial));
+    fs::resize_file(partial, static_cast<std::uintmax_t>(history_bytes));
+    history_.open(partial, std::ios::app);
+    if (!history_) throw InputError(fmt::format("{}: cannot be reopened", partial));
+    columns_ = columns;
+    vtk_index_ = vtk_index;
+    pvd_ = pvd;
+}
+
+std::int64_t RunOutput::history_bytes() {
+    history_.flush();
+    return static_cast<std::int64_t>(fs::file_size(path("history.csv.partial")));
 }
 
 std::string RunOutput::path(const std::string& name) const {

@@ -8,6 +8,7 @@
 #include "io/vtk_writer.hpp"
 
 #include <array>
+#include <cstdint>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,7 +20,7 @@ class RunOutput {
   public:
     /// Creates (or cleans the previous results of) the folder; throws InputError if it
     /// cannot be created or written.
-    explicit RunOutput(const std::string& dir);
+    explicit RunOutput(const std::string& dir, bool resume = false);
 
     const std::string& dir() const { return dir_; }
     void log(const std::string& line);
@@ -32,6 +33,13 @@ class RunOutput {
     void lattice_vtk(double time, const std::array<int, 3>& nodes,
                      const std::array<double, 3>& first_node, double spacing,
                      const std::vector<double>& temperature);
+    /// Continues a run from a checkpoint: history.csv (back under its .partial name) is cut to
+    /// `history_bytes` and appended to; the VTK series continues from `vtk_index`.
+    void resume(std::int64_t history_bytes, std::size_t columns, int vtk_index,
+                const std::vector<PvdEntry>& pvd);
+    std::int64_t history_bytes();
+    int vtk_index() const { return vtk_index_; }
+    const std::vector<PvdEntry>& pvd() const { return pvd_; }
     /// Writes a whole result file at once (temporary name, then rename).
     void write_text(const std::string& name, const std::string& text);
     /// Writes cracks.csv and summary.json and renames history.csv into place.

@@ -503,6 +503,11 @@ Scenario load_scenario(const std::string& path) {
                     "needs two [[platen]] tables (stress and strain are measured between them)");
         s->finish();
     }
+    if (auto c = top.optional_table("checkpoint")) {
+        sc.checkpoint_interval_steps = c->integer("interval_steps", 0, 0, 2'000'000'000);
+        sc.checkpoint_interval_wall = c->number("interval_wall_s", 600.0, Bounds::non_negative());
+        c->finish();
+    }
     if (auto o = top.optional_table("output")) {
         sc.figures = o->boolean("figures", true);
         o->finish();

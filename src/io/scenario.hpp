@@ -124,7 +124,7 @@ struct Scenario {
     std::optional<double> time_step; ///< absent: a safe fraction of the critical step
     double time_step_fraction = 0.25;
     bool allow_unsafe_time_step = false; ///< skip the Δt ≤ 0.5 Δt_crit check (guard tests)
-    dem::GuardSettings guard;           ///< [guard]
+    dem::GuardSettings guard;            ///< [guard]
     long steps = 0;
     long output_interval = 100;
     long vtk_interval = 0;
@@ -148,6 +148,9 @@ struct Scenario {
     std::optional<double> stop_at_axial_strain;
     // [output]
     bool figures = true;
+    // [checkpoint]
+    long checkpoint_interval_steps = 0;      ///< 0: none by step count
+    double checkpoint_interval_wall = 600.0; ///< wall seconds between checkpoints; 0: none
 };
 
 Scenario load_scenario(const std::string& path);

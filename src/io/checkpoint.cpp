@@ -1,0 +1,212 @@
+#include "io/checkpoint.hpp"
+
+#include "common/errors.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <hdf5.h>
+
+namespace thermodem::io {
+
+namespace {
+
+constexpr std::int64_t kFormatVersion = 1;
+
+/// HDF5 error printing off for the lifetime of the object (errors become exceptions).
+struct QuietHdf5 {
+    H5E_auto2_t func;
+    void* data;
+    QuietHdf5() {
+        H5Eget_auto2(H5E_DEFAULT, &func, &data);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
+
+/// Dataset names may contain '/', which HDF5 turns into groups created on the way.
+class Hdf5Sink : public dem::StateSink {
+  public:
+    explicit Hdf5Sink(hid_t file) : file_(file) {
+        links_ = H5Pcreate(H5P_LINK_CREATE);
+        H5Pset_create_intermediate_group(links_, 1);
+    }
+    ~Hdf5Sink() override { H5Pclose(links_); }
+    void put(const std::string& name, const std::vector<double>& v) override {
+        write(name, H5T_NATIVE_DOUBLE, v.data(), v.size());
+    }
+    void put(const std::string& name, const std::vector<std::int64_t>& v) override {
+        write(name, H5T_NATIVE_INT64, v.data(), v.size());
+    }
+
+  private:
+    void write(const std::string& name, hid_t type, const void* data, std::size_t n) {
+        const hsize_t dims[1] = {n};
+        const hid_t space = H5Screate_simple(1, dims, nullptr);
+        const hid_t set =
+            H5Dcreate2(file_, name.c_str(), type, space, links_, H5P_DEFAULT, H5P_DEFAULT);
+        const herr_t rc =
+            set < 0 ? -1 : (n ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0);
+        if (set >= 0) H5Dclose(set);
+        H5Sclose(space);
+        if (rc < 0) throw RunError(fmt::format("checkpoint: writing '{}' failed", name));
+    }
+    hid_t file_;
+    hid_t links_;
+};
+
+class Hdf5Source : public dem::StateSource {
+  public:
+    Hdf5Source(hid_t file, std::string path) : file_(file), path_(std::move(path)) {}
+    std::vector<double> doubles(const std::string& name, long expected) override {
+        return read<double>(name, H5T_NATIVE_DOUBLE, expected);
+    }
+    std::vector<std::int64_t> integers(const std::string& name, long expected) override {
+        return read<std::int64_t>(name, H5T_NATIVE_INT64, expected);
+    }
+
+  private:
+    template <class T> std::vector<T> read(const std::string& name, hid_t type, long expected) {
+        const hid_t set = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
+        if (set < 0)
+            throw InputError(fmt::format("{}: checkpoint has no '{}' (written by another "
+                                         "version?)",
+                                         path_, name));
+        const hid_t space = H5Dget_space(set);
+        hsize_t n = 0;
+        H5Sget_simple_extent_dims(space, &n, nullptr);
+        std::vector<T> out(n);
+        const herr_t rc = n ? H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) : 0;
+        H5Sclose(space);
+        H5Dclose(set);
+        if (rc < 0)
+            throw InputError(fmt::format("{}: checkpoint: reading '{}' failed", path_, name));
+        if (expected >= 0 && static_cast<long>(n) != expected)
+            throw InputError(fmt::format("{}: checkpoint '{}' has {} values, the scenario's world "
+                                         "needs {}: it was written for another specimen",
+                                         path_, name, n, expected));
+        return out;
+    }
+    hid_t file_;
+    std::string path_;
+};
+
+} // namespace
+
+std::uint64_t file_digest(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::uint64_t h = 1469598103934665603ULL;
+    for (char c; in.get(c);) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run) {
+    const QuietHdf5 quiet;
+    const std::string partial = path + ".partial";
+    const hid_t file = H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file < 0) throw RunError(fmt::format("{}: cannot create the checkpoint", partial));
+    try {
+        Hdf5Sink sink(file);
+        world.save(sink);
+        sink.put("run/header", std::vector<std::int64_t>{
+                                   kFormatVersion, static_cast<std::int64_t>(run.scenario_digest),
+                                   run.history_bytes, run.vtk_index, run.curve_peak});
+        std::vector<double> pvd_time;
+        std::vector<std::int64_t> pvd_part;
+        std::string names;
+        for (const PvdEntry& e : run.pvd) {
+            pvd_time.push_back(e.time);
+            pvd_part.push_back(e.part);
+            names += e.file + '\n';
+        }
+        sink.put("run/pvd_time", pvd_time);
+        sink.put("run/pvd_part", pvd_part);
+        sink.put("run/pvd_files", std::vector<std::int64_t>(names.begin(), names.end()));
+        sink.put("run/curve_strain", run.curve_strain);
+        sink.put("run/curve_stress", run.curve_stress);
+    } catch (...) {
+        H5Fclose(file);
+        throw;
+    }
+    if (H5Fclose(file) < 0)
+        throw RunError(fmt::format("{}: writing the checkpoint failed", partial));
+    std::filesystem::rename(partial, path);
+}
+
+void check_checkpoint(const std::string& path, std::uint64_t expected_digest) {
+    const QuietHdf5 quiet;
+    if (!std::filesystem::is_regular_file(path))
+        throw InputError(fmt::format("{}: no checkpoint to resume from (the run wrote none yet; "
+                                     "see [checkpoint] in docs/scenario.md)",
+                                     path));
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) throw InputError(fmt::format("{}: not a readable HDF5 checkpoint", path));
+    try {
+        Hdf5Source hdf5(file, path);
+        dem::StateSource& source = hdf5;
+        const std::vector<std::int64_t> header = source.integers("run/header", 5);
+        if (header[0] != kFormatVersion)
+            throw InputError(
+                fmt::format("{}: checkpoint format {} is not {}", path, header[0], kFormatVersion));
+        if (static_cast<std::uint64_t>(header[1]) != expected_digest)
+            throw InputError(fmt::format("{}: the checkpoint was written for another version of "
+                                         "the scenario file; resume needs the same file",
+                                         path));
+    } catch (...) {
+        H5Fclose(file);
+        throw;
+    }
+    H5Fclose(file);
+}
+
+RunLoopState read_checkpoint(const std::string& path, dem::World& world,
+                             std::uint64_t expected_digest) {
+    check_checkpoint(path, expected_digest);
+    const QuietHdf5 quiet;
+    if (!std::filesystem::is_regular_file(path))
+        throw InputError(fmt::format("{}: no checkpoint to resume from (the run wrote none yet; "
+                                     "see [checkpoint] in docs/scenario.md)",
+                                     path));
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) throw InputError(fmt::format("{}: not a readable HDF5 checkpoint", path));
+    RunLoopState run;
+    try {
+        Hdf5Source hdf5(file, path);
+        dem::StateSource& source = hdf5;
+        const std::vector<std::int64_t> header = source.integers("run/header", 5);
+        if (header[0] != kFormatVersion)
+            throw InputError(
+                fmt::format("{}: checkpoint format {} is not {}", path, header[0], kFormatVersion));
+        run.scenario_digest = static_cast<std::uint64_t>(header[1]);
+        if (run.scenario_digest != expected_digest)
+            throw InputError(fmt::format("{}: the checkpoint was written for another version of "
+                                         "the scenario file; resume needs the same file",
+                                         path));
+        run.history_bytes = header[2];
+        run.vtk_index = static_cast<int>(header[3]);
+        run.curve_peak = header[4];
+        const std::vector<double> t = source.doubles("run/pvd_time");
+        const std::vector<std::int64_t> part = source.integers("run/pvd_part", t.size());
+        const std::vector<std::int64_t> chars = source.integers("run/pvd_files");
+        std::string names(chars.begin(), chars.end());
+        std::size_t start = 0;
+        for (std::size_t k = 0; k < t.size(); ++k) {
+            const std::size_t end = names.find('\n', start);
+            run.pvd.push_back({t[k], static_cast<int>(part[k]), names.substr(start, end - start)});
+            start = end + 1;
+        }
+        run.curve_strain = source.doubles("run/curve_strain");
+        run.curve_stress = source.doubles("run/curve_stress", run.curve_strain.size());
+        world.restore(source);
+    } catch (...) {
+        H5Fclose(file);
+        throw;
+    }
+    H5Fclose(file);
+    return run;
+}
+
+} // namespace thermodem::io

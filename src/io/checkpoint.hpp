@@ -1,0 +1,38 @@
+// Checkpoints of a run in one HDF5 file, OUTDIR/checkpoint.h5: the world's state (dem::World
+// save/restore) and the run loop's own state (output positions, the compression curve so
+// far). Written to checkpoint.h5.partial and renamed, so a crash mid-write leaves the last
+// complete checkpoint.
+#pragma once
+
+#include "dem/world.hpp"
+#include "io/vtk_writer.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace thermodem::io {
+
+/// What the run loop must restore besides the world.
+struct RunLoopState {
+    std::uint64_t scenario_digest = 0; ///< FNV-1a of the scenario file: resume refuses a change
+    std::int64_t history_bytes = 0;    ///< length of history.csv at the checkpoint
+    int vtk_index = 0;
+    std::vector<PvdEntry> pvd;
+    std::vector<double> curve_strain, curve_stress;
+    std::int64_t curve_peak = 0;
+};
+
+/// FNV-1a 64-bit digest of a file's bytes (stable across platforms and compilers).
+std::uint64_t file_digest(const std::string& path);
+
+void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run);
+/// Throws InputError unless `path` is a checkpoint of this format written for this scenario
+/// file (checked before a resume touches the run folder).
+void check_checkpoint(const std::string& path, std::uint64_t expected_digest);
+/// Restores the world and returns the loop state; throws InputError for a missing or
+/// unreadable file, or one written for another scenario.
+RunLoopState read_checkpoint(const std::string& path, dem::World& world,
+                             std::uint64_t expected_digest);
+
+} // namespace thermodem::io
