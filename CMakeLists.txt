@@ -14,6 +14,14 @@ set(CMAKE_CXX_FLAGS_RELWITHASSERT "-O3 -g")
 set(CMAKE_CXX_FLAGS_ASAN "-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined")
 set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined")
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined")
+# Tsan (ThreadSanitizer) and Fuzz (libFuzzer + ASan + UBSan) are clang builds (tools/build.sh
+# sets the compiler): clang's OpenMP runtime with the Archer tool makes TSan OpenMP-aware.
+set(CMAKE_C_FLAGS_TSAN "-O1 -g -fsanitize=thread")
+set(CMAKE_CXX_FLAGS_TSAN "-O1 -g -fsanitize=thread")
+set(CMAKE_EXE_LINKER_FLAGS_TSAN "-fsanitize=thread")
+set(CMAKE_C_FLAGS_FUZZ "-O1 -g -fsanitize=fuzzer-no-link,address,undefined")
+set(CMAKE_CXX_FLAGS_FUZZ "-O1 -g -fsanitize=fuzzer-no-link,address,undefined")
+set(CMAKE_EXE_LINKER_FLAGS_FUZZ "-fsanitize=address,undefined")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -44,6 +52,10 @@ include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(CMAKE_BUILD_TYPE STREQUAL "Fuzz")
+  add_subdirectory(fuzz)
 endif()
 
 find_package(benchmark QUIET)

@@ -63,3 +63,7 @@ add_test(NAME cli.resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/resume.sh $<TARGET_FILE:thermodem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs_checkpoints.toml ${CMAKE_CURRENT_BINARY_DIR}/resume)
 set_tests_properties(cli.resume PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})
+add_test(NAME cli.coupled_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/coupled_resume.sh $<TARGET_FILE:thermodem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_coupled.toml ${CMAKE_CURRENT_BINARY_DIR}/coupled_resume)
+set_tests_properties(cli.coupled_resume PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})

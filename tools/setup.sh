@@ -11,5 +11,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
     libgmsh-dev gmsh libomp-dev libhdf5-dev \
     libgtest-dev libgmock-dev libbenchmark-dev \
     python3 python3-numpy python3-matplotlib \
-    clang-format >/dev/null
+    clang clang-format >/dev/null
 echo "setup: packages installed"

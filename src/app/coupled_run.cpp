@@ -6,12 +6,14 @@
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
+#include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <limits>
 #include <omp.h>
@@ -116,6 +118,8 @@ class TemperatureDriver {
     }
     double end_time() const { return sc_.thermal ? sc_.thermal->end_time : sc_.heating->duration; }
     double time() const { return time_; }
+    /// After a checkpoint restore (the lattice restores its own clock).
+    void restore_time(double t) { time_ = lattice_ ? lattice_->time() : t; }
     /// Time step of the temperature field (s): the lattice's, or 0 (continuous) for heating.
     double time_step() const { return lattice_ ? lattice_->time_step() : 0.0; }
 
@@ -191,6 +195,10 @@ class ProfileTable {
         }
     }
     std::string text() const { return text_.str(); }
+    void set_text(const std::string& t) {
+        text_.str("");
+        text_ << t;
+    }
 
   private:
     Vec2 lower_, upper_;
@@ -206,10 +214,19 @@ struct ProbeResult {
     bool converged = true;
 };
 
+/// The run folder; a resume checks its checkpoint first, so a refused resume leaves the
+/// folder as it was.
+io::RunOutput checked_output(const io::Scenario& sc, const RunOptions& options) {
+    if (options.resume)
+        io::check_checkpoint((std::filesystem::path(options.out_dir) / "checkpoint.h5").string(),
+                             io::file_digest(sc.file));
+    return io::RunOutput(options.out_dir, options.resume);
+}
+
 class CoupledRun {
   public:
     CoupledRun(const io::Scenario& sc, const RunOptions& options)
-        : sc_(sc), options_(options), start_(clock_type::now()), out_(options.out_dir),
+        : sc_(sc), options_(options), start_(clock_type::now()), out_(checked_output(sc, options)),
           prepared_(prepare_world(sc)), world_(*prepared_.world),
           driver_(sc, prepared_,
                   dynamic() ? std::optional(world_.config().time_step) : std::nullopt),
@@ -243,22 +260,85 @@ class CoupledRun {
     int run_stages() {
         if (options_.threads > 0) omp_set_num_threads(options_.threads);
         log_setup();
-        driver_.advance_to(0.0, world_.grains());
-        coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
-                                          driver_.reference_temperature());
-        world_.step(); // fills the contact lists and the forces of the reference state
-        if (sc_.modulus_probe) probe_ = probe_modulus();
-        out_.history_header(columns());
-        coupling::RelaxationResult reference_state;
-        reference_state.converged = true; // built stress-free (after the probe: relaxed)
-        record(0, reference_state);
-        output_snapshot();
+        if (options_.resume) {
+            resume_from_checkpoint();
+        } else {
+            driver_.advance_to(0.0, world_.grains());
+            coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
+                                              driver_.reference_temperature());
+            world_.step(); // fills the contact lists and the forces of the reference state
+            if (sc_.modulus_probe) probe_ = probe_modulus();
+            out_.history_header(columns());
+            coupling::RelaxationResult reference_state;
+            reference_state.converged = true; // built stress-free (after the probe: relaxed)
+            record(0, reference_state);
+            output_snapshot();
+        }
         if (dynamic())
             run_dynamic();
         else
             run_quasi_static();
         finish();
         return stop_reason_ == "interrupted" ? kExitInterrupted : 0;
+    }
+
+    // --- checkpoints: the world, the lattice, and this run's counters and outputs so far ---
+    void save_checkpoint() {
+        io::RunLoopState st;
+        st.scenario_digest = digest_;
+        st.history_bytes = out_.history_bytes();
+        st.vtk_index = out_.vtk_index();
+        st.lattice_vtk_index = out_.lattice_vtk_index();
+        st.pvd = out_.pvd();
+        st.integers = {increment_, relax_steps_total_, relax_steps_max_,
+                       capped_,    probe_.steps,       probe_.converged ? 1 : 0};
+        st.reals = {driver_.time(), thermal_wall_, probe_.modulus, probe_.stress};
+        st.text = profiles_.text();
+        io::write_checkpoint(checkpoint_path(), world_, st, [&](StateSink& sink) {
+            if (driver_.lattice()) driver_.lattice()->save(sink, "lattice");
+        });
+        last_checkpoint_ = clock_type::now();
+        steps_at_checkpoint_ = world_.step_count();
+        log(fmt::format("checkpoint at increment {}, t = {:.6g} s", increment_, driver_.time()));
+    }
+
+    /// After an increment (quasi-static) or a step (dynamic): by the [checkpoint] intervals;
+    /// quasi-static runs checkpoint after every increment (a few ms against seconds).
+    void maybe_checkpoint(bool increment_done) {
+        const bool by_steps =
+            sc_.checkpoint_interval_steps > 0 &&
+            world_.step_count() - steps_at_checkpoint_ >= sc_.checkpoint_interval_steps;
+        const bool by_wall = sc_.checkpoint_interval_wall > 0 &&
+                             seconds_since(last_checkpoint_) >= sc_.checkpoint_interval_wall;
+        if (increment_done || by_steps || by_wall) save_checkpoint();
+    }
+
+    std::string checkpoint_path() const {
+        return (std::filesystem::path(options_.out_dir) / "checkpoint.h5").string();
+    }
+
+    void resume_from_checkpoint() {
+        const io::RunLoopState st =
+            io::read_checkpoint(checkpoint_path(), world_, digest_, [&](StateSource& source) {
+                if (driver_.lattice()) driver_.lattice()->restore(source, "lattice");
+            });
+        out_.resume(st.history_bytes, columns().size(), st.vtk_index, st.pvd, st.lattice_vtk_index);
+        increment_ = st.integers.at(0);
+        relax_steps_total_ = st.integers.at(1);
+        relax_steps_max_ = st.integers.at(2);
+        capped_ = static_cast<int>(st.integers.at(3));
+        probe_.steps = st.integers.at(4);
+        probe_.converged = st.integers.at(5) != 0;
+        driver_.restore_time(st.reals.at(0));
+        thermal_wall_ = st.reals.at(1);
+        probe_.modulus = st.reals.at(2);
+        probe_.stress = st.reals.at(3);
+        profiles_.set_text(st.text);
+        resumed_at_ = driver_.time();
+        steps_at_checkpoint_ = world_.step_count();
+        log(fmt::format("resumed from the checkpoint at increment {}, t = {:.6g} s", increment_,
+                        driver_.time()),
+            true);
     }
 
     bool dynamic() const { return sc_.coupling->mode == "dynamic"; }
@@ -451,7 +531,12 @@ class CoupledRun {
         while (next_output < outputs.size() && on_thermal_step(outputs[next_output]) <= 0.0)
             ++next_output; // the state at t = 0 was written already
         auto last_progress = clock_type::now();
+        if (resumed_at_ >= 0.0)
+            while (next_output < outputs.size() &&
+                   on_thermal_step(outputs[next_output]) <= resumed_at_)
+                ++next_output;
         for (double t : times) {
+            if (resumed_at_ >= 0.0 && t <= resumed_at_) continue; // done before the checkpoint
             if (world_.step_count() >= sc_.steps) {
                 stop_reason_ = "steps";
                 break;
@@ -468,6 +553,11 @@ class CoupledRun {
             const long ramp = sc_.coupling->expansion_ramp_steps;
             coupling::ramp_sweep_radii(world_, target, ramp);
             coupling::RelaxationResult r = coupling::relax(world_, settings_);
+            if (interrupt_requested()) { // abandon the increment: resume redoes it
+                stop_reason_ = "interrupted";
+                --increment_;
+                break;
+            }
             r.steps += ramp;
             note_relaxation(r);
             record(r.steps, r);
@@ -475,6 +565,7 @@ class CoupledRun {
                 output_snapshot();
                 ++next_output;
             }
+            maybe_checkpoint(true);
             if (options_.progress && seconds_since(last_progress) > 2.0) {
                 progress(increment_, static_cast<long>(times.size()));
                 last_progress = clock_type::now();
@@ -528,7 +619,7 @@ class CoupledRun {
         while (next_output < outputs.size() && outputs[next_output] <= 0.0)
             ++next_output;
         auto last_progress = clock_type::now();
-        for (long step = 1; step <= total; ++step) {
+        for (long step = world_.step_count() + 1; step <= total; ++step) {
             world_.step();
             if (step % every == 0) {
                 const auto thermal_start = clock_type::now();
@@ -553,7 +644,9 @@ class CoupledRun {
                 progress(step, total);
                 last_progress = clock_type::now();
             }
-            if (interrupt_requested()) {
+            const bool stop = interrupt_requested();
+            maybe_checkpoint(stop);
+            if (stop) {
                 stop_reason_ = "interrupted";
                 record(0, {});
                 break;
@@ -682,6 +775,10 @@ class CoupledRun {
     int capped_ = 0;
     double thermal_wall_ = 0.0;
     std::string stop_reason_ = "end_time";
+    std::uint64_t digest_ = io::file_digest(sc_.file);
+    clock_type::time_point last_checkpoint_ = clock_type::now();
+    long steps_at_checkpoint_ = 0;
+    double resumed_at_ = -1.0; ///< thermal time of the checkpoint a resumed run started from
 };
 
 } // namespace

@@ -59,12 +59,12 @@ int main(int argc, char** argv) {
                 fmt::print("{}: ok: {}\n", scenario_path, app::check_coupled(sc));
                 return 0;
             }
-            if (resume || max_steps > 0)
-                throw InputError(fmt::format("{}: --resume and --max-steps are not available for "
-                                             "coupled runs yet (their checkpoints would need the "
-                                             "lattice state)",
+            if (max_steps > 0)
+                throw InputError(fmt::format("{}: --max-steps is for mechanical runs; a coupled "
+                                             "run stops with SIGINT/SIGTERM and resumes from its "
+                                             "last increment",
                                              scenario_path));
-            return app::run_coupled(sc, {out_dir, threads, !quiet, !no_figures});
+            return app::run_coupled(sc, {out_dir, threads, !quiet, !no_figures, resume, 0});
         }
         if (*check) {
             const app::PreparedWorld p = app::prepare_world(sc);

@@ -1,5 +1,5 @@
 #include "dem/broad_phase.hpp"
-#include "dem/state_io.hpp"
+#include "common/state_io.hpp"
 
 #include <cmath>
 

@@ -5,6 +5,7 @@
 // number of grains (each grain looks at the 3×3 cells around it).
 #pragma once
 
+#include "common/state_io.hpp"
 #include "dem/contacts.hpp"
 #include "dem/grains.hpp"
 #include "dem/platen.hpp"
@@ -31,8 +32,8 @@ class BroadPhase {
                  PlatenContactList& platen_contacts, PairParams pair_params);
 
     /// The references of the last rebuild (checkpoints: the next rebuild step depends on them).
-    void save(class StateSink& sink) const;
-    void restore(class StateSource& source);
+    void save(StateSink& sink) const;
+    void restore(StateSource& source);
 
   private:
     std::vector<std::pair<int, int>> grain_pairs(const Grains& grains) const;

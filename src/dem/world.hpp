@@ -2,6 +2,7 @@
 // them by a time step (World::step). Read step() to see the whole algorithm.
 #pragma once
 
+#include "common/state_io.hpp"
 #include "dem/bonds.hpp"
 #include "dem/broad_phase.hpp"
 #include "dem/contacts.hpp"
@@ -10,7 +11,6 @@
 #include "dem/laws/law_table.hpp"
 #include "dem/material.hpp"
 #include "dem/platen.hpp"
-#include "dem/state_io.hpp"
 #include "specimen/specimen_builder.hpp"
 
 #include <cmath>

@@ -25,7 +25,7 @@ struct QuietHdf5 {
 };
 
 /// Dataset names may contain '/', which HDF5 turns into groups created on the way.
-class Hdf5Sink : public dem::StateSink {
+class Hdf5Sink : public StateSink {
   public:
     explicit Hdf5Sink(hid_t file) : file_(file) {
         links_ = H5Pcreate(H5P_LINK_CREATE);
@@ -55,7 +55,7 @@ class Hdf5Sink : public dem::StateSink {
     hid_t links_;
 };
 
-class Hdf5Source : public dem::StateSource {
+class Hdf5Source : public StateSource {
   public:
     Hdf5Source(hid_t file, std::string path) : file_(file), path_(std::move(path)) {}
     std::vector<double> doubles(const std::string& name, long expected) override {
@@ -103,7 +103,8 @@ std::uint64_t file_digest(const std::string& path) {
     return h;
 }
 
-void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run) {
+void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
+                      const ExtraSave& extra) {
     const QuietHdf5 quiet;
     const std::string partial = path + ".partial";
     const hid_t file = H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -127,6 +128,11 @@ void write_checkpoint(const std::string& path, const dem::World& world, const Ru
         sink.put("run/pvd_files", std::vector<std::int64_t>(names.begin(), names.end()));
         sink.put("run/curve_strain", run.curve_strain);
         sink.put("run/curve_stress", run.curve_stress);
+        sink.put("run/lattice_vtk_index", std::vector<std::int64_t>{run.lattice_vtk_index});
+        sink.put("run/reals", run.reals);
+        sink.put("run/integers", run.integers);
+        sink.put("run/text", std::vector<std::int64_t>(run.text.begin(), run.text.end()));
+        if (extra) extra(sink);
     } catch (...) {
         H5Fclose(file);
         throw;
@@ -146,7 +152,7 @@ void check_checkpoint(const std::string& path, std::uint64_t expected_digest) {
     if (file < 0) throw InputError(fmt::format("{}: not a readable HDF5 checkpoint", path));
     try {
         Hdf5Source hdf5(file, path);
-        dem::StateSource& source = hdf5;
+        StateSource& source = hdf5;
         const std::vector<std::int64_t> header = source.integers("run/header", 5);
         if (header[0] != kFormatVersion)
             throw InputError(
@@ -163,7 +169,7 @@ void check_checkpoint(const std::string& path, std::uint64_t expected_digest) {
 }
 
 RunLoopState read_checkpoint(const std::string& path, dem::World& world,
-                             std::uint64_t expected_digest) {
+                             std::uint64_t expected_digest, const ExtraRestore& extra) {
     check_checkpoint(path, expected_digest);
     const QuietHdf5 quiet;
     if (!std::filesystem::is_regular_file(path))
@@ -175,7 +181,7 @@ RunLoopState read_checkpoint(const std::string& path, dem::World& world,
     RunLoopState run;
     try {
         Hdf5Source hdf5(file, path);
-        dem::StateSource& source = hdf5;
+        StateSource& source = hdf5;
         const std::vector<std::int64_t> header = source.integers("run/header", 5);
         if (header[0] != kFormatVersion)
             throw InputError(
@@ -200,7 +206,13 @@ RunLoopState read_checkpoint(const std::string& path, dem::World& world,
         }
         run.curve_strain = source.doubles("run/curve_strain");
         run.curve_stress = source.doubles("run/curve_stress", run.curve_strain.size());
+        run.lattice_vtk_index = static_cast<int>(source.integers("run/lattice_vtk_index", 1)[0]);
+        run.reals = source.doubles("run/reals");
+        run.integers = source.integers("run/integers");
+        const std::vector<std::int64_t> text = source.integers("run/text");
+        run.text.assign(text.begin(), text.end());
         world.restore(source);
+        if (extra) extra(source);
     } catch (...) {
         H5Fclose(file);
         throw;

@@ -8,6 +8,7 @@
 #include "io/vtk_writer.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,18 +22,28 @@ struct RunLoopState {
     std::vector<PvdEntry> pvd;
     std::vector<double> curve_strain, curve_stress;
     std::int64_t curve_peak = 0;
+    int lattice_vtk_index = 0;
+    // a runner's own values (the coupled run: its counters, statistics and profiles so far)
+    std::vector<double> reals;
+    std::vector<std::int64_t> integers;
+    std::string text;
 };
+
+/// More state to store with the world (the coupled run's lattice).
+using ExtraSave = std::function<void(StateSink&)>;
+using ExtraRestore = std::function<void(StateSource&)>;
 
 /// FNV-1a 64-bit digest of a file's bytes (stable across platforms and compilers).
 std::uint64_t file_digest(const std::string& path);
 
-void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run);
+void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
+                      const ExtraSave& extra = {});
 /// Throws InputError unless `path` is a checkpoint of this format written for this scenario
 /// file (checked before a resume touches the run folder).
 void check_checkpoint(const std::string& path, std::uint64_t expected_digest);
 /// Restores the world and returns the loop state; throws InputError for a missing or
 /// unreadable file, or one written for another scenario.
 RunLoopState read_checkpoint(const std::string& path, dem::World& world,
-                             std::uint64_t expected_digest);
+                             std::uint64_t expected_digest, const ExtraRestore& extra = {});
 
 } // namespace thermodem::io

@@ -48,7 +48,7 @@ RunOutput::RunOutput(const std::string& dir, bool resume) : dir_(dir) {
 }
 
 void RunOutput::resume(std::int64_t history_bytes, std::size_t columns, int vtk_index,
-                       const std::vector<PvdEntry>& pvd) {
+                       const std::vector<PvdEntry>& pvd, int lattice_vtk_index) {
     const std::string partial = path("history.csv.partial");
     if (static_cast<std::int64_t>(fs::file_size(partial)) < history_bytes)
         throw InputError(fmt::format("{}: shorter than at the checkpoint; cannot resume", partial));
@@ -57,6 +57,7 @@ void RunOutput::resume(std::int64_t history_bytes, std::size_t columns, int vtk_
     if (!history_) throw InputError(fmt::format("{}: cannot be reopened", partial));
     columns_ = columns;
     vtk_index_ = vtk_index;
+    lattice_index_ = lattice_vtk_index;
     pvd_ = pvd;
 }
 

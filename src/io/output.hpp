@@ -36,9 +36,10 @@ class RunOutput {
     /// Continues a run from a checkpoint: history.csv (back under its .partial name) is cut to
     /// `history_bytes` and appended to; the VTK series continues from `vtk_index`.
     void resume(std::int64_t history_bytes, std::size_t columns, int vtk_index,
-                const std::vector<PvdEntry>& pvd);
+                const std::vector<PvdEntry>& pvd, int lattice_vtk_index = 0);
     std::int64_t history_bytes();
     int vtk_index() const { return vtk_index_; }
+    int lattice_vtk_index() const { return lattice_index_; }
     const std::vector<PvdEntry>& pvd() const { return pvd_; }
     /// Writes a whole result file at once (temporary name, then rename).
     void write_text(const std::string& name, const std::string& text);

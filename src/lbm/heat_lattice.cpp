@@ -285,6 +285,23 @@ double HeatLattice<Desc>::temperature_at(const std::array<double, 3>& x) const {
     return weight > 0.0 ? sum / weight : std::numeric_limits<double>::quiet_NaN();
 }
 
+template <class Desc>
+void HeatLattice<Desc>::save(StateSink& sink, const std::string& prefix) const {
+    for (int q = 0; q < Q; ++q)
+        sink.put(prefix + "/f" + std::to_string(q), f_[q]);
+    sink.put(prefix + "/time", std::vector<double>{time_});
+    sink.put(prefix + "/steps", std::vector<std::int64_t>{steps_});
+}
+
+template <class Desc>
+void HeatLattice<Desc>::restore(StateSource& source, const std::string& prefix) {
+    if (!finalized_) finalize();
+    for (int q = 0; q < Q; ++q)
+        f_[q] = source.doubles(prefix + "/f" + std::to_string(q), static_cast<long>(f_[q].size()));
+    time_ = source.doubles(prefix + "/time", 1)[0];
+    steps_ = source.integers(prefix + "/steps", 1)[0];
+}
+
 template <class Desc> double HeatLattice<Desc>::min_tau() const {
     double t = 1e300;
     for (int c = 0; c < cell_count(); ++c)

@@ -21,6 +21,7 @@
 // Heater cells are held at a prescribed temperature (equilibrium populations).
 #pragma once
 
+#include "common/state_io.hpp"
 #include "lbm/descriptors.hpp"
 #include "lbm/time_function.hpp"
 
@@ -70,6 +71,11 @@ template <class Desc> class HeatLattice {
     /// boundary links. Throws InputError when no material cell remains. Called by the first
     /// step() if not called before; materials cannot change afterwards.
     void finalize();
+
+    // --- checkpoints (after finalize) -------------------------------------------------------
+    /// The populations and the clock: everything later steps depend on.
+    void save(StateSink& sink, const std::string& prefix) const;
+    void restore(StateSource& source, const std::string& prefix);
 
     // --- stepping -------------------------------------------------------------------------
     void step();

@@ -1,4 +1,4 @@
-// Named flat arrays in and out of a state store, so that dem/ saves and restores its complete
+// Named flat arrays in and out of a state store, so that a solver saves and restores its complete
 // state without knowing the file format (io/checkpoint.cpp stores them in HDF5).
 #pragma once
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace thermodem::dem {
+namespace thermodem {
 
 class StateSink {
   public:
@@ -49,4 +49,4 @@ template <class T> std::vector<T> narrow(const std::vector<std::int64_t>& v) {
     return out;
 }
 
-} // namespace thermodem::dem
+} // namespace thermodem
