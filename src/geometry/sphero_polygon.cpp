@@ -125,7 +125,12 @@ std::vector<Vec2> checked_convex_cell(std::vector<Vec2> cell, const std::string&
         if (!p.allFinite()) throw InputError(fmt::format("{}: vertex is not finite", what));
     const double size = bounding_size(cell);
     if (!(size > 0.0)) throw InputError(fmt::format("{}: degenerate cell (zero size)", what));
-    if (signed_area(cell) < 0.0) std::reverse(cell.begin(), cell.end());
+    const double area = signed_area(cell);
+    if (std::abs(area) <= 1e-12 * size * size)
+        throw InputError(fmt::format("{}: degenerate cell (area {:.3g} m², its vertices are "
+                                     "collinear)",
+                                     what, area));
+    if (area < 0.0) std::reverse(cell.begin(), cell.end());
     const std::size_t n = cell.size();
     double turning = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
