@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace thermodem::testing {
@@ -46,7 +47,9 @@ struct RunFolder {
 /// figures off and reads summary.json, history.csv and profiles.csv.
 inline RunFolder run_coupled_scenario(const std::string& name, const std::string& scenario_text) {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("thermodem_" + name);
+    // one folder per process: two test runs (release, sanitizer) may run at the same time
+    const fs::path dir =
+        fs::temp_directory_path() / ("thermodem_" + name + "_" + std::to_string(getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path file = dir / "scenario.toml";

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 using namespace thermodem;
 using thermodem::testing::run_coupled_scenario;
@@ -108,7 +109,9 @@ void heat_uniformly(dem::World& w, double dT, int increments = 1) {
 }
 
 dem::World prepared_world(const std::string& name, const std::string& text) {
-    const std::string path = (std::filesystem::temp_directory_path() / (name + ".toml")).string();
+    const std::string path =
+        (std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".toml"))
+            .string();
     std::ofstream(path) << text;
     return std::move(*app::prepare_world(io::load_scenario(path)).world);
 }

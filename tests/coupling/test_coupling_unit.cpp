@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 using namespace thermodem;
 
@@ -147,8 +148,9 @@ TEST(Relaxation, ReferenceForceIsTheBondForceOfAFullyConstrainedGrowth) {
 }
 
 TEST(MaterialAssignment, GroupMaterialOverridesTheDrawnMaterials) {
-    const std::string path =
-        (std::filesystem::temp_directory_path() / "thermodem_group_material.toml").string();
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("thermodem_group_material_" + std::to_string(getpid()) + ".toml"))
+                                 .string();
     std::ofstream(path) << R"(
 [run]
 steps = 1
