@@ -15,7 +15,7 @@ using namespace thermodem;
 namespace {
 
 /// A loaded bonded disc of radius 5 cm meshed at the given element size (m).
-dem::World make_disc(double element_size) {
+dem::World make_disc(double element_size, bool guard = true) {
     const double radius = 0.05;
     const specimen::Specimen s = specimen::build_specimen(specimen::mesh_disc(radius, element_size),
                                                           2e-5 * element_size / 0.0028);
@@ -24,6 +24,7 @@ dem::World make_disc(double element_size) {
     dem::WorldConfig c;
     c.thickness = 0.1;
     c.local_damping = 0.7;
+    c.guard.enabled = guard;
     dem::World w(s, std::vector<int>(s.grains.size(), 0), {m}, c);
     for (int side = 0; side < 2; ++side) {
         dem::Platen p;
@@ -57,6 +58,15 @@ void DemStepDisc(benchmark::State& state) {
     report(state, world);
 }
 
+/// The same disc without the numerical guards (their cost is the difference).
+void DemStepDiscNoGuard(benchmark::State& state) {
+    static dem::World world = make_disc(0.0028, false);
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    for (auto _ : state)
+        world.step();
+    report(state, world);
+}
+
 /// Cost per grain-step against size: element size halved at each level (4x the grains).
 void DemStepScaling(benchmark::State& state) {
     dem::World world = make_disc(0.0112 / (1 << state.range(0)));
@@ -70,6 +80,13 @@ void DemStepScaling(benchmark::State& state) {
 
 BENCHMARK(DemStepDisc)
     ->Name("DemStep/disc2400")
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK(DemStepDiscNoGuard)
+    ->Name("DemStep/disc2400_noguard")
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)

@@ -9,6 +9,7 @@
 #include <gmsh.h>
 #include <map>
 #include <omp.h>
+#include <unordered_map>
 
 namespace thermodem::specimen {
 
@@ -47,11 +48,12 @@ std::string last_gmsh_error() {
     return error.empty() ? "unknown gmsh error" : error;
 }
 
-std::vector<int> node_index_by_tag(const std::vector<std::size_t>& tags) {
-    const std::size_t max_tag = tags.empty() ? 0 : *std::max_element(tags.begin(), tags.end());
-    std::vector<int> index(max_tag + 1, -1);
+/// Index of each node tag in the node list (tags may be sparse and large).
+std::unordered_map<std::size_t, int> node_index_by_tag(const std::vector<std::size_t>& tags) {
+    std::unordered_map<std::size_t, int> index;
+    index.reserve(tags.size());
     for (std::size_t i = 0; i < tags.size(); ++i)
-        index[tags[i]] = static_cast<int>(i);
+        index.emplace(tags[i], static_cast<int>(i));
     return index;
 }
 
@@ -72,7 +74,7 @@ Tessellation current_mesh(const std::string& source) {
             throw InputError(fmt::format("{}: node {} has z = {:g}; thermodem 2D needs a planar "
                                          "mesh in the z = 0 plane",
                                          source, node_tags[i], coords[3 * i + 2]));
-    const std::vector<int> index = node_index_by_tag(node_tags);
+    const std::unordered_map<std::size_t, int> index = node_index_by_tag(node_tags);
 
     std::vector<int> types;
     gmsh::model::mesh::getElementTypes(types, 2, -1);
@@ -103,15 +105,23 @@ Tessellation current_mesh(const std::string& source) {
     for (const auto& [dim, entity] : entities) {
         std::vector<int> phys;
         gmsh::model::getPhysicalGroupsForEntity(dim, entity, phys);
-        const int group = phys.empty() ? -1 : group_of_tag.at(phys.front());
+        const auto found = phys.empty() ? group_of_tag.end() : group_of_tag.find(phys.front());
+        const int group = found == group_of_tag.end() ? -1 : found->second;
         for (int type : types) {
             std::vector<std::size_t> elem_tags, elem_nodes;
             gmsh::model::mesh::getElementsByType(type, elem_tags, elem_nodes, entity);
             const std::size_t per = type == kTriangle3 ? 3 : 4;
             for (std::size_t e = 0; e < elem_tags.size(); ++e) {
                 std::vector<int> ids;
-                for (std::size_t k = 0; k < per; ++k)
-                    ids.push_back(index.at(elem_nodes[e * per + k]));
+                for (std::size_t k = 0; k < per; ++k) {
+                    const auto node = index.find(elem_nodes[e * per + k]);
+                    if (node == index.end())
+                        throw InputError(fmt::format("{}: element {} refers to node {}, which the "
+                                                     "file does not define",
+                                                     source, elem_tags[e],
+                                                     elem_nodes[e * per + k]));
+                    ids.push_back(node->second);
+                }
                 tess.add_cell(ids, group);
             }
         }
