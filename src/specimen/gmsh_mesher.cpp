@@ -3,9 +3,11 @@
 #include "common/errors.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <gmsh.h>
 #include <map>
 #include <omp.h>
@@ -182,10 +184,61 @@ Tessellation mesh_square_with_hole(double side, double hole_radius, double eleme
     return mesh_surface(source, element_size);
 }
 
+namespace {
+
+/// Section structure of a .msh file before gmsh sees it: the file starts with a $MeshFormat
+/// section, and every line starting with '$' opens a section ($Name) or closes the open one
+/// ($EndName). gmsh 4.8 crashes on some files with broken section markers (found by
+/// fuzz/fuzz_msh: an invalid free in GModel's destructor), so those are refused here.
+void check_msh_sections(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line, open;
+    long number = 0;
+    bool first = true;
+    while (std::getline(in, line)) {
+        ++number;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (first && line.find_first_not_of(" \t") == std::string::npos) continue;
+        const bool marker = !line.empty() && line[0] == '$';
+        if (first && line != "$MeshFormat")
+            throw InputError(fmt::format("{}:{}: not a gmsh .msh file (it must start with "
+                                         "$MeshFormat)",
+                                         path, number));
+        first = false;
+        if (!marker) continue;
+        const std::string name = line.substr(1);
+        const bool valid_name =
+            !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+                return std::isalnum(c) || c == '_';
+            });
+        if (!valid_name)
+            throw InputError(fmt::format("{}:{}: malformed section marker '{}'", path, number,
+                                         line.substr(0, 40)));
+        if (open.empty()) {
+            if (name.starts_with("End"))
+                throw InputError(
+                    fmt::format("{}:{}: '{}' closes no open section", path, number, line));
+            open = name;
+        } else if (name == "End" + open) {
+            open.clear();
+        } else {
+            throw InputError(fmt::format("{}:{}: '{}' inside section ${} (expected $End{})", path,
+                                         number, line, open, open));
+        }
+    }
+    if (!open.empty())
+        throw InputError(
+            fmt::format("{}: section ${} is not closed (no $End{})", path, open, open));
+    if (first) throw InputError(fmt::format("{}: the mesh file is empty", path));
+}
+
+} // namespace
+
 Tessellation read_msh(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
         throw InputError(fmt::format("{}: mesh file not found (or not a regular file)", path));
+    check_msh_sections(path);
     GmshSession session;
     try {
         gmsh::open(path);
