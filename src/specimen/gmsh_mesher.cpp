@@ -4,13 +4,19 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <gmsh.h>
 #include <map>
 #include <omp.h>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <unordered_map>
 
 namespace thermodem::specimen {
@@ -234,11 +240,10 @@ void check_msh_sections(const std::string& path) {
 
 } // namespace
 
-Tessellation read_msh(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw InputError(fmt::format("{}: mesh file not found (or not a regular file)", path));
-    check_msh_sections(path);
+namespace {
+
+/// Reads the mesh with gmsh in this process.
+Tessellation read_msh_here(const std::string& path) {
     GmshSession session;
     try {
         gmsh::open(path);
@@ -247,6 +252,158 @@ Tessellation read_msh(const std::string& path) {
             fmt::format("{}: gmsh cannot read this mesh file: {}", path, last_gmsh_error()));
     }
     return current_mesh(path);
+}
+
+// --- the tessellation through a pipe: little-endian host layout, counts first ------------
+template <class T> void put(std::string& out, const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T> void put_vector(std::string& out, const std::vector<T>& v) {
+    put(out, static_cast<std::uint64_t>(v.size()));
+    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+void put_string(std::string& out, const std::string& s) {
+    put(out, static_cast<std::uint64_t>(s.size()));
+    out += s;
+}
+
+struct Reader {
+    const std::string& in;
+    std::size_t at = 0;
+    template <class T> T get() {
+        if (at + sizeof(T) > in.size()) throw std::runtime_error("truncated mesh message");
+        T v;
+        std::memcpy(&v, in.data() + at, sizeof v);
+        at += sizeof v;
+        return v;
+    }
+    template <class T> std::vector<T> get_vector() {
+        const auto n = get<std::uint64_t>();
+        if (n > (in.size() - at) / sizeof(T)) throw std::runtime_error("truncated mesh message");
+        std::vector<T> v(n);
+        std::memcpy(v.data(), in.data() + at, n * sizeof(T));
+        at += n * sizeof(T);
+        return v;
+    }
+    std::string get_string() {
+        const auto n = get<std::uint64_t>();
+        if (n > in.size() - at) throw std::runtime_error("truncated mesh message");
+        std::string s = in.substr(at, n);
+        at += n;
+        return s;
+    }
+};
+
+std::string serialize(const Tessellation& t) {
+    std::string out;
+    std::vector<double> xy;
+    for (const Vec2& p : t.nodes)
+        xy.insert(xy.end(), {p.x(), p.y()});
+    put_vector(out, xy);
+    put_vector(out, t.cell_begin);
+    put_vector(out, t.cell_nodes);
+    put_vector(out, t.cell_group);
+    put(out, static_cast<std::uint64_t>(t.groups.size()));
+    for (const std::string& g : t.groups)
+        put_string(out, g);
+    put_string(out, t.source);
+    return out;
+}
+
+Tessellation deserialize(const std::string& in) {
+    Reader r{in};
+    Tessellation t;
+    const std::vector<double> xy = r.get_vector<double>();
+    for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
+        t.nodes.emplace_back(xy[i], xy[i + 1]);
+    t.cell_begin = r.get_vector<int>();
+    t.cell_nodes = r.get_vector<int>();
+    t.cell_group = r.get_vector<int>();
+    const auto groups = r.get<std::uint64_t>();
+    for (std::uint64_t g = 0; g < groups; ++g)
+        t.groups.push_back(r.get_string());
+    t.source = r.get_string();
+    return t;
+}
+
+bool write_all(int fd, const std::string& data) {
+    std::size_t done = 0;
+    while (done < data.size()) {
+        const ssize_t n = write(fd, data.data() + done, data.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        done += static_cast<std::size_t>(n);
+    }
+    return true;
+}
+
+std::string read_all(int fd) {
+    std::string data;
+    char buffer[65536];
+    for (;;) {
+        const ssize_t n = read(fd, buffer, sizeof buffer);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        data.append(buffer, static_cast<std::size_t>(n));
+    }
+    return data;
+}
+
+} // namespace
+
+// gmsh 4.8 can crash (segmentation fault, invalid free) on malformed .msh files, which
+// fuzz/fuzz_msh finds within minutes. The file is therefore read by gmsh in a child process:
+// the tessellation comes back through a pipe, an InputError as its message, and a crash of
+// the child becomes an InputError of the parent instead of taking the run down.
+Tessellation read_msh(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw InputError(fmt::format("{}: mesh file not found (or not a regular file)", path));
+    check_msh_sections(path);
+    int fds[2];
+    if (pipe(fds) != 0) return read_msh_here(path);
+    std::fflush(nullptr);
+    const pid_t child = fork();
+    if (child < 0) {
+        close(fds[0]);
+        close(fds[1]);
+        return read_msh_here(path);
+    }
+    if (child == 0) {
+        close(fds[0]);
+        int code = 0;
+        std::string message;
+        try {
+            message = serialize(read_msh_here(path));
+        } catch (const InputError& e) {
+            message = e.what();
+            code = 2;
+        } catch (const std::exception& e) {
+            message = fmt::format("{}: reading the mesh failed: {}", path, e.what());
+            code = 3;
+        }
+        _exit(write_all(fds[1], message) ? code : 4);
+    }
+    close(fds[1]);
+    const std::string message = read_all(fds[0]);
+    close(fds[0]);
+    int status = 0;
+    while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    }
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (code == 0) {
+        try {
+            return deserialize(message);
+        } catch (const std::exception& e) {
+            throw InputError(fmt::format("{}: reading the mesh failed: {}", path, e.what()));
+        }
+    }
+    if (code == 2 || code == 3) throw InputError(message);
+    // a signal, or a sanitizer's exit code after one
+    throw InputError(fmt::format("{}: gmsh crashed reading this mesh file ({} {}): the file is "
+                                 "malformed",
+                                 path, code < 0 ? "signal" : "exit status",
+                                 code < 0 ? WTERMSIG(status) : code));
 }
 
 } // namespace thermodem::specimen
