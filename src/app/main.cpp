@@ -52,6 +52,11 @@ int main(int argc, char** argv) {
                 fmt::print("{}: ok: {}\n", scenario_path, app::check_thermal(sc));
                 return 0;
             }
+            if (resume || max_steps > 0)
+                throw InputError(fmt::format("{}: --resume and --max-steps are for runs with "
+                                             "grains; a heat-only run is short and restarts "
+                                             "from the beginning",
+                                             scenario_path));
             return app::run_thermal(sc, {out_dir, threads, !quiet, !no_figures});
         }
         if (io::is_coupled(sc)) {
