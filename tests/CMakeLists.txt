@@ -39,31 +39,26 @@ foreach(bad ${BAD_INPUTS})
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/expect_error.sh $<TARGET_FILE:thermodem> ${bad})
   set_tests_properties(bad_input.${stem} PROPERTIES LABELS "cli;unit" ENVIRONMENT ${THERMODEM_TEST_ENV})
 endforeach()
-add_test(NAME cli.determinism_threads
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/determinism.sh $<TARGET_FILE:thermodem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs.toml ${CMAKE_CURRENT_BINARY_DIR}/determinism)
-set_tests_properties(cli.determinism_threads PROPERTIES LABELS cli PROCESSORS 2)
-add_test(NAME cli.run_outputs
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_outputs.sh $<TARGET_FILE:thermodem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs.toml ${CMAKE_CURRENT_BINARY_DIR}/run_outputs)
-set_tests_properties(cli.run_outputs PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})
-add_test(NAME cli.thermal_outputs
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/thermal_outputs.sh $<TARGET_FILE:thermodem>
-                 ${CMAKE_SOURCE_DIR}/examples/heat_fixed_temperature.toml ${CMAKE_CURRENT_BINARY_DIR}/thermal_outputs)
-set_tests_properties(cli.thermal_outputs PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})
-add_test(NAME cli.coupled_outputs
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/coupled_outputs.sh $<TARGET_FILE:thermodem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_coupled.toml ${CMAKE_CURRENT_BINARY_DIR}/coupled_outputs)
-set_tests_properties(cli.coupled_outputs PROPERTIES LABELS cli PROCESSORS 2)
-add_test(NAME cli.guard_stops_unstable
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/guard_stops_unstable.sh $<TARGET_FILE:thermodem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/app/unstable.toml ${CMAKE_CURRENT_BINARY_DIR}/guard_stops_unstable)
-set_tests_properties(cli.guard_stops_unstable PROPERTIES LABELS "cli;unit" ENVIRONMENT ${THERMODEM_TEST_ENV})
-add_test(NAME cli.resume
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/resume.sh $<TARGET_FILE:thermodem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_ucs_checkpoints.toml ${CMAKE_CURRENT_BINARY_DIR}/resume)
-set_tests_properties(cli.resume PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})
-add_test(NAME cli.coupled_resume
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/coupled_resume.sh $<TARGET_FILE:thermodem>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/app/small_coupled.toml ${CMAKE_CURRENT_BINARY_DIR}/coupled_resume)
-set_tests_properties(cli.coupled_resume PROPERTIES LABELS cli ENVIRONMENT ${THERMODEM_TEST_ENV})
+# thermodem_cli_test(NAME SCRIPT SCENARIO LABELS [THREADS]): runs tests/app/SCRIPT on thermodem,
+# a scenario and a work folder; THREADS: the script compares thread counts and reserves two
+# processors, otherwise it runs with one OpenMP thread like every other test.
+function(thermodem_cli_test name script scenario labels)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/${script} $<TARGET_FILE:thermodem> ${scenario}
+                   ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  if(ARGN STREQUAL "THREADS")
+    set_tests_properties(cli.${name} PROPERTIES LABELS "${labels}" PROCESSORS 2)
+  else()
+    set_tests_properties(cli.${name} PROPERTIES LABELS "${labels}" ENVIRONMENT ${THERMODEM_TEST_ENV})
+  endif()
+endfunction()
+
+set(APP ${CMAKE_CURRENT_SOURCE_DIR}/app)
+thermodem_cli_test(determinism_threads determinism.sh ${APP}/small_ucs.toml cli THREADS)
+thermodem_cli_test(run_outputs run_outputs.sh ${APP}/small_ucs.toml cli)
+thermodem_cli_test(thermal_outputs thermal_outputs.sh
+                   ${CMAKE_SOURCE_DIR}/examples/heat_fixed_temperature.toml cli)
+thermodem_cli_test(coupled_outputs coupled_outputs.sh ${APP}/small_coupled.toml cli THREADS)
+thermodem_cli_test(guard_stops_unstable guard_stops_unstable.sh ${APP}/unstable.toml "cli;unit")
+thermodem_cli_test(resume resume.sh ${APP}/small_ucs_checkpoints.toml cli)
+thermodem_cli_test(coupled_resume coupled_resume.sh ${APP}/small_coupled.toml cli)

@@ -214,19 +214,10 @@ struct ProbeResult {
     bool converged = true;
 };
 
-/// The run folder; a resume checks its checkpoint first, so a refused resume leaves the
-/// folder as it was.
-io::RunOutput checked_output(const io::Scenario& sc, const RunOptions& options) {
-    if (options.resume)
-        io::check_checkpoint((std::filesystem::path(options.out_dir) / "checkpoint.h5").string(),
-                             io::file_digest(sc.file));
-    return io::RunOutput(options.out_dir, options.resume);
-}
-
 class CoupledRun {
   public:
     CoupledRun(const io::Scenario& sc, const RunOptions& options)
-        : sc_(sc), options_(options), start_(clock_type::now()), out_(checked_output(sc, options)),
+        : sc_(sc), options_(options), start_(clock_type::now()), out_(open_run_output(sc, options)),
           prepared_(prepare_world(sc)), world_(*prepared_.world),
           driver_(sc, prepared_,
                   dynamic() ? std::optional(world_.config().time_step) : std::nullopt),
@@ -313,9 +304,7 @@ class CoupledRun {
         if (increment_done || by_steps || by_wall) save_checkpoint();
     }
 
-    std::string checkpoint_path() const {
-        return (std::filesystem::path(options_.out_dir) / "checkpoint.h5").string();
-    }
+    std::string checkpoint_path() const { return io::checkpoint_path(options_.out_dir); }
 
     void resume_from_checkpoint() {
         const io::RunLoopState st =
@@ -548,7 +537,8 @@ class CoupledRun {
             ++increment_;
             const auto thermal_start = clock_type::now();
             driver_.advance_to(t, world_.grains());
-            const std::vector<double> target = expanded_radii();
+            const std::vector<double> target = coupling::thermal_sweep_radii(
+                world_.grains(), world_.materials(), driver_.reference_temperature());
             thermal_wall_ += seconds_since(thermal_start);
             const long ramp = sc_.coupling->expansion_ramp_steps;
             coupling::ramp_sweep_radii(world_, target, ramp);
@@ -571,17 +561,6 @@ class CoupledRun {
                 last_progress = clock_type::now();
             }
         }
-    }
-
-    /// The sweep radii of the grains' current temperatures (Eq. 8), leaving the world's radii
-    /// as they are.
-    std::vector<double> expanded_radii() {
-        dem::Grains& g = world_.grains();
-        const std::vector<double> current = g.radius;
-        coupling::apply_thermal_expansion(g, world_.materials(), driver_.reference_temperature());
-        std::vector<double> target = g.radius;
-        g.radius = current;
-        return target;
     }
 
     void note_relaxation(const coupling::RelaxationResult& r) {

@@ -261,8 +261,7 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         if (s.platens.size() >= 2)
             curve.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
     };
-    const std::string checkpoint =
-        (std::filesystem::path(options.out_dir) / "checkpoint.h5").string();
+    const std::string checkpoint = io::checkpoint_path(options.out_dir);
     const std::uint64_t digest = io::file_digest(sc.file);
     auto save_checkpoint = [&] {
         io::RunLoopState st;
@@ -389,11 +388,14 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
 
 } // namespace
 
+io::RunOutput open_run_output(const io::Scenario& sc, const RunOptions& options) {
+    if (options.resume)
+        io::check_checkpoint(io::checkpoint_path(options.out_dir), io::file_digest(sc.file));
+    return io::RunOutput(options.out_dir, options.resume);
+}
+
 int run_scenario(const io::Scenario& sc, const RunOptions& options) {
-    if (options.resume) // before the run folder is touched
-        io::check_checkpoint((std::filesystem::path(options.out_dir) / "checkpoint.h5").string(),
-                             io::file_digest(sc.file));
-    io::RunOutput out(options.out_dir, options.resume);
+    io::RunOutput out = open_run_output(sc, options);
     try {
         return run_into(out, sc, options);
     } catch (const RunError& e) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "dem/world.hpp"
+#include "io/output.hpp"
 #include "io/scenario.hpp"
 
 #include <map>
@@ -34,6 +35,10 @@ struct RunOptions {
     bool resume = false;  ///< continue from OUTDIR/checkpoint.h5
     long max_steps = 0;   ///< > 0: stop as if interrupted after this step (checkpoint, exit 4)
 };
+
+/// The run folder of a run. With `resume` its checkpoint is checked first (format, the
+/// scenario file's digest), so a refused resume leaves the folder as it was.
+io::RunOutput open_run_output(const io::Scenario& sc, const RunOptions& options);
 
 /// Runs the scenario and writes the run folder. Returns the process exit code.
 int run_scenario(const io::Scenario& sc, const RunOptions& options);

@@ -22,6 +22,12 @@ inline double expanded_sweep_radius(double r0, double alpha, double char_length,
     return r0 + alpha * char_length * temperature_change;
 }
 
+/// The sweep radius of every grain at its temperature (grains.temperature, °C). Throws
+/// RunError when cooling would shrink a sweep radius to zero (the grain would lose its rim).
+std::vector<double> thermal_sweep_radii(const dem::Grains& grains,
+                                        const std::vector<dem::Material>& materials,
+                                        double reference_temperature);
+
 /// Sets every grain's sweep radius from its temperature (grains.temperature, °C). Throws
 /// RunError when cooling would shrink a sweep radius to zero (the grain would lose its rim).
 void apply_thermal_expansion(dem::Grains& grains, const std::vector<dem::Material>& materials,

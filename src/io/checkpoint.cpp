@@ -93,6 +93,10 @@ class Hdf5Source : public StateSource {
 
 } // namespace
 
+std::string checkpoint_path(const std::string& out_dir) {
+    return (std::filesystem::path(out_dir) / "checkpoint.h5").string();
+}
+
 std::uint64_t file_digest(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::uint64_t h = 1469598103934665603ULL;
@@ -142,82 +146,82 @@ void write_checkpoint(const std::string& path, const dem::World& world, const Ru
     std::filesystem::rename(partial, path);
 }
 
+namespace {
+
+/// An open checkpoint file, closed when it goes out of scope.
+class CheckpointFile {
+  public:
+    explicit CheckpointFile(const std::string& path) {
+        if (!std::filesystem::is_regular_file(path))
+            throw InputError(fmt::format("{}: no checkpoint to resume from (the run wrote none "
+                                         "yet; see [checkpoint] in docs/scenario.md)",
+                                         path));
+        file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (file_ < 0) throw InputError(fmt::format("{}: not a readable HDF5 checkpoint", path));
+    }
+    ~CheckpointFile() { H5Fclose(file_); }
+    CheckpointFile(const CheckpointFile&) = delete;
+    CheckpointFile& operator=(const CheckpointFile&) = delete;
+    hid_t id() const { return file_; }
+
+  private:
+    hid_t file_;
+};
+
+/// The header, after checking its format and that it belongs to this scenario file.
+std::vector<std::int64_t> checked_header(StateSource& source, const std::string& path,
+                                         std::uint64_t expected_digest) {
+    std::vector<std::int64_t> header = source.integers("run/header", 5);
+    if (header[0] != kFormatVersion)
+        throw InputError(
+            fmt::format("{}: checkpoint format {} is not {}", path, header[0], kFormatVersion));
+    if (static_cast<std::uint64_t>(header[1]) != expected_digest)
+        throw InputError(fmt::format("{}: the checkpoint was written for another version of "
+                                     "the scenario file; resume needs the same file",
+                                     path));
+    return header;
+}
+
+} // namespace
+
 void check_checkpoint(const std::string& path, std::uint64_t expected_digest) {
     const QuietHdf5 quiet;
-    if (!std::filesystem::is_regular_file(path))
-        throw InputError(fmt::format("{}: no checkpoint to resume from (the run wrote none yet; "
-                                     "see [checkpoint] in docs/scenario.md)",
-                                     path));
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0) throw InputError(fmt::format("{}: not a readable HDF5 checkpoint", path));
-    try {
-        Hdf5Source hdf5(file, path);
-        StateSource& source = hdf5;
-        const std::vector<std::int64_t> header = source.integers("run/header", 5);
-        if (header[0] != kFormatVersion)
-            throw InputError(
-                fmt::format("{}: checkpoint format {} is not {}", path, header[0], kFormatVersion));
-        if (static_cast<std::uint64_t>(header[1]) != expected_digest)
-            throw InputError(fmt::format("{}: the checkpoint was written for another version of "
-                                         "the scenario file; resume needs the same file",
-                                         path));
-    } catch (...) {
-        H5Fclose(file);
-        throw;
-    }
-    H5Fclose(file);
+    const CheckpointFile file(path);
+    Hdf5Source source(file.id(), path);
+    checked_header(source, path, expected_digest);
 }
 
 RunLoopState read_checkpoint(const std::string& path, dem::World& world,
                              std::uint64_t expected_digest, const ExtraRestore& extra) {
-    check_checkpoint(path, expected_digest);
     const QuietHdf5 quiet;
-    if (!std::filesystem::is_regular_file(path))
-        throw InputError(fmt::format("{}: no checkpoint to resume from (the run wrote none yet; "
-                                     "see [checkpoint] in docs/scenario.md)",
-                                     path));
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (file < 0) throw InputError(fmt::format("{}: not a readable HDF5 checkpoint", path));
+    const CheckpointFile file(path);
+    Hdf5Source hdf5(file.id(), path);
+    StateSource& source = hdf5;
+    const std::vector<std::int64_t> header = checked_header(source, path, expected_digest);
     RunLoopState run;
-    try {
-        Hdf5Source hdf5(file, path);
-        StateSource& source = hdf5;
-        const std::vector<std::int64_t> header = source.integers("run/header", 5);
-        if (header[0] != kFormatVersion)
-            throw InputError(
-                fmt::format("{}: checkpoint format {} is not {}", path, header[0], kFormatVersion));
-        run.scenario_digest = static_cast<std::uint64_t>(header[1]);
-        if (run.scenario_digest != expected_digest)
-            throw InputError(fmt::format("{}: the checkpoint was written for another version of "
-                                         "the scenario file; resume needs the same file",
-                                         path));
-        run.history_bytes = header[2];
-        run.vtk_index = static_cast<int>(header[3]);
-        run.curve_peak = header[4];
-        const std::vector<double> t = source.doubles("run/pvd_time");
-        const std::vector<std::int64_t> part = source.integers("run/pvd_part", t.size());
-        const std::vector<std::int64_t> chars = source.integers("run/pvd_files");
-        std::string names(chars.begin(), chars.end());
-        std::size_t start = 0;
-        for (std::size_t k = 0; k < t.size(); ++k) {
-            const std::size_t end = names.find('\n', start);
-            run.pvd.push_back({t[k], static_cast<int>(part[k]), names.substr(start, end - start)});
-            start = end + 1;
-        }
-        run.curve_strain = source.doubles("run/curve_strain");
-        run.curve_stress = source.doubles("run/curve_stress", run.curve_strain.size());
-        run.lattice_vtk_index = static_cast<int>(source.integers("run/lattice_vtk_index", 1)[0]);
-        run.reals = source.doubles("run/reals");
-        run.integers = source.integers("run/integers");
-        const std::vector<std::int64_t> text = source.integers("run/text");
-        run.text.assign(text.begin(), text.end());
-        world.restore(source);
-        if (extra) extra(source);
-    } catch (...) {
-        H5Fclose(file);
-        throw;
+    run.scenario_digest = expected_digest;
+    run.history_bytes = header[2];
+    run.vtk_index = static_cast<int>(header[3]);
+    run.curve_peak = header[4];
+    const std::vector<double> t = source.doubles("run/pvd_time");
+    const std::vector<std::int64_t> part = source.integers("run/pvd_part", t.size());
+    const std::vector<std::int64_t> chars = source.integers("run/pvd_files");
+    std::string names(chars.begin(), chars.end());
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const std::size_t end = names.find('\n', start);
+        run.pvd.push_back({t[k], static_cast<int>(part[k]), names.substr(start, end - start)});
+        start = end + 1;
     }
-    H5Fclose(file);
+    run.curve_strain = source.doubles("run/curve_strain");
+    run.curve_stress = source.doubles("run/curve_stress", run.curve_strain.size());
+    run.lattice_vtk_index = static_cast<int>(source.integers("run/lattice_vtk_index", 1)[0]);
+    run.reals = source.doubles("run/reals");
+    run.integers = source.integers("run/integers");
+    const std::vector<std::int64_t> text = source.integers("run/text");
+    run.text.assign(text.begin(), text.end());
+    world.restore(source);
+    if (extra) extra(source);
     return run;
 }
 

@@ -7,20 +7,8 @@
 set -euo pipefail
 exe=$1 scenario=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
-run() { "$exe" run "$scenario" --quiet --no-figures --threads 1 "$@"; }
-same() {
-    for f in "$work/full/"*.vtu "$work/full/series.pvd" "$work/full/history.csv" "$work/full/cracks.csv"; do
-        cmp "$f" "$1/$(basename "$f")" || { echo "$1: $(basename "$f") differs" >&2; exit 1; }
-    done
-}
-wait_for_checkpoint() { # pid dir
-    for _ in $(seq 1 600); do
-        [ -e "$2/checkpoint.h5" ] && return 0
-        kill -0 "$1" 2>/dev/null || { echo "the run ended before its first checkpoint" >&2; exit 1; }
-        sleep 0.01
-    done
-    echo "no checkpoint appeared" >&2; exit 1
-}
+compared=("*.vtu" series.pvd history.csv cracks.csv)
+source "$(dirname "$0")/resume_helpers.sh"
 run -o "$work/full"
 steps=$(grep -m1 '^steps' "$scenario" | tr -dc 0-9)
 
@@ -29,20 +17,8 @@ run -o "$work/half" --max-steps $((steps / 2)) && { echo "--max-steps did not st
 run -o "$work/half" --resume
 same "$work/half"
 
-"$exe" run "$scenario" --quiet --no-figures --threads 1 -o "$work/killed" & pid=$! # $! must be thermodem itself
-wait_for_checkpoint $pid "$work/killed"
-kill -KILL $pid; wait $pid 2>/dev/null || true
-[ ! -e "$work/killed/summary.json" ] || { echo "the kill came too late (the run had finished)" >&2; exit 1; }
-run -o "$work/killed" --resume
-same "$work/killed"
-
-"$exe" run "$scenario" --quiet --no-figures --threads 1 -o "$work/interrupted" & pid=$!
-wait_for_checkpoint $pid "$work/interrupted"
-kill -INT $pid; rc=0; wait $pid || rc=$?
-[ "$rc" -eq 4 ] || { echo "SIGINT exit code $rc, expected 4" >&2; exit 1; }
-grep -q '"stop_reason": "interrupted"' "$work/interrupted/summary.json"
-run -o "$work/interrupted" --resume
-same "$work/interrupted"
+killed_then_resumed "$work/killed"
+interrupted_then_resumed "$work/interrupted"
 # resuming where no run was, or with another scenario file, is bad input (exit 2)
 msg=$(run -o "$work/none" --resume 2>&1) && exit 1 || rc=$?
 [ "$rc" -eq 2 ] && [[ "$msg" == *"no checkpoint to resume from"* ]] || { echo "resume without a run: $rc $msg" >&2; exit 1; }
