@@ -4,6 +4,7 @@ add_library(thermodem_core
   specimen/tessellation.cpp
   specimen/square_grid.cpp
   specimen/gmsh_mesher.cpp
+  specimen/voronoi.cpp
   specimen/specimen_builder.cpp
   specimen/grain_groups.cpp
   dem/world.cpp
@@ -30,7 +31,8 @@ add_library(thermodem_core
 )
 target_include_directories(thermodem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
 target_link_libraries(thermodem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
-  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX HDF5::HDF5 ${GMSH_LIBRARY})
+  nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX HDF5::HDF5 ${GMSH_LIBRARY} CGAL::CGAL
+  NLopt::nlopt)
 target_compile_definitions(thermodem_core PUBLIC THERMODEM_TOOLS_DIR="${THERMODEM_TOOLS_DIR}"
   THERMODEM_VERSION="${PROJECT_VERSION}")
 

@@ -345,6 +345,7 @@ class CoupledRun {
                         options_.out_dir, sc_.coupling->mode));
         log(fmt::format("specimen: {} -> {} grains, {} bonds", prepared_.specimen_source,
                         world_.grains().size(), world_.bonds().size()));
+        log(describe(prepared_.grain_sizes));
         for (std::size_t m = 0; m < sc_.materials.size(); ++m)
             log(fmt::format("material {}: area fraction {:.4f}, alpha {:g} 1/K",
                             sc_.materials[m].name, prepared_.material_fractions[m],
@@ -653,6 +654,7 @@ class CoupledRun {
             {"kind", "coupled"},
             {"mode", sc_.coupling->mode},
             {"grains", world_.grains().size()},
+            {"grain_size", grain_size_json(prepared_.grain_sizes)},
             {"bonds", world_.bonds().size()},
             {"bonds_broken", world_.bonds().size() - world_.bonds_intact()},
             {"cracks_tensile", last.cracks_tensile},

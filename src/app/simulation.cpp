@@ -9,6 +9,7 @@
 #include "specimen/gmsh_mesher.hpp"
 #include "specimen/material_assignment.hpp"
 #include "specimen/square_grid.hpp"
+#include "specimen/voronoi.hpp"
 
 #include <chrono>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include <limits>
 #include <map>
 #include <omp.h>
+#include <optional>
 
 namespace thermodem::app {
 
@@ -25,6 +27,18 @@ namespace {
 specimen::Tessellation make_tessellation(const io::SpecimenSpec& s) {
     if (s.type == "square_grid") return specimen::square_grid(s.nx, s.ny, s.cell_size);
     if (s.type == "mesh_file") return specimen::read_msh(s.mesh_path);
+    if (s.type == "voronoi") {
+        const specimen::VoronoiSettings v{s.grain_size, s.size_spread, s.lloyd_iterations,
+                                          static_cast<std::uint64_t>(s.voronoi_seed)};
+        if (s.shape == "rectangle")
+            return specimen::voronoi_tessellation(specimen::rectangle_outline(s.width, s.height),
+                                                  v);
+        if (s.shape == "disc")
+            return specimen::voronoi_tessellation(
+                specimen::disc_outline(s.radius, 0.25 * s.grain_size), v);
+        return specimen::voronoi_tessellation(
+            specimen::square_with_hole_outline(s.side, s.hole_radius), v);
+    }
     if (s.shape == "rectangle") return specimen::mesh_rectangle(s.width, s.height, s.element_size);
     if (s.shape == "disc") return specimen::mesh_disc(s.radius, s.element_size);
     return specimen::mesh_square_with_hole(s.side, s.hole_radius, s.element_size);
@@ -62,6 +76,32 @@ dem::Platen make_platen(const io::PlatenSpec& p, const specimen::Specimen& spec,
     return pl;
 }
 
+/// The two platens of a [test]: bottom and top, each closing at strain_rate × height / 2.
+std::vector<dem::Platen> lab_test_platens(const io::Scenario& sc, const specimen::Specimen& spec,
+                                          const dem::Material& m) {
+    const io::LabTestSpec& t = *sc.lab_test;
+    const double height = spec.upper.y() - spec.lower.y();
+    if (t.type == "brazilian") {
+        const double width = spec.upper.x() - spec.lower.x();
+        if (std::abs(width - height) > 0.05 * height)
+            throw InputError(fmt::format(
+                "{}: [test] type: a Brazilian test needs a disc; the specimen is {:g} m wide and "
+                "{:g} m high",
+                sc.file, width, height));
+    }
+    std::vector<dem::Platen> platens;
+    for (const specimen::Side side : {specimen::Side::bottom, specimen::Side::top}) {
+        io::PlatenSpec p;
+        p.name = side == specimen::Side::bottom ? "bottom" : "top";
+        p.side = side;
+        p.speed = 0.5 * t.strain_rate * height;
+        p.normal_stiffness = t.platen_normal_stiffness;
+        p.friction = t.platen_friction;
+        platens.push_back(make_platen(p, spec, m));
+    }
+    return platens;
+}
+
 /// Runs f; an InputError it throws gains the scenario file and table as a prefix.
 template <class F> auto in_context(const std::string& context, F f) {
     try {
@@ -90,6 +130,25 @@ std::vector<int> grain_materials(const io::Scenario& sc, const specimen::Specime
         for (int g : groups.at(group))
             material[g] = material_index(sc, name);
     return material;
+}
+
+std::string describe(const specimen::GrainSizeStatistics& g) {
+    return fmt::format("grain size (equivalent diameter of the cell): mean {:.4g} m, sd {:.4g} m "
+                       "({:.1f}%), min {:.4g}, d10 {:.4g}, d50 {:.4g}, d90 {:.4g}, max {:.4g} m",
+                       g.mean, g.stddev, 100 * g.stddev / g.mean, g.min, g.d10, g.d50, g.d90,
+                       g.max);
+}
+
+nlohmann::json grain_size_json(const specimen::GrainSizeStatistics& g) {
+    return {{"definition", "equivalent diameter sqrt(4 A / pi) of the tessellation cell"},
+            {"count", g.count},
+            {"mean_m", g.mean},
+            {"stddev_m", g.stddev},
+            {"min_m", g.min},
+            {"d10_m", g.d10},
+            {"d50_m", g.d50},
+            {"d90_m", g.d90},
+            {"max_m", g.max}};
 }
 
 PreparedWorld prepare_world(const io::Scenario& sc) {
@@ -123,6 +182,9 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
     }
     for (const auto& p : sc.platens)
         world->add_platen(make_platen(p, spec, sc.materials[material]));
+    if (sc.lab_test)
+        for (dem::Platen& p : lab_test_platens(sc, spec, sc.materials[material]))
+            world->add_platen(std::move(p));
 
     const dem::TimeStepEstimate crit = dem::critical_time_step(*world);
     const double limit = dem::kSafeTimeStepFraction * crit.critical;
@@ -147,6 +209,10 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
     prepared.upper = spec.upper;
     prepared.material_fractions =
         specimen::realised_fractions(spec, grain_material, static_cast<int>(sc.materials.size()));
+    std::vector<double> cell_areas;
+    for (const specimen::GrainShape& g : spec.grains)
+        cell_areas.push_back(g.cell_area);
+    prepared.grain_sizes = specimen::grain_size_statistics(cell_areas);
     return prepared;
 }
 
@@ -155,6 +221,7 @@ namespace {
 /// Stress–strain record of a compression between the first two platens.
 struct CompressionCurve {
     std::vector<double> strain, stress;
+    std::vector<double> lateral; ///< lateral strain (extension > 0) when measured
     std::size_t peak = 0;
 
     void add(double e, double s) {
@@ -163,14 +230,22 @@ struct CompressionCurve {
         if (s > stress[peak]) peak = stress.size() - 1;
     }
     double peak_stress() const { return stress.empty() ? 0.0 : stress[peak]; }
-    /// Least-squares slope of the pre-peak points with stress in [10%, 50%] of the peak.
-    double modulus() const {
+    /// Young's modulus: least-squares slope of stress over strain, pre-peak points with stress
+    /// in [10%, 50%] of the peak.
+    double modulus() const { return elastic_slope(strain, stress); }
+    /// Poisson's ratio ν = dε_lateral/dε_axial over the same points.
+    double poisson_ratio() const {
+        if (lateral.size() != strain.size()) return std::numeric_limits<double>::quiet_NaN();
+        return elastic_slope(strain, lateral);
+    }
+
+  private:
+    double elastic_slope(const std::vector<double>& x, const std::vector<double>& y) const {
         double sx = 0, sy = 0, sxx = 0, sxy = 0;
         int n = 0;
         for (std::size_t i = 0; i <= peak && i < stress.size(); ++i) {
             if (stress[i] < 0.1 * peak_stress() || stress[i] > 0.5 * peak_stress()) continue;
-            sx += strain[i], sy += stress[i], sxx += strain[i] * strain[i],
-                sxy += strain[i] * stress[i];
+            sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
             ++n;
         }
         if (n < 3) return std::numeric_limits<double>::quiet_NaN();
@@ -182,7 +257,7 @@ nlohmann::json number_or_null(double x) {
     return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
 
-std::vector<std::string> history_columns(const dem::World& w) {
+std::vector<std::string> history_columns(const dem::World& w, bool lateral) {
     std::vector<std::string> c = {"step",
                                   "time_s",
                                   "kinetic_energy_J",
@@ -203,10 +278,11 @@ std::vector<std::string> history_columns(const dem::World& w) {
         c.push_back("axial_strain");
         c.push_back("axial_stress_Pa");
     }
+    if (lateral) c.push_back("lateral_strain");
     return c;
 }
 
-std::vector<double> history_values(const measure::Snapshot& s) {
+std::vector<double> history_values(const measure::Snapshot& s, std::optional<double> lateral) {
     std::vector<double> v = {static_cast<double>(s.step),
                              s.time,
                              s.kinetic_energy,
@@ -227,7 +303,38 @@ std::vector<double> history_values(const measure::Snapshot& s) {
         v.push_back(s.axial_strain);
         v.push_back(0.5 * (s.platens[0].stress + s.platens[1].stress));
     }
+    if (lateral) v.push_back(*lateral);
     return v;
+}
+
+/// E, peak stress and strain at peak of a compression; for a Brazilian test the peak force and
+/// σt (Eq. 27) instead of E.
+void add_curve_summary(nlohmann::json& summary, const CompressionCurve& curve,
+                       const io::Scenario& sc, const PreparedWorld& prepared) {
+    const nlohmann::json at_peak =
+        curve.strain.empty() ? nlohmann::json() : nlohmann::json(curve.strain[curve.peak]);
+    if (sc.lab_test) {
+        summary["test"] = sc.lab_test->type;
+        summary["strain_rate_per_s"] = sc.lab_test->strain_rate;
+    }
+    if (sc.lab_test && sc.lab_test->type == "brazilian") {
+        // The platen stress is the force over the loaded length D and the thickness t.
+        const double diameter = prepared.upper.x() - prepared.lower.x();
+        const double peak_force = curve.peak_stress() * diameter * sc.thickness;
+        summary["diameter_m"] = diameter;
+        summary["peak_force_N"] = peak_force;
+        summary["tensile_strength_Pa"] =
+            measure::brazilian_tensile_strength(peak_force, diameter, sc.thickness);
+        summary["displacement_at_peak_m"] =
+            curve.strain.empty() ? nlohmann::json()
+                                 : nlohmann::json(curve.strain[curve.peak] *
+                                                  (prepared.upper.y() - prepared.lower.y()));
+        return;
+    }
+    summary["youngs_modulus_Pa"] = number_or_null(curve.modulus());
+    summary["peak_stress_Pa"] = curve.peak_stress();
+    summary["strain_at_peak"] = at_peak;
+    if (!curve.lateral.empty()) summary["poisson_ratio"] = number_or_null(curve.poisson_ratio());
 }
 
 std::string duration(double seconds) {
@@ -250,16 +357,24 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
     const int threads = omp_get_max_threads();
     out.log(fmt::format("specimen: {} -> {} grains, {} bonds", prepared.specimen_source,
                         world.grains().size(), world.bonds().size()));
+    out.log(describe(prepared.grain_sizes));
     out.log(fmt::format("time step {:.4g} s (critical estimate {:.4g} s, grain {}); {} threads",
                         world.config().time_step, prepared.critical_time_step,
                         prepared.critical_grain, threads));
 
     CompressionCurve curve;
     std::string stop_reason = "steps";
+    // A compression test also measures the lateral strain: the affine fit of the grain centres.
+    const bool uniaxial = sc.lab_test && sc.lab_test->type == "uniaxial_compression";
+    const std::vector<Vec2> reference_positions = world.grains().position;
     auto record = [&](const measure::Snapshot& s) {
-        out.history_row(history_values(s));
+        std::optional<double> lateral;
+        if (uniaxial)
+            lateral = measure::affine_strain(reference_positions, world.grains().position)(0, 0);
+        out.history_row(history_values(s, lateral));
         if (s.platens.size() >= 2)
             curve.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
+        if (lateral) curve.lateral.push_back(*lateral);
     };
     const std::string checkpoint = io::checkpoint_path(options.out_dir);
     const std::uint64_t digest = io::file_digest(sc.file);
@@ -272,18 +387,20 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         st.curve_strain = curve.strain;
         st.curve_stress = curve.stress;
         st.curve_peak = static_cast<std::int64_t>(curve.peak);
+        st.reals = curve.lateral;
         io::write_checkpoint(checkpoint, world, st);
         out.log(fmt::format("checkpoint at step {}", world.step_count()));
     };
     if (options.resume) {
         const io::RunLoopState st = io::read_checkpoint(checkpoint, world, digest);
-        out.resume(st.history_bytes, history_columns(world).size(), st.vtk_index, st.pvd);
+        out.resume(st.history_bytes, history_columns(world, uniaxial).size(), st.vtk_index, st.pvd);
         curve.strain = st.curve_strain;
         curve.stress = st.curve_stress;
+        curve.lateral = st.reals;
         curve.peak = static_cast<std::size_t>(st.curve_peak);
         out.log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
     } else {
-        out.history_header(history_columns(world));
+        out.history_header(history_columns(world, uniaxial));
         world.step(); // the first step fills the contact lists; record the state it starts from
         record(measure::snapshot(world));
         if (sc.vtk_interval > 0) out.vtk(world);
@@ -342,6 +459,7 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         {"scenario", sc.file},
         {"version", THERMODEM_VERSION},
         {"grains", world.grains().size()},
+        {"grain_size", grain_size_json(prepared.grain_sizes)},
         {"bonds", world.bonds().size()},
         {"bonds_broken", world.bonds().size() - world.bonds_intact()},
         {"cracks_tensile", last.cracks_tensile},
@@ -358,12 +476,7 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         {"us_per_grain_step",
          1e6 * wall / (static_cast<double>(world.step_count()) * world.grains().size())},
     };
-    if (world.platens().size() >= 2) {
-        summary["youngs_modulus_Pa"] = number_or_null(curve.modulus());
-        summary["peak_stress_Pa"] = curve.peak_stress();
-        summary["strain_at_peak"] =
-            curve.strain.empty() ? nlohmann::json() : nlohmann::json(curve.strain[curve.peak]);
-    }
+    if (world.platens().size() >= 2) add_curve_summary(summary, curve, sc, prepared);
     out.finish(world, summary);
     out.log(fmt::format("done: {} steps in {} ({}), {} bonds broken", world.step_count(),
                         duration(wall), stop_reason, world.bonds().size() - world.bonds_intact()));

@@ -5,6 +5,7 @@
 #include "dem/world.hpp"
 #include "io/output.hpp"
 #include "io/scenario.hpp"
+#include "specimen/voronoi.hpp"
 
 #include <map>
 #include <memory>
@@ -21,7 +22,13 @@ struct PreparedWorld {
     std::map<std::string, std::vector<int>> groups;  ///< [[group]] name -> grains
     Vec2 lower = Vec2::Zero(), upper = Vec2::Zero(); ///< the specimen's bounding box (m)
     std::vector<double> material_fractions;          ///< realised area fraction per material
+    specimen::GrainSizeStatistics grain_sizes;       ///< of the tessellation's cells
 };
+
+/// "grain size (equivalent diameter): mean ..., sd ..., ..." for the run log.
+std::string describe(const specimen::GrainSizeStatistics& g);
+/// The grain-size distribution as summary.json's "grain_size" object (m).
+nlohmann::json grain_size_json(const specimen::GrainSizeStatistics& g);
 
 /// Builds everything the scenario describes; throws InputError for what cannot be built
 /// (bad mesh, empty group, unsafe time step, ...).

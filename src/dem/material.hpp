@@ -15,6 +15,7 @@ struct Material {
     double bond_normal_modulus = 2e9;          ///< M_n (Pa), Eq. 2
     double bond_tangential_modulus = 4.17e9;   ///< M_t (Pa), Eq. 2
     double bond_strain_threshold = 0.024;      ///< ε_th, Eq. 3
+    double bond_shear_strain_threshold = 0.024; ///< ε_th,t (bond law tension_shear only)
     double thermal_expansion = 0.0;            ///< α (1/K), Eq. 8: r = r0 + α L_c ΔT
     double conductivity = 0.0;                 ///< k (W/m K), Eq. 10; 0 = not given
     double heat_capacity = 0.0;                ///< c_p (J/kg K), Eq. 10; 0 = not given

@@ -20,7 +20,8 @@ ContactParams mixed_contact(const Material& a, const Material& b) {
 BondParams mixed_bond(const Material& a, const Material& b) {
     return {0.5 * (a.bond_normal_modulus + b.bond_normal_modulus),
             0.5 * (a.bond_tangential_modulus + b.bond_tangential_modulus),
-            0.5 * (a.bond_strain_threshold + b.bond_strain_threshold)};
+            0.5 * (a.bond_strain_threshold + b.bond_strain_threshold),
+            0.5 * (a.bond_shear_strain_threshold + b.bond_shear_strain_threshold)};
 }
 
 enum GatherKind : std::int64_t { kContactVertex, kContactEdge, kPlaten, kBondA, kBondB };
@@ -310,8 +311,12 @@ void World::record_breakage() {
         crack.step = step_;
         crack.time = time_;
         crack.position = 0.5 * (bonds_.point[b][0] + bonds_.point[b][1]);
+        // Tensile when opening dominates the criterion (thresholds equal for strain_threshold).
+        const BondParams& p = bond_params_[bonds_.pair_params[b]];
         crack.mode =
-            (en > 0.0 && std::abs(en) >= std::abs(et)) ? CrackMode::tensile : CrackMode::shear;
+            (en > 0.0 && en / p.strain_threshold >= std::abs(et) / p.shear_strain_threshold)
+                ? CrackMode::tensile
+                : CrackMode::shear;
         crack.grain_a = bonds_.grain_a[b];
         crack.grain_b = bonds_.grain_b[b];
         crack.bond = b;

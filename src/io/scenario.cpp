@@ -37,7 +37,8 @@ void read_run(Section s, Scenario& sc, bool coupled) {
     sc.time_step = s.optional_number("time_step_s", Bounds::positive());
     sc.time_step_fraction = s.number("time_step_fraction", 0.25, {0.0, 0.5, true, false});
     sc.allow_unsafe_time_step = s.boolean("allow_unsafe_time_step", false);
-    // A coupled run ends with its thermal time; `steps` then only caps the DEM steps.
+    // A coupled run ends with its thermal time, a [test] by its stop rules; `steps` then
+    // only caps the DEM steps.
     sc.steps = coupled ? s.integer("steps", 2'000'000'000, 1, 2'000'000'000)
                        : s.integer("steps", 1, 2'000'000'000);
     sc.output_interval = s.integer("output_interval_steps", 100, 1, 2'000'000'000);
@@ -49,14 +50,22 @@ void read_run(Section s, Scenario& sc, bool coupled) {
 
 void read_specimen(Section s, Scenario& sc) {
     SpecimenSpec& sp = sc.specimen;
-    sp.type = s.choice("type", {"square_grid", "triangle_mesh", "mesh_file"});
+    sp.type = s.choice("type", {"square_grid", "triangle_mesh", "voronoi", "mesh_file"});
     if (sp.type == "square_grid") {
         sp.nx = static_cast<int>(s.integer("nx", 1, 100000));
         sp.ny = static_cast<int>(s.integer("ny", 1, 100000));
         sp.cell_size = s.number("cell_size_m", Bounds::positive());
-    } else if (sp.type == "triangle_mesh") {
+    } else if (sp.type == "triangle_mesh" || sp.type == "voronoi") {
         sp.shape = s.choice("shape", {"rectangle", "disc", "square_with_hole"});
-        sp.element_size = s.number("element_size_m", Bounds::positive());
+        const bool voronoi = sp.type == "voronoi";
+        const char* size_key = voronoi ? "grain_size_m" : "element_size_m";
+        sp.element_size = s.number(size_key, Bounds::positive());
+        if (voronoi) {
+            sp.grain_size = sp.element_size;
+            sp.size_spread = s.number("size_spread", 0.0, {0.0, 0.9, false, true});
+            sp.lloyd_iterations = static_cast<int>(s.integer("lloyd_iterations", 0, 0, 100));
+            sp.voronoi_seed = s.integer("seed", sc.seed, 0, 2'000'000'000);
+        }
         if (sp.shape == "rectangle") {
             sp.width = s.number("width_m", Bounds::positive());
             sp.height = s.number("height_m", Bounds::positive());
@@ -69,7 +78,7 @@ void read_specimen(Section s, Scenario& sc) {
                 s.fail("hole_radius_m", fmt::format("must be < side_m / 2 = {:g}", sp.side / 2));
         }
         if (sp.element_size > 0.5 * std::max({sp.width, sp.height, sp.radius, sp.side}))
-            s.fail("element_size_m", "must be smaller than half the specimen size");
+            s.fail(size_key, "must be smaller than half the specimen size");
     } else {
         const std::string p = s.string("path");
         const std::filesystem::path base = std::filesystem::path(sc.file).parent_path();
@@ -108,6 +117,8 @@ dem::Material read_material(Section s) {
     m.bond_normal_modulus = s.number("bond_normal_modulus_Pa", Bounds::positive());
     m.bond_tangential_modulus = s.number("bond_tangential_modulus_Pa", Bounds::positive());
     m.bond_strain_threshold = s.number("bond_strain_threshold", Bounds::positive());
+    m.bond_shear_strain_threshold =
+        s.number("bond_shear_strain_threshold", m.bond_strain_threshold, Bounds::positive());
     m.thermal_expansion = s.number("thermal_expansion_per_K", 0.0, {-1e-3, 1e-3, false, false});
     m.conductivity = s.number("conductivity_W_mK", 0.0, Bounds::positive());
     m.heat_capacity = s.number("heat_capacity_J_kgK", 0.0, Bounds::positive());
@@ -424,6 +435,51 @@ dem::GuardSettings read_guard(Section s) {
     return g;
 }
 
+LabTestSpec read_lab_test(Section s, const Scenario& sc) {
+    LabTestSpec t;
+    t.type = s.choice("type", {"uniaxial_compression", "brazilian"});
+    t.strain_rate = s.number("strain_rate_per_s", 0.5, Bounds::positive());
+    t.platen_friction = s.number("platen_friction_coefficient", 0.0, Bounds::non_negative());
+    t.platen_normal_stiffness =
+        s.optional_number("platen_normal_stiffness_N_m", Bounds::positive());
+    t.stop_after_peak_fraction = s.number("stop_after_peak_fraction", 0.7, {0.0, 1.0, true, true});
+    t.max_strain = s.number("max_strain", 0.02, {0.0, 0.5, true, false});
+    const SpecimenSpec& sp = sc.specimen;
+    if (t.type == "brazilian" && sp.type != "mesh_file" && sp.shape != "disc")
+        s.fail("type", fmt::format("a Brazilian test needs a disc specimen ([specimen] shape = "
+                                   "\"disc\"), not {}",
+                                   sp.type == "square_grid" ? "a square grid"
+                                                            : "shape \"" + sp.shape + "\""));
+    s.finish();
+    return t;
+}
+
+/// [test] makes its own platens and stop rules and runs at room temperature.
+void check_lab_test(const Scenario& sc, Section& top) {
+    if (!sc.lab_test) return;
+    const std::string why = "a [test] makes its own platens and stop rules; remove this table";
+    if (!sc.platens.empty()) top.fail("[[platen]]", why);
+    if (top.has("stop")) top.fail("[stop]", why);
+    if (sc.coupling)
+        top.fail("[test]", "a laboratory test runs at room temperature; it cannot be combined "
+                           "with [thermal] or [heating]");
+}
+
+/// bond_shear_strain_threshold belongs to the tension_shear law; elsewhere it would be ignored.
+void check_bond_thresholds(const toml::table& root, const Scenario& sc) {
+    if (sc.bond_law == "tension_shear") return;
+    const toml::array* materials = root["material"].as_array();
+    for (std::size_t i = 0; materials && i < materials->size(); ++i) {
+        const toml::table* m = (*materials)[i].as_table();
+        if (m && m->contains("bond_shear_strain_threshold"))
+            throw InputError(fmt::format(
+                "{}: [material[{}]] bond_shear_strain_threshold: only the bond law "
+                "\"tension_shear\" has a separate shear threshold; the bond law is \"{}\" (set "
+                "[mechanics] bond_law = \"tension_shear\" or remove the key)",
+                sc.file, i, sc.bond_law));
+    }
+}
+
 } // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -452,7 +508,7 @@ Scenario load_scenario(const std::string& path) {
     } else if (sc.thermal || sc.heating) {
         sc.coupling = CouplingSpec{};
     }
-    read_run(top.table("run"), sc, sc.coupling.has_value());
+    read_run(top.table("run"), sc, sc.coupling.has_value() || top.has("test"));
     for (Section& m : top.tables("material"))
         sc.materials.push_back(read_material(m));
     if (sc.materials.empty())
@@ -476,6 +532,7 @@ Scenario load_scenario(const std::string& path) {
                                          path, sc.specimen.material));
     }
     if (auto m = top.optional_table("mechanics")) read_mechanics(*m, sc);
+    check_bond_thresholds(root, sc);
     if (auto g = top.optional_table("guard")) sc.guard = read_guard(*g);
     for (Section& g : top.tables("group")) {
         sc.groups.push_back(read_group(g, sc));
@@ -488,6 +545,12 @@ Scenario load_scenario(const std::string& path) {
     for (Section& p : top.tables("platen"))
         sc.platens.push_back(read_platen(p));
     check_platens_at_rest(sc);
+    if (auto t = top.optional_table("test")) {
+        sc.lab_test = read_lab_test(*t, sc);
+        check_lab_test(sc, top);
+        sc.stop_after_peak_fraction = sc.lab_test->stop_after_peak_fraction;
+        sc.stop_at_axial_strain = sc.lab_test->max_strain;
+    }
     if (auto p = top.optional_table("modulus_probe")) {
         if (!sc.coupling)
             p->fail("moving_group", "the modulus probe belongs to a thermally coupled run "

@@ -15,9 +15,13 @@
 namespace thermodem::io {
 
 struct SpecimenSpec {
-    std::string type;  ///< square_grid | triangle_mesh | mesh_file
-    std::string shape; ///< triangle_mesh: rectangle | disc | square_with_hole
+    std::string type;  ///< square_grid | triangle_mesh | voronoi | mesh_file
+    std::string shape; ///< triangle_mesh, voronoi: rectangle | disc | square_with_hole
     double width = 0, height = 0, radius = 0, side = 0, hole_radius = 0, element_size = 0;
+    double grain_size = 0;  ///< voronoi: target mean equivalent diameter (m)
+    double size_spread = 0; ///< voronoi: relative spread of the seed spacing
+    int lloyd_iterations = 0;
+    long voronoi_seed = 1; ///< voronoi: seeds of the cells (default [run] seed)
     int nx = 0, ny = 0;
     double cell_size = 0;
     std::string mesh_path; ///< mesh_file: resolved against the scenario's folder
@@ -112,6 +116,17 @@ struct ModulusProbeSpec {
     double strain = 1e-5; ///< imposed compressive strain
 };
 
+/// [test]: a standard laboratory test at room temperature. Its two platens (bottom and top,
+/// both moving toward the centre) and its stop rules are made from this table.
+struct LabTestSpec {
+    std::string type;             ///< uniaxial_compression | brazilian
+    double strain_rate = 0.5;     ///< closing speed of the platens / specimen height (1/s)
+    double platen_friction = 0.0; ///< μ between platens and grains
+    std::optional<double> platen_normal_stiffness; ///< (N/m); absent: the material's K_n
+    double stop_after_peak_fraction = 0.7; ///< stop once the load fell below this × its peak
+    double max_strain = 0.02;              ///< stop at this closing strain in any case
+};
+
 struct Scenario {
     std::string file;
     std::optional<ThermalSpec>
@@ -120,6 +135,7 @@ struct Scenario {
     std::optional<HeatingSpec> heating;   ///< [heating]
     std::optional<CouplingSpec> coupling; ///< set when [thermal] or [heating] drives grains
     std::optional<ModulusProbeSpec> modulus_probe;
+    std::optional<LabTestSpec> lab_test; ///< [test]
     // [run]
     std::optional<double> time_step; ///< absent: a safe fraction of the critical step
     double time_step_fraction = 0.25;

@@ -55,4 +55,10 @@ Vec2 group_force(const dem::World& world, const std::vector<int>& grains);
 /// (Pa, tension positive).
 std::vector<Mat2> grain_stresses(const dem::World& world);
 
+/// Tensile strength of a Brazilian disc (paper Eq. 27): σt = 2 F_max / (π D t), with F_max the
+/// peak platen force (N), D the disc's diameter (m) and t its thickness (m); result in Pa.
+inline double brazilian_tensile_strength(double peak_force, double diameter, double thickness) {
+    return 2.0 * peak_force / (3.14159265358979323846 * diameter * thickness);
+}
+
 } // namespace thermodem::measure

@@ -41,7 +41,7 @@ TEST(LinearSpringContact, ViscousDampingNeverPulls) {
 }
 
 TEST(StrainBond, TractionsAndCriterion) {
-    const BondParams p{2e9, 1e9, 0.02};
+    const BondParams p{2e9, 1e9, 0.02, 0.02};
     const BondTraction t = StrainBond::evaluate(0.01, -0.005, p);
     EXPECT_DOUBLE_EQ(t.normal, 2e7);
     EXPECT_DOUBLE_EQ(t.tangential, -5e6);

@@ -12,9 +12,10 @@ struct ContactParams {
 
 /// Parameters of the bond between two materials.
 struct BondParams {
-    double normal_modulus;     ///< M_n (Pa)
-    double tangential_modulus; ///< M_t (Pa)
-    double strain_threshold;   ///< ε_th
+    double normal_modulus;         ///< M_n (Pa)
+    double tangential_modulus;     ///< M_t (Pa)
+    double strain_threshold;       ///< ε_th (tensile threshold of the tension_shear law)
+    double shear_strain_threshold; ///< ε_th,t (tension_shear law only)
 };
 
 } // namespace thermodem::dem

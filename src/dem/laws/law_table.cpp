@@ -4,6 +4,7 @@
 #include "dem/kernels.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/laws/strain_bond.hpp"
+#include "dem/laws/tension_shear_bond.hpp"
 
 #include <fmt/format.h>
 
@@ -20,6 +21,7 @@ const std::vector<ContactLawEntry>& contact_laws() {
 const std::vector<BondLawEntry>& bond_laws() {
     static const std::vector<BondLawEntry> table = {
         {StrainBond::keyword, &bond_kernel<StrainBond>},
+        {TensionShearBond::keyword, &bond_kernel<TensionShearBond>},
     };
     return table;
 }

@@ -1,0 +1,34 @@
+// Strain bond whose compression never breaks it (a tension–shear strength envelope).
+//
+// Same elastic law as StrainBond (paper Eq. 2, strains defined in strain_bond.hpp):
+//   F_n = M_n (A/2) ε_n,   F_t = M_t (A/2) ε_t
+// but the breakage criterion counts only opening and sliding:
+//   ⟨ε_n⟩/ε_th + |ε_t|/ε_th,t > 1,   ⟨x⟩ = max(x, 0)
+// with ε_th the tensile and ε_th,t the shear strain threshold. Rationale: the paper's Eq. 3
+// (|ε_n| + |ε_t|)/ε_th > 1 breaks a bond squeezed by ε_th exactly as one pulled by ε_th, so a
+// compression test fails by crushing the bonds at the same strain that splits a Brazilian
+// disc, which caps σc/σt (docs/validation.md). Cemented grain contacts (Potyondy and Cundall
+// 2004's parallel bond; MUSEN's "compressive breakage" off by default) fail in tension and
+// shear only; compressive strength then comes from shear failure and friction.
+#pragma once
+
+#include "dem/laws/contact_params.hpp"
+#include "dem/laws/strain_bond.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace thermodem::dem {
+
+struct TensionShearBond {
+    static constexpr const char* keyword = "tension_shear";
+
+    static BondTraction evaluate(double normal_strain, double tangential_strain,
+                                 const BondParams& p) {
+        return {p.normal_modulus * normal_strain, p.tangential_modulus * tangential_strain,
+                std::max(normal_strain, 0.0) / p.strain_threshold +
+                    std::abs(tangential_strain) / p.shear_strain_threshold};
+    }
+};
+
+} // namespace thermodem::dem
