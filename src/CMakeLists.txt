@@ -22,6 +22,7 @@ add_library(thermodem_core
   app/thermal_run.cpp
   app/lattice_setup.cpp
   app/coupled_run.cpp
+  app/calibration.cpp
   coupling/thermal_expansion.cpp
   coupling/grain_lattice_map.cpp
   coupling/relaxation.cpp

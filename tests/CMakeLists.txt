@@ -16,7 +16,7 @@ function(thermodem_unit_test name)
 endfunction()
 
 thermodem_unit_test(test_geometry geometry/test_sphero_polygon.cpp)
-thermodem_unit_test(test_specimen specimen/test_specimen.cpp)
+thermodem_unit_test(test_specimen specimen/test_specimen.cpp specimen/test_voronoi.cpp)
 thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bonds.cpp dem/test_broad_phase.cpp
                     dem/test_guard.cpp)
 thermodem_unit_test(test_io io/test_scenario.cpp)
@@ -62,3 +62,6 @@ thermodem_cli_test(coupled_outputs coupled_outputs.sh ${APP}/small_coupled.toml 
 thermodem_cli_test(guard_stops_unstable guard_stops_unstable.sh ${APP}/unstable.toml "cli;unit")
 thermodem_cli_test(resume resume.sh ${APP}/small_ucs_checkpoints.toml cli)
 thermodem_cli_test(coupled_resume coupled_resume.sh ${APP}/small_coupled.toml cli)
+thermodem_cli_test(toy_calibration toy_calibration.sh ${APP} cli THREADS)
+thermodem_cli_test(granite_regression granite_regression.sh
+                   ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_triangles_1cm.toml cli)

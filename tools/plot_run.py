@@ -5,6 +5,8 @@ Usage: plot_run.py OUTDIR
 
 Writes, next to the data:
   stress_strain.png   axial stress vs axial strain (when the run had two platens)
+  test_result.png     ([test] runs, the paper's Figs. 11-12) damage pattern beside the
+                      stress-strain curve (compression) or platen force vs closure (Brazilian)
   history.png         kinetic energy and unbalanced-force ratio vs time
   cracks.png          the last grain outlines with broken bonds coloured by mode
   temperature_profiles.png  (heat-only runs) T(x) along the middle row at each snapshot,
@@ -73,6 +75,60 @@ def plot_stress_strain(out, hist, summary):
     plt.close(fig)
 
 
+def draw_pattern(ax, out, cracks):
+    """Grains of the last snapshot with the broken bonds coloured by mode; False if no VTK."""
+    vtus = sorted(glob.glob(os.path.join(out, "grains_*.vtu")))
+    if not vtus:
+        return False
+    ax.add_collection(PolyCollection(read_polygons(vtus[-1]), facecolor="0.85", edgecolor="0.5",
+                                     linewidth=0.2))
+    if cracks:
+        for mode, colour in (("tensile", "tab:red"), ("shear", "tab:blue")):
+            xs = [x for x, m in zip(cracks["x_m"], cracks["mode"]) if m == mode]
+            ys = [y for y, m in zip(cracks["y_m"], cracks["mode"]) if m == mode]
+            ax.plot(xs, ys, ".", color=colour, markersize=3, label=f"{mode} ({len(xs)})")
+        ax.legend(loc="upper right", fontsize=8)
+    ax.autoscale()
+    ax.set_aspect("equal")
+    ax.set(xlabel="x (m)", ylabel="y (m)")
+    return True
+
+
+def plot_lab_test(out, hist, cracks, summary):
+    """The paper's Figs. 11 and 12: (a) damage pattern, (b) stress-strain (compression) or
+    platen force-displacement (Brazilian) curve. Writes test_result.png (and
+    force_displacement.png for a Brazilian test)."""
+    brazilian = summary.get("test") == "brazilian"
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 5), gridspec_kw={"width_ratios": [1, 1.2]})
+    if not draw_pattern(a, out, cracks):
+        a.text(0.5, 0.5, "no grains_*.vtu\n(set vtk_interval_steps)", ha="center",
+               transform=a.transAxes)
+    a.set_title("(a) damage pattern")
+    if brazilian:
+        disp = [1e3 * (hist["platen_bottom_displacement_m"][i] + hist["platen_top_displacement_m"][i])
+                for i in range(len(hist["step"]))]
+        force = [0.5e-3 * (hist["platen_bottom_force_N"][i] + hist["platen_top_force_N"][i])
+                 for i in range(len(hist["step"]))]
+        b.plot(disp, force, "k-")
+        fmax = summary["peak_force_N"] / 1e3
+        b.axhline(fmax, color="tab:red", lw=0.8, ls="--")
+        b.set(xlabel="platen closure (mm)", ylabel="platen force (kN)",
+              title=f"(b) $F_{{max}}$ = {fmax:.1f} kN, $\\sigma_t$ = 2F/($\\pi$Dt) = "
+                    f"{summary['tensile_strength_Pa'] / 1e6:.2f} MPa")
+    else:
+        b.plot([100 * e for e in hist["axial_strain"]], [x / 1e6 for x in hist["axial_stress_Pa"]],
+               "k-")
+        title = "(b)"
+        if summary.get("youngs_modulus_Pa"):
+            title += f" E = {summary['youngs_modulus_Pa'] / 1e9:.1f} GPa"
+        title += f", $\\sigma_c$ = {summary['peak_stress_Pa'] / 1e6:.1f} MPa"
+        b.set(xlabel="axial strain (%)", ylabel="axial stress (MPa)", title=title)
+    b.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "test_result.png"), dpi=150)
+    plt.close(fig)
+
+
 def plot_history(out, hist):
     fig, (a, b) = plt.subplots(2, 1, figsize=(5, 5), sharex=True)
     a.semilogy(hist["time_s"], [max(k, 1e-30) for k in hist["kinetic_energy_J"]], "k-")
@@ -85,23 +141,11 @@ def plot_history(out, hist):
 
 
 def plot_cracks(out, cracks):
-    vtus = sorted(glob.glob(os.path.join(out, "grains_*.vtu")))
-    if not vtus:
-        return
-    polys = read_polygons(vtus[-1])
     fig, ax = plt.subplots(figsize=(5, 7))
-    ax.add_collection(PolyCollection(polys, facecolor="0.85", edgecolor="0.5", linewidth=0.2))
-    if cracks:
-        for mode, colour in (("tensile", "tab:red"), ("shear", "tab:blue")):
-            xs = [x for x, m in zip(cracks["x_m"], cracks["mode"]) if m == mode]
-            ys = [y for y, m in zip(cracks["y_m"], cracks["mode"]) if m == mode]
-            ax.plot(xs, ys, ".", color=colour, markersize=3, label=f"{mode} ({len(xs)})")
-        ax.legend(loc="upper right", fontsize=8)
-    ax.autoscale()
-    ax.set_aspect("equal")
-    ax.set(xlabel="x (m)", ylabel="y (m)", title="grains and broken bonds")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "cracks.png"), dpi=150)
+    if draw_pattern(ax, out, cracks):
+        ax.set_title("grains and broken bonds")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "cracks.png"), dpi=150)
     plt.close(fig)
 
 
@@ -305,7 +349,10 @@ def main():
         plot_cracks(out, cracks)
         print(f"figures written to {out}")
         return
-    plot_stress_strain(out, hist, summary)
+    if summary.get("test"):
+        plot_lab_test(out, hist, cracks, summary)
+    if summary.get("test") != "brazilian":
+        plot_stress_strain(out, hist, summary)
     plot_history(out, hist)
     plot_cracks(out, cracks)
     print(f"figures written to {out}")

@@ -1,4 +1,5 @@
-// thermodem command line: run, check and figures.
+// thermodem command line: run, check, figures and calibrate.
+#include "app/calibration.hpp"
 #include "app/coupled_run.hpp"
 #include "app/simulation.hpp"
 #include "app/thermal_run.hpp"
@@ -42,10 +43,24 @@ int main(int argc, char** argv) {
     CLI::App* figures = cli.add_subcommand("figures", "make the PNG figures of a run folder");
     figures->add_option("output", figures_dir, "run folder")->required();
 
+    std::string calibration_path;
+    int jobs = 2;
+    CLI::App* calibrate = cli.add_subcommand(
+        "calibrate", "search micro-parameters that reproduce target E, σc, σt (and ν)");
+    calibrate->add_option("calibration", calibration_path, "calibration TOML file")->required();
+    calibrate->add_option("-o,--output", out_dir, "output folder")->required();
+    calibrate->add_option("--jobs", jobs, "runs at once, one thread each (default 2)")
+        ->check(CLI::Range(1, 1024));
+    calibrate->add_flag("--quiet", quiet, "no progress lines");
+    calibrate->add_flag("--no-figures", no_figures, "do not make the PNG figures");
+
     CLI11_PARSE(cli, argc, argv);
     install_interrupt_handlers();
     try {
         if (*figures) return app::make_figures(figures_dir);
+        if (*calibrate)
+            return app::run_calibration(app::load_calibration(calibration_path),
+                                        {out_dir, jobs, !quiet, !no_figures});
         const io::Scenario sc = io::load_scenario(scenario_path);
         if (!sc.has_mechanics) {
             if (*check) {

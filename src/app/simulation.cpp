@@ -451,7 +451,10 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
             last_progress = now;
         }
     }
-    if (sc.vtk_interval > 0 && done % sc.vtk_interval != 0) out.vtk(world);
+    // The last state; a [test] always keeps it, for its damage-pattern figure.
+    if ((sc.vtk_interval > 0 && done % sc.vtk_interval != 0) ||
+        (sc.lab_test && sc.vtk_interval == 0))
+        out.vtk(world);
 
     const double wall = std::chrono::duration<double>(clock::now() - start).count();
     const measure::Snapshot last = measure::snapshot(world);

@@ -1,11 +1,21 @@
 #!/usr/bin/env bash
-# Runs `thermodem check` on a bad scenario. Its first line reads "# expect: TEXT"; the check
-# must exit with code 2 and print TEXT (after the file name) on stderr, and write nothing.
+# Runs `thermodem check` on a bad scenario (or `thermodem calibrate` on a bad calibration file,
+# whose second line reads "# command: calibrate"). Its first line reads "# expect: TEXT"; the
+# command must exit with code 2 and print TEXT (after the file name) on stderr, and write
+# nothing.
 set -uo pipefail
 exe=$1 scenario=$2
 expected=$(sed -n '1s/^# expect: //p' "$scenario")
 [ -n "$expected" ] || { echo "$scenario: first line must be '# expect: ...'" >&2; exit 1; }
-out=$("$exe" check "$scenario" 2>&1 >/dev/null); rc=$?
+if [ "$(sed -n '2p' "$scenario")" = "# command: calibrate" ]; then
+    # A calibration file: `thermodem calibrate` must refuse it before creating its folder.
+    work=$(mktemp -d)
+    out=$("$exe" calibrate "$scenario" -o "$work/out" 2>&1 >/dev/null); rc=$?
+    if [ -e "$work/out" ]; then echo "the refused calibration created $work/out" >&2; exit 1; fi
+    rm -rf "$work"
+else
+    out=$("$exe" check "$scenario" 2>&1 >/dev/null); rc=$?
+fi
 if [ $rc -ne 2 ]; then echo "exit code $rc, expected 2; output: $out" >&2; exit 1; fi
 case "$out" in
   *"$expected"*) echo "ok: $out" ;;

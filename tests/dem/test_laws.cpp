@@ -2,6 +2,8 @@
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/laws/local_damping.hpp"
 #include "dem/laws/strain_bond.hpp"
+#include "dem/laws/tension_shear_bond.hpp"
+#include "measure/measurements.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,6 +48,33 @@ TEST(StrainBond, TractionsAndCriterion) {
     EXPECT_DOUBLE_EQ(t.normal, 2e7);
     EXPECT_DOUBLE_EQ(t.tangential, -5e6);
     EXPECT_DOUBLE_EQ(t.criterion, 0.75);
+}
+
+TEST(StrainBond, CompressionBreaksLikeTension) {
+    const BondParams p{2e9, 1e9, 0.02, 0.02};
+    EXPECT_DOUBLE_EQ(StrainBond::evaluate(-0.03, 0.0, p).criterion, 1.5); // Eq. 3 uses |ε_n|
+}
+
+TEST(TensionShearBond, SameTractionsCompressionNeverBreaks) {
+    const BondParams p{2e9, 1e9, 0.02, 0.05};
+    const BondTraction t = TensionShearBond::evaluate(0.01, -0.01, p);
+    EXPECT_DOUBLE_EQ(t.normal, 2e7);
+    EXPECT_DOUBLE_EQ(t.tangential, -1e7);
+    EXPECT_DOUBLE_EQ(t.criterion, 0.01 / 0.02 + 0.01 / 0.05);
+    // Squeezed ten times past the tensile threshold: only the shear part counts.
+    const BondTraction c = TensionShearBond::evaluate(-0.2, 0.02, p);
+    EXPECT_DOUBLE_EQ(c.normal, -4e8);
+    EXPECT_DOUBLE_EQ(c.criterion, 0.02 / 0.05);
+    EXPECT_GT(TensionShearBond::evaluate(0.0, 0.051, p).criterion, 1.0);
+}
+
+TEST(BrazilianTest, TensileStrengthOfAKnownForce) {
+    // Eq. 27 by hand: F = 100 kN on a disc of D = 0.2 m, t = 0.1 m:
+    // σt = 2 × 1e5 / (π × 0.2 × 0.1) = 3.18310 MPa.
+    EXPECT_NEAR(measure::brazilian_tensile_strength(1e5, 0.2, 0.1), 3.1830989e6, 1.0);
+    // Linear in the force, inverse in diameter and thickness.
+    EXPECT_DOUBLE_EQ(measure::brazilian_tensile_strength(2e5, 0.4, 0.1),
+                     measure::brazilian_tensile_strength(1e5, 0.2, 0.1));
 }
 
 TEST(LocalDamping, OpposesMotionByAFractionOfTheForce) {
