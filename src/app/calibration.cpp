@@ -111,8 +111,9 @@ pid_t spawn_run(const std::string& scenario, const std::string& out, const std::
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    const std::string exe = fs::read_symlink("/proc/self/exe").string();
-    std::vector<std::string> args = {exe,         "run", scenario,  "-o",          out,
+    // /proc/self/exe is this very program, even when its file was replaced (rebuilt) since.
+    const std::string exe = "/proc/self/exe";
+    std::vector<std::string> args = {"thermodem", "run", scenario,  "-o",          out,
                                      "--threads", "1",   "--quiet", "--no-figures"};
     std::vector<char*> argv;
     for (std::string& a : args)

@@ -218,10 +218,13 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
 
 namespace {
 
-/// Stress–strain record of a compression between the first two platens.
+/// Stress–strain record of a compression between the first two platens. A compression test
+/// also records the specimen's own strains (affine fit of the grain centres, like strain
+/// gauges on a laboratory specimen), free of the platen contacts' compliance.
 struct CompressionCurve {
-    std::vector<double> strain, stress;
-    std::vector<double> lateral; ///< lateral strain (extension > 0) when measured
+    std::vector<double> strain, stress; ///< platen strain (compression > 0), stress (Pa)
+    std::vector<double> axial;          ///< specimen axial strain (compression > 0)
+    std::vector<double> lateral;        ///< specimen lateral strain (extension > 0)
     std::size_t peak = 0;
 
     void add(double e, double s) {
@@ -230,13 +233,17 @@ struct CompressionCurve {
         if (s > stress[peak]) peak = stress.size() - 1;
     }
     double peak_stress() const { return stress.empty() ? 0.0 : stress[peak]; }
-    /// Young's modulus: least-squares slope of stress over strain, pre-peak points with stress
-    /// in [10%, 50%] of the peak.
-    double modulus() const { return elastic_slope(strain, stress); }
-    /// Poisson's ratio ν = dε_lateral/dε_axial over the same points.
+    bool specimen_strains() const { return !strain.empty() && axial.size() == strain.size(); }
+    /// Young's modulus: least-squares slope of stress over the specimen strain (the platen
+    /// strain when the specimen's is not measured), pre-peak points with stress in [10%, 50%]
+    /// of the peak.
+    double modulus() const { return elastic_slope(specimen_strains() ? axial : strain, stress); }
+    /// The same slope over the platen strain (includes the platen contacts' compliance).
+    double platen_modulus() const { return elastic_slope(strain, stress); }
+    /// Poisson's ratio ν = dε_lateral/dε_axial of the specimen over the same points.
     double poisson_ratio() const {
-        if (lateral.size() != strain.size()) return std::numeric_limits<double>::quiet_NaN();
-        return elastic_slope(strain, lateral);
+        if (!specimen_strains()) return std::numeric_limits<double>::quiet_NaN();
+        return elastic_slope(axial, lateral);
     }
 
   private:
@@ -257,7 +264,7 @@ nlohmann::json number_or_null(double x) {
     return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
 
-std::vector<std::string> history_columns(const dem::World& w, bool lateral) {
+std::vector<std::string> history_columns(const dem::World& w, bool specimen_strains) {
     std::vector<std::string> c = {"step",
                                   "time_s",
                                   "kinetic_energy_J",
@@ -278,11 +285,20 @@ std::vector<std::string> history_columns(const dem::World& w, bool lateral) {
         c.push_back("axial_strain");
         c.push_back("axial_stress_Pa");
     }
-    if (lateral) c.push_back("lateral_strain");
+    if (specimen_strains) {
+        c.push_back("specimen_axial_strain");
+        c.push_back("lateral_strain");
+    }
     return c;
 }
 
-std::vector<double> history_values(const measure::Snapshot& s, std::optional<double> lateral) {
+/// Axial (compression > 0) and lateral (extension > 0) strain of the specimen.
+struct SpecimenStrain {
+    double axial, lateral;
+};
+
+std::vector<double> history_values(const measure::Snapshot& s,
+                                   std::optional<SpecimenStrain> specimen) {
     std::vector<double> v = {static_cast<double>(s.step),
                              s.time,
                              s.kinetic_energy,
@@ -303,7 +319,10 @@ std::vector<double> history_values(const measure::Snapshot& s, std::optional<dou
         v.push_back(s.axial_strain);
         v.push_back(0.5 * (s.platens[0].stress + s.platens[1].stress));
     }
-    if (lateral) v.push_back(*lateral);
+    if (specimen) {
+        v.push_back(specimen->axial);
+        v.push_back(specimen->lateral);
+    }
     return v;
 }
 
@@ -334,7 +353,12 @@ void add_curve_summary(nlohmann::json& summary, const CompressionCurve& curve,
     summary["youngs_modulus_Pa"] = number_or_null(curve.modulus());
     summary["peak_stress_Pa"] = curve.peak_stress();
     summary["strain_at_peak"] = at_peak;
-    if (!curve.lateral.empty()) summary["poisson_ratio"] = number_or_null(curve.poisson_ratio());
+    if (curve.specimen_strains()) {
+        summary["youngs_modulus_definition"] = "specimen strain (affine fit of the grain centres)";
+        summary["youngs_modulus_platen_Pa"] = number_or_null(curve.platen_modulus());
+        summary["specimen_strain_at_peak"] = curve.axial[curve.peak];
+        summary["poisson_ratio"] = number_or_null(curve.poisson_ratio());
+    }
 }
 
 std::string duration(double seconds) {
@@ -364,17 +388,23 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
 
     CompressionCurve curve;
     std::string stop_reason = "steps";
-    // A compression test also measures the lateral strain: the affine fit of the grain centres.
+    // A compression test also measures the specimen's strains: the affine fit of the grain
+    // centres' displacements (loading along y).
     const bool uniaxial = sc.lab_test && sc.lab_test->type == "uniaxial_compression";
     const std::vector<Vec2> reference_positions = world.grains().position;
     auto record = [&](const measure::Snapshot& s) {
-        std::optional<double> lateral;
-        if (uniaxial)
-            lateral = measure::affine_strain(reference_positions, world.grains().position)(0, 0);
-        out.history_row(history_values(s, lateral));
+        std::optional<SpecimenStrain> specimen;
+        if (uniaxial) {
+            const Mat2 e = measure::affine_strain(reference_positions, world.grains().position);
+            specimen = SpecimenStrain{-e(1, 1), e(0, 0)};
+        }
+        out.history_row(history_values(s, specimen));
         if (s.platens.size() >= 2)
             curve.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
-        if (lateral) curve.lateral.push_back(*lateral);
+        if (specimen) {
+            curve.axial.push_back(specimen->axial);
+            curve.lateral.push_back(specimen->lateral);
+        }
     };
     const std::string checkpoint = io::checkpoint_path(options.out_dir);
     const std::uint64_t digest = io::file_digest(sc.file);
@@ -387,7 +417,8 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         st.curve_strain = curve.strain;
         st.curve_stress = curve.stress;
         st.curve_peak = static_cast<std::int64_t>(curve.peak);
-        st.reals = curve.lateral;
+        st.reals = curve.axial; // then the lateral strains: 2 n values
+        st.reals.insert(st.reals.end(), curve.lateral.begin(), curve.lateral.end());
         io::write_checkpoint(checkpoint, world, st);
         out.log(fmt::format("checkpoint at step {}", world.step_count()));
     };
@@ -396,7 +427,9 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         out.resume(st.history_bytes, history_columns(world, uniaxial).size(), st.vtk_index, st.pvd);
         curve.strain = st.curve_strain;
         curve.stress = st.curve_stress;
-        curve.lateral = st.reals;
+        const std::size_t n = st.reals.size() / 2;
+        curve.axial.assign(st.reals.begin(), st.reals.begin() + n);
+        curve.lateral.assign(st.reals.begin() + n, st.reals.end());
         curve.peak = static_cast<std::size_t>(st.curve_peak);
         out.log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
     } else {
