@@ -442,8 +442,22 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
     auto last_progress = clock::now();
     auto last_checkpoint = clock::now();
     long done = world.step_count();
+    std::string stop_detail;
     for (long step = world.step_count() + 1; step <= sc.steps; ++step) {
-        world.step();
+        try {
+            world.step();
+        } catch (const dem::PenetrationError& e) {
+            // A laboratory test whose load has fallen past its peak: the failed specimen is
+            // being crushed; the test ends here (E and the peak are measured before).
+            const bool past_peak = curve.peak + 1 < curve.stress.size() &&
+                                   curve.stress.back() < 0.95 * curve.peak_stress();
+            if (!sc.lab_test || !past_peak) throw;
+            stop_reason = "crushed_after_peak";
+            stop_detail = e.what();
+            out.log(fmt::format("test ended after its peak: {}", stop_detail));
+            record(measure::snapshot(world));
+            break;
+        }
         done = step;
         const bool output = step % sc.output_interval == 0 || step == sc.steps;
         if (output) {
@@ -502,6 +516,7 @@ int run_into(io::RunOutput& out, const io::Scenario& sc, const RunOptions& optio
         {"cracks_shear", last.cracks_shear},
         {"steps", world.step_count()},
         {"stop_reason", stop_reason},
+        {"stop_detail", stop_detail},
         {"simulated_time_s", world.time()},
         {"time_step_s", world.config().time_step},
         {"critical_time_step_s", prepared.critical_time_step},

@@ -85,7 +85,7 @@ void Guard::check_overlap(const World& world) const {
         const double overlap =
             inside_core(g, b, g.world_vertex[c.vertex[k]]) ? reach + d : reach - d;
         if (overlap > settings_.max_overlap * reach)
-            throw RunError(fmt::format(
+            throw PenetrationError(fmt::format(
                 "step {}: grains {} and {} overlap by {:.4g} m, more than {:g} x (r_a + r_b) = "
                 "{:.4g} m: a vertex is entering the other core (stiffer contacts, a smaller time "
                 "step or a larger sweep radius)",

@@ -12,6 +12,8 @@
 //    instability: it grows geometrically; loading and heating do not, once started).
 #pragma once
 
+#include "common/errors.hpp"
+
 #include <vector>
 
 namespace thermodem::dem {
@@ -26,6 +28,14 @@ struct GuardSettings {
     double energy_growth = 10.0;        ///< factor between two checks ...
     int energy_growth_checks = 5;       ///< ... in this many consecutive checks
     long energy_grace_steps = 100;      ///< energy is not judged in the first steps of a run
+};
+
+/// The guard's finding that a vertex entered another grain's core (too deep an overlap). In a
+/// laboratory test after its peak this is the crushing of the failed specimen, which ends the
+/// test (app::run_scenario); elsewhere it stops the run like any RunError.
+class PenetrationError : public RunError {
+  public:
+    using RunError::RunError;
 };
 
 class Guard {
