@@ -32,6 +32,10 @@ if(THERMODEM_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "RelWithAssert")
   add_compile_options(-march=native)
 endif()
 
+# Before any find_package: CGAL's configuration defines BUILD_TESTING (OFF) otherwise, and a
+# fresh build tree would then have no tests.
+include(CTest)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -51,7 +55,6 @@ set(THERMODEM_TOOLS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tools")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_subdirectory(src)
 
-include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)

@@ -155,11 +155,16 @@ class Calibration {
             brazilian_base_ = toml::parse_file(spec.brazilian_scenario);
         // A folder of an earlier calibration: its results go (only the files this writes).
         const fs::path out = options.out_dir;
-        fs::remove_all(out / "runs");
-        for (const char* f : {"fit_history.csv", "fit_history.csv.partial", "fit_history.png",
-                              "best_material.toml", "calibration.json", "calibration.log"})
-            fs::remove(out / f);
-        fs::create_directories(out / "runs");
+        try {
+            fs::remove_all(out / "runs");
+            for (const char* f : {"fit_history.csv", "fit_history.csv.partial", "fit_history.png",
+                                  "best_material.toml", "calibration.json", "calibration.log"})
+                fs::remove(out / f);
+            fs::create_directories(out / "runs");
+        } catch (const fs::filesystem_error& e) {
+            throw InputError(fmt::format("{}: cannot prepare the calibration folder ({})",
+                                         options.out_dir, e.code().message()));
+        }
         log_.open(fs::path(options.out_dir) / "calibration.log");
         history_.open(fs::path(options.out_dir) / "fit_history.csv.partial");
         if (!log_ || !history_)
