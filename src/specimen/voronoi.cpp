@@ -109,11 +109,11 @@ std::vector<Vec2> throw_seeds(const Outline& o, int count, const VoronoiSettings
 }
 
 /// The reflection of a seed across the hole's tangent at the seed's foot point; none for a
-/// seed too far from the hole to shape its surface.
+/// seed too far from the hole to shape its surface (or not outside it).
 std::optional<Vec2> mirror(const Outline::Hole& h, const Vec2& p, double reach) {
     const Vec2 d = p - h.center;
     const double rho = d.norm();
-    if (rho >= h.radius + reach || rho >= 2.0 * h.radius) return std::nullopt;
+    if (rho <= h.radius || rho >= h.radius + reach || rho >= 2.0 * h.radius) return std::nullopt;
     return h.center + (2.0 * h.radius - rho) / rho * d;
 }
 
