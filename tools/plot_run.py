@@ -190,7 +190,8 @@ def plot_thermal(out, summary):
     root = ET.parse(os.path.join(out, "series.pvd")).getroot()
     snaps = [(float(d.get("timestep")), d.get("file")) for d in root.iter("DataSet")]
     fixed = (left["type"] == right["type"] == "fixed_temperature" and not left.get("ramp_C_per_s")
-             and not right.get("ramp_C_per_s"))
+             and not right.get("ramp_C_per_s")
+             and left.get("temperature_C") != right.get("temperature_C"))
     flux = left["type"] == "fixed_flux"
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for i, (t, name) in enumerate(snaps):
@@ -229,7 +230,8 @@ def analytic_temperature(th, x, t):
     left, right = th["sides"]["left"], th["sides"]["right"]
     L, kappa = th["length_m"], th["diffusivity_m2_s"]
     if (left["type"] == right["type"] == "fixed_temperature" and not left.get("ramp_C_per_s")
-            and not right.get("ramp_C_per_s") and "table_s_C" not in left):
+            and not right.get("ramp_C_per_s") and "table_s_C" not in left
+            and left["temperature_C"] != right["temperature_C"]):
         t1, t2 = left["temperature_C"], right["temperature_C"]
         return t2 + (t1 - t2) * slab_theta(x / L, t * kappa / L ** 2)
     if left["type"] == "fixed_flux":
@@ -252,7 +254,9 @@ def plot_coupled_profiles(out, summary):
     E, alpha = summary.get("youngs_modulus_Pa"), single_alpha(summary)
     times = sorted(set(prof["time_s"]))
     left, right = th["sides"]["left"], th["sides"]["right"]
-    fixed = left["type"] == right["type"] == "fixed_temperature"
+    # the slab benchmark of Eq. 21: two sides at different fixed temperatures
+    fixed = (left["type"] == right["type"] == "fixed_temperature"
+             and left.get("temperature_C") != right.get("temperature_C"))
     figT, axT = plt.subplots(figsize=(6, 4.2))
     figS, axS = plt.subplots(figsize=(6, 4.2))
     L = th["length_m"]
