@@ -65,3 +65,5 @@ thermodem_cli_test(coupled_resume coupled_resume.sh ${APP}/small_coupled.toml cl
 thermodem_cli_test(toy_calibration toy_calibration.sh ${APP} cli THREADS)
 thermodem_cli_test(granite_regression granite_regression.sh
                    ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_triangles_1cm.toml cli)
+thermodem_cli_test(crushed_after_peak crushed_after_peak.sh
+                   ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_voronoi_1cm.toml cli)
