@@ -307,8 +307,8 @@ class Calibration {
         const auto show = [&](const char* name, const std::optional<double>& target, double v,
                               double unit, const char* units) {
             if (!target) return;
-            line += fmt::format(" | {} {:.4g}{}{} ({:+.1f}%)", name, v / unit,
-                                *units ? " " : "", units, 100.0 * (v / *target - 1.0));
+            line += fmt::format(" | {} {:.4g}{}{} ({:+.1f}%)", name, v / unit, *units ? " " : "",
+                                units, 100.0 * (v / *target - 1.0));
         };
         show("E", spec_.youngs_modulus, m.youngs_modulus, 1e9, "GPa");
         show("sc", spec_.compressive_strength, m.compressive_strength, 1e6, "MPa");
