@@ -58,18 +58,22 @@ def read_polygons(vtu):
     return polys
 
 
-def plot_stress_strain(out, hist, summary):
-    if "axial_strain" not in hist:
-        return
-    fig, ax = plt.subplots(figsize=(5, 4))
+def draw_stress_strain(ax, hist, summary, title):
+    """Axial stress vs axial (platen) strain, titled with E and the peak stress."""
     ax.plot([100 * e for e in hist["axial_strain"]], [s / 1e6 for s in hist["axial_stress_Pa"]], "k-")
-    title = "uniaxial compression"
     if summary.get("youngs_modulus_Pa"):
         title += f": E = {summary['youngs_modulus_Pa'] / 1e9:.1f} GPa"
     if summary.get("peak_stress_Pa"):
         title += f", $\\sigma_c$ = {summary['peak_stress_Pa'] / 1e6:.1f} MPa"
     ax.set(xlabel="axial strain (%)", ylabel="axial stress (MPa)", title=title)
     ax.grid(alpha=0.3)
+
+
+def plot_stress_strain(out, hist, summary):
+    if "axial_strain" not in hist:
+        return
+    fig, ax = plt.subplots(figsize=(5, 4))
+    draw_stress_strain(ax, hist, summary, "uniaxial compression")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stress_strain.png"), dpi=150)
     plt.close(fig)
@@ -115,15 +119,9 @@ def plot_lab_test(out, hist, cracks, summary):
         b.set(xlabel="platen closure (mm)", ylabel="platen force (kN)",
               title=f"(b) $F_{{max}}$ = {fmax:.1f} kN, $\\sigma_t$ = 2F/($\\pi$Dt) = "
                     f"{summary['tensile_strength_Pa'] / 1e6:.2f} MPa")
+        b.grid(alpha=0.3)
     else:
-        b.plot([100 * e for e in hist["axial_strain"]], [x / 1e6 for x in hist["axial_stress_Pa"]],
-               "k-")
-        title = "(b)"
-        if summary.get("youngs_modulus_Pa"):
-            title += f" E = {summary['youngs_modulus_Pa'] / 1e9:.1f} GPa"
-        title += f", $\\sigma_c$ = {summary['peak_stress_Pa'] / 1e6:.1f} MPa"
-        b.set(xlabel="axial strain (%)", ylabel="axial stress (MPa)", title=title)
-    b.grid(alpha=0.3)
+        draw_stress_strain(b, hist, summary, "(b)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "test_result.png"), dpi=150)
     plt.close(fig)
