@@ -82,20 +82,26 @@ std::string resolve(const std::string& file, const std::string& path) {
     return (fs::path(file).parent_path() / path).string();
 }
 
+/// Sets each parameter (and its tied keys, at their base ratio) to `values` in a scenario.
+void apply_parameters(toml::table& scenario, const CalibrationSpec& spec,
+                      const std::vector<double>& values, const std::string& where) {
+    for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+        const CalibrationParameter& p = spec.parameters[i];
+        const double base = base_value(scenario, p.key, spec.material, where);
+        for (const std::string& t : p.tied) {
+            const double ratio = base_value(scenario, t, spec.material, where) / base;
+            table_for(scenario, t, spec.material, where).insert_or_assign(t, values[i] * ratio);
+        }
+        table_for(scenario, p.key, spec.material, where).insert_or_assign(p.key, values[i]);
+    }
+}
+
 /// Writes the base scenario (read once, at the start) with the trial parameters (and
 /// absolute mesh paths).
 void write_trial(const std::string& base_file, const toml::table& base, const CalibrationSpec& spec,
                  const std::vector<double>& values, const std::string& out) {
     toml::table scenario = base;
-    for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
-        const CalibrationParameter& p = spec.parameters[i];
-        const double base = base_value(scenario, p.key, spec.material, base_file);
-        for (const std::string& t : p.tied) {
-            const double ratio = base_value(scenario, t, spec.material, base_file) / base;
-            table_for(scenario, t, spec.material, base_file).insert_or_assign(t, values[i] * ratio);
-        }
-        table_for(scenario, p.key, spec.material, base_file).insert_or_assign(p.key, values[i]);
-    }
+    apply_parameters(scenario, spec, values, base_file);
     if (toml::table* sp = scenario["specimen"].as_table())
         if (auto path = (*sp)["path"].value<std::string>())
             sp->insert_or_assign("path", fs::absolute(resolve(base_file, *path)).string());
@@ -150,9 +156,6 @@ class Calibration {
   public:
     Calibration(const CalibrationSpec& spec, const CalibrationOptions& options)
         : spec_(spec), options_(options), start_(std::chrono::steady_clock::now()) {
-        if (!spec.ucs_scenario.empty()) ucs_base_ = toml::parse_file(spec.ucs_scenario);
-        if (!spec.brazilian_scenario.empty())
-            brazilian_base_ = toml::parse_file(spec.brazilian_scenario);
         // A folder of an earlier calibration: its results go (only the files this writes).
         const fs::path out = options.out_dir;
         try {
@@ -237,9 +240,9 @@ class Calibration {
         };
         std::vector<Job> jobs;
         if (!spec_.ucs_scenario.empty())
-            jobs.push_back({"compression", spec_.ucs_scenario, &ucs_base_});
+            jobs.push_back({"compression", spec_.ucs_scenario, &spec_.ucs_table});
         if (!spec_.brazilian_scenario.empty())
-            jobs.push_back({"brazilian", spec_.brazilian_scenario, &brazilian_base_});
+            jobs.push_back({"brazilian", spec_.brazilian_scenario, &spec_.brazilian_table});
         std::vector<Job*> running; // at most options_.jobs at once
         try {
             for (std::size_t i = 0; i < jobs.size(); ++i) {
@@ -341,25 +344,17 @@ class Calibration {
         show("poisson_ratio", spec_.poisson_ratio, best_measured_.poisson_ratio);
         const std::string base =
             spec_.ucs_scenario.empty() ? spec_.brazilian_scenario : spec_.ucs_scenario;
-        toml::table scenario = spec_.ucs_scenario.empty() ? brazilian_base_ : ucs_base_;
+        toml::table scenario = spec_.ucs_scenario.empty() ? spec_.brazilian_table : spec_.ucs_table;
         std::vector<double> values = best_values_;
         if (values.empty())
             for (const CalibrationParameter& p : spec_.parameters)
                 values.push_back(p.initial);
-        std::string specimen_keys;
-        for (std::size_t i = 0; i < spec_.parameters.size(); ++i) {
-            const CalibrationParameter& p = spec_.parameters[i];
-            const double b = base_value(scenario, p.key, spec_.material, base);
-            for (const std::string& t : p.tied)
-                table_for(scenario, t, spec_.material, base)
-                    .insert_or_assign(t, values[i] * base_value(scenario, t, spec_.material, base) /
-                                             b);
-            toml::table& table = table_for(scenario, p.key, spec_.material, base);
-            if (&table == scenario["specimen"].as_table())
-                specimen_keys += fmt::format("{} = {:.6g}\n", p.key, values[i]);
-            else
-                table.insert_or_assign(p.key, values[i]);
-        }
+        apply_parameters(scenario, spec_, values, base);
+        std::string specimen_keys; // [specimen] keys differ between scenarios: comments only
+        for (std::size_t i = 0; i < spec_.parameters.size(); ++i)
+            if (&table_for(scenario, spec_.parameters[i].key, spec_.material, base) ==
+                scenario["specimen"].as_table())
+                specimen_keys += fmt::format("{} = {:.6g}\n", spec_.parameters[i].key, values[i]);
         s << "[[material]]\n" << material_table(scenario, spec_.material, base) << "\n";
         if (!specimen_keys.empty()) s << "\n# in [specimen]:\n# " << specimen_keys;
         std::ofstream(fs::path(options_.out_dir) / "best_material.toml") << s.str();
@@ -414,7 +409,6 @@ class Calibration {
     const CalibrationSpec& spec_;
     const CalibrationOptions& options_;
     std::chrono::steady_clock::time_point start_;
-    toml::table ucs_base_, brazilian_base_; ///< the base scenarios as read at the start
     std::ofstream log_, history_;
     int evaluations_ = 0;
     int best_ = 0;
@@ -469,9 +463,12 @@ CalibrationSpec load_calibration(const std::string& path) {
     check_base(spec.brazilian_scenario, spec.tensile_strength.has_value(), "brazilian_scenario",
                "brazilian");
     c.finish();
-    const std::string base =
-        spec.ucs_scenario.empty() ? spec.brazilian_scenario : spec.ucs_scenario;
-    toml::table base_table = toml::parse_file(base);
+    if (!spec.ucs_scenario.empty()) spec.ucs_table = toml::parse_file(spec.ucs_scenario);
+    if (!spec.brazilian_scenario.empty())
+        spec.brazilian_table = toml::parse_file(spec.brazilian_scenario);
+    const bool ucs = !spec.ucs_scenario.empty();
+    toml::table& base_table = ucs ? spec.ucs_table : spec.brazilian_table;
+    const std::string& base = ucs ? spec.ucs_scenario : spec.brazilian_scenario;
     for (io::Section& p : top.tables("parameter"))
         spec.parameters.push_back(read_parameter(p, base_table, spec.material, base));
     if (spec.parameters.empty())

@@ -13,6 +13,7 @@
 
 #include <optional>
 #include <string>
+#include <toml++/toml.h>
 #include <vector>
 
 namespace thermodem::app {
@@ -32,8 +33,9 @@ struct CalibrationSpec {
     std::optional<double> youngs_modulus, compressive_strength, tensile_strength, poisson_ratio;
     int max_evaluations = 40;
     double tolerance = 0.02; ///< stop when every property is within this relative error
-    std::string algorithm = "nelder_mead"; ///< nelder_mead | subplex | bobyqa
-    double initial_step = 0.3;             ///< first simplex step in ln(parameter)
+    std::string algorithm = "nelder_mead";  ///< nelder_mead | subplex | bobyqa
+    double initial_step = 0.3;              ///< first simplex step in ln(parameter)
+    toml::table ucs_table, brazilian_table; ///< the base scenarios, read once
 };
 
 /// Reads and checks a calibration file (and that its base scenarios load).
