@@ -53,6 +53,43 @@ double distance_to_boundary(const std::vector<Vec2>& poly, const Vec2& x) {
     return d;
 }
 
+/// Points hashed into square buckets of side `cell`, so that those within `cell` of a query
+/// point lie in its bucket or the 8 around it.
+class PointBuckets {
+  public:
+    PointBuckets(const Vec2& origin, double cell) : origin_(origin), cell_(cell) {}
+
+    /// The first stored index, in bucket then insertion order, for which `near(index)` holds
+    /// among the buckets around p; -1 when none does.
+    template <class Near> int find(const Vec2& p, Near near) const {
+        const auto [ix, iy] = cell_of(p);
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+            for (std::int64_t dy = -1; dy <= 1; ++dy) {
+                const auto it = buckets_.find(key(ix + dx, iy + dy));
+                if (it == buckets_.end()) continue;
+                for (int index : it->second)
+                    if (near(index)) return index;
+            }
+        return -1;
+    }
+
+    void insert(const Vec2& p, int index) {
+        const auto [ix, iy] = cell_of(p);
+        buckets_[key(ix, iy)].push_back(index);
+    }
+
+  private:
+    std::pair<std::int64_t, std::int64_t> cell_of(const Vec2& p) const {
+        return {static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cell_)),
+                static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cell_))};
+    }
+    static std::int64_t key(std::int64_t ix, std::int64_t iy) { return ix * 2000003 + iy; }
+
+    Vec2 origin_;
+    double cell_;
+    std::unordered_map<std::int64_t, std::vector<int>> buckets_;
+};
+
 double outline_area(const Outline& o) {
     const double hole = o.hole ? std::numbers::pi * o.hole->radius * o.hole->radius : 0.0;
     return polygon_area(o.boundary) - hole;
@@ -71,14 +108,7 @@ std::vector<Vec2> throw_seeds(const Outline& o, int count, const VoronoiSettings
     SplitMix64 rng{s.seed};
     std::vector<Vec2> seeds;
     std::vector<double> weight;
-    const double cell = spacing * (1.0 + s.size_spread);
-    const auto key = [&](const Vec2& p) {
-        const auto ix = static_cast<std::int64_t>(std::floor((p.x() - lo.x()) / cell));
-        const auto iy = static_cast<std::int64_t>(std::floor((p.y() - lo.y()) / cell));
-        return std::pair{ix, iy};
-    };
-    std::unordered_map<std::int64_t, std::vector<int>> grid;
-    const auto bucket = [](std::int64_t ix, std::int64_t iy) { return ix * 1000003 + iy; };
+    PointBuckets grid(lo, spacing * (1.0 + s.size_spread)); // the largest exclusion distance
     const long max_attempts = 2000L * count;
     for (long attempt = 0; attempt < max_attempts && static_cast<int>(seeds.size()) < count;
          ++attempt) {
@@ -87,17 +117,11 @@ std::vector<Vec2> throw_seeds(const Outline& o, int count, const VoronoiSettings
         const double w = 1.0 + s.size_spread * (2.0 * rng.uniform() - 1.0);
         if (distance_to_boundary(o.boundary, p) < 0.5 * spacing * w) continue;
         if (o.hole && (p - o.hole->center).norm() < o.hole->radius + 0.5 * spacing * w) continue;
-        const auto [ix, iy] = key(p);
-        bool free = true;
-        for (std::int64_t dx = -1; dx <= 1 && free; ++dx)
-            for (std::int64_t dy = -1; dy <= 1 && free; ++dy) {
-                const auto it = grid.find(bucket(ix + dx, iy + dy));
-                if (it == grid.end()) continue;
-                for (int j : it->second)
-                    if ((seeds[j] - p).norm() < 0.5 * spacing * (w + weight[j])) free = false;
-            }
-        if (!free) continue;
-        grid[bucket(ix, iy)].push_back(static_cast<int>(seeds.size()));
+        const auto too_close = [&](int j) {
+            return (seeds[j] - p).norm() < 0.5 * spacing * (w + weight[j]);
+        };
+        if (grid.find(p, too_close) >= 0) continue;
+        grid.insert(p, static_cast<int>(seeds.size()));
         seeds.push_back(p);
         weight.push_back(w);
     }
@@ -155,18 +179,12 @@ Tessellation weld(const std::vector<std::vector<Vec2>>& cells, double tolerance,
                   std::string source) {
     Tessellation tess;
     tess.source = std::move(source);
-    std::unordered_map<std::int64_t, std::vector<int>> grid;
+    PointBuckets grid(Vec2::Zero(), tolerance);
     const auto node_of = [&](const Vec2& p) {
-        const auto ix = static_cast<std::int64_t>(std::floor(p.x() / tolerance));
-        const auto iy = static_cast<std::int64_t>(std::floor(p.y() / tolerance));
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-            for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                const auto it = grid.find((ix + dx) * 2000003 + iy + dy);
-                if (it == grid.end()) continue;
-                for (int n : it->second)
-                    if ((tess.nodes[n] - p).norm() < tolerance) return n;
-            }
-        grid[ix * 2000003 + iy].push_back(static_cast<int>(tess.nodes.size()));
+        const int near =
+            grid.find(p, [&](int n) { return (tess.nodes[n] - p).norm() < tolerance; });
+        if (near >= 0) return near;
+        grid.insert(p, static_cast<int>(tess.nodes.size()));
         tess.nodes.push_back(p);
         return static_cast<int>(tess.nodes.size()) - 1;
     };
