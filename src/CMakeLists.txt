@@ -13,6 +13,7 @@ add_library(thermodem_core
   dem/broad_phase.cpp
   dem/time_step.cpp
   measure/measurements.cpp
+  measure/crack_analysis.cpp
   io/scenario_reader.cpp
   io/scenario.cpp
   io/vtk_writer.cpp
@@ -22,7 +23,10 @@ add_library(thermodem_core
   app/thermal_run.cpp
   app/lattice_setup.cpp
   app/coupled_run.cpp
+  app/borehole_monitor.cpp
   app/calibration.cpp
+  app/child_runs.cpp
+  app/borehole_study.cpp
   coupling/thermal_expansion.cpp
   coupling/grain_lattice_map.cpp
   coupling/relaxation.cpp

@@ -22,6 +22,7 @@ thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bo
 thermodem_unit_test(test_io io/test_scenario.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp)
 thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp)
+thermodem_unit_test(test_measure measure/test_crack_analysis.cpp)
 
 # Physics tests: longer quasi-static runs (label "physics"), release build only.
 add_executable(test_physics dem/test_quasi_static.cpp lbm/test_heat_lattice.cpp

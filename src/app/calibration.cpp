@@ -1,29 +1,23 @@
 #include "app/calibration.hpp"
 
+#include "app/child_runs.hpp"
 #include "app/simulation.hpp"
 #include "common/errors.hpp"
 #include "common/interrupt.hpp"
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <cstring>
 #include <exception>
-#include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <nlopt.hpp>
-#include <spawn.h>
 #include <sstream>
-#include <sys/wait.h>
-
-extern char** environ;
 
 namespace thermodem::app {
 
@@ -77,11 +71,6 @@ CalibrationParameter read_parameter(io::Section s, toml::table& base, const std:
     return p;
 }
 
-std::string resolve(const std::string& file, const std::string& path) {
-    if (path.empty() || fs::path(path).is_absolute()) return path;
-    return (fs::path(file).parent_path() / path).string();
-}
-
 /// Sets each parameter (and its tied keys, at their base ratio) to `values` in a scenario.
 void apply_parameters(toml::table& scenario, const CalibrationSpec& spec,
                       const std::vector<double>& values, const std::string& where) {
@@ -96,47 +85,12 @@ void apply_parameters(toml::table& scenario, const CalibrationSpec& spec,
     }
 }
 
-/// Writes the base scenario (read once, at the start) with the trial parameters (and
-/// absolute mesh paths).
+/// Writes the base scenario (read once, at the start) with the trial parameters.
 void write_trial(const std::string& base_file, const toml::table& base, const CalibrationSpec& spec,
                  const std::vector<double>& values, const std::string& out) {
     toml::table scenario = base;
     apply_parameters(scenario, spec, values, base_file);
-    if (toml::table* sp = scenario["specimen"].as_table())
-        if (auto path = (*sp)["path"].value<std::string>())
-            sp->insert_or_assign("path", fs::absolute(resolve(base_file, *path)).string());
-    if (toml::table* out_table = scenario["output"].as_table()) out_table->erase("figures");
-    std::ofstream f(out);
-    f << "# written by thermodem calibrate from " << base_file << "\n" << scenario << "\n";
-    if (!f) throw RunError(fmt::format("{}: cannot write the trial scenario", out));
-}
-
-/// Starts `thermodem run SCENARIO -o OUT --threads 1 --quiet --no-figures`, output in LOG.
-pid_t spawn_run(const std::string& scenario, const std::string& out, const std::string& log) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    // /proc/self/exe is this very program, even when its file was replaced (rebuilt) since.
-    const std::string exe = "/proc/self/exe";
-    std::vector<std::string> args = {"thermodem", "run", scenario,  "-o",          out,
-                                     "--threads", "1",   "--quiet", "--no-figures"};
-    std::vector<char*> argv;
-    for (std::string& a : args)
-        argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw RunError(fmt::format("cannot start {} ({})", exe, std::strerror(rc)));
-    return pid;
-}
-
-int wait_for(pid_t pid) {
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR) return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    write_scenario_copy(base_file, std::move(scenario), out, "thermodem calibrate");
 }
 
 struct Measured {
@@ -431,8 +385,8 @@ CalibrationSpec load_calibration(const std::string& path) {
     CalibrationSpec spec;
     spec.file = path;
     io::Section c = top.table("calibration");
-    spec.ucs_scenario = resolve(path, c.string("compression_scenario", ""));
-    spec.brazilian_scenario = resolve(path, c.string("brazilian_scenario", ""));
+    spec.ucs_scenario = resolve_relative_to(path, c.string("compression_scenario", ""));
+    spec.brazilian_scenario = resolve_relative_to(path, c.string("brazilian_scenario", ""));
     spec.material = c.string("material");
     spec.max_evaluations = static_cast<int>(c.integer("max_evaluations", 40, 1, 100000));
     spec.tolerance = c.number("tolerance", 0.02, {0.0, 1.0, true, true});

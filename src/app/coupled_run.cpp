@@ -1,11 +1,13 @@
 #include "app/coupled_run.hpp"
 
+#include "app/borehole_monitor.hpp"
 #include "app/lattice_setup.hpp"
 #include "common/errors.hpp"
 #include "common/interrupt.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
+#include "dem/time_step.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
@@ -221,7 +223,8 @@ class CoupledRun {
           prepared_(prepare_world(sc)), world_(*prepared_.world),
           driver_(sc, prepared_,
                   dynamic() ? std::optional(world_.config().time_step) : std::nullopt),
-          profiles_(prepared_, sc.coupling->profile_bins) {
+          profiles_(prepared_, sc.coupling->profile_bins),
+          borehole_(BoreholeMonitor::find(sc, prepared_)) {
         settings_.tolerance = sc.coupling->relax_tolerance;
         settings_.max_steps = sc.coupling->relax_max_steps;
         settings_.check_interval = sc.coupling->relax_check_interval;
@@ -230,6 +233,11 @@ class CoupledRun {
                 boundary_groups_.end())
                 boundary_groups_.push_back(b.group);
         reference_positions_ = world_.grains().position;
+        if (sc.coupling->density_scaling) {
+            scaling_ = dem::scale_density_to_median_step(world_);
+            if (!sc.time_step)
+                world_.set_time_step(sc.time_step_fraction * scaling_->critical_after);
+        }
         const dem::Material& m = specimen_material(sc);
         if (driver_.lattice()) {
             capacity_ = m.density * m.heat_capacity;
@@ -262,6 +270,7 @@ class CoupledRun {
             out_.history_header(columns());
             coupling::RelaxationResult reference_state;
             reference_state.converged = true; // built stress-free (after the probe: relaxed)
+            if (borehole_) borehole_->after_increment(world_, 0, driver_.time());
             record(0, reference_state);
             output_snapshot();
         }
@@ -287,6 +296,7 @@ class CoupledRun {
         st.text = profiles_.text();
         io::write_checkpoint(checkpoint_path(), world_, st, [&](StateSink& sink) {
             if (driver_.lattice()) driver_.lattice()->save(sink, "lattice");
+            if (borehole_) borehole_->save(sink);
         });
         last_checkpoint_ = clock_type::now();
         steps_at_checkpoint_ = world_.step_count();
@@ -310,6 +320,7 @@ class CoupledRun {
         const io::RunLoopState st =
             io::read_checkpoint(checkpoint_path(), world_, digest_, [&](StateSource& source) {
                 if (driver_.lattice()) driver_.lattice()->restore(source, "lattice");
+                if (borehole_) borehole_->restore(source);
             });
         out_.resume(st.history_bytes, columns().size(), st.vtk_index, st.pvd, st.lattice_vtk_index);
         increment_ = st.integers.at(0);
@@ -331,6 +342,9 @@ class CoupledRun {
     }
 
     bool dynamic() const { return sc_.coupling->mode == "dynamic"; }
+    double critical_step() const {
+        return scaling_ ? scaling_->critical_after : prepared_.critical_time_step;
+    }
     double fourier(double t) const {
         return length_ > 0 ? t * diffusivity_ / (length_ * length_) : 0;
     }
@@ -350,9 +364,14 @@ class CoupledRun {
             log(fmt::format("material {}: area fraction {:.4f}, alpha {:g} 1/K",
                             sc_.materials[m].name, prepared_.material_fractions[m],
                             sc_.materials[m].thermal_expansion));
+        if (scaling_)
+            log(fmt::format("density scaling: critical step {:.4g} s -> {:.4g} s (mass x {:.3g} "
+                            "on average, at most x {:.3g}; inertia x {:.3g} on average)",
+                            scaling_->critical_before, scaling_->critical_after,
+                            scaling_->mass_factor_mean, scaling_->mass_factor_max,
+                            scaling_->inertia_factor_mean));
         log(fmt::format("DEM time step {:.4g} s (critical {:.4g} s); {} threads",
-                        world_.config().time_step, prepared_.critical_time_step,
-                        omp_get_max_threads()));
+                        world_.config().time_step, critical_step(), omp_get_max_threads()));
         if (driver_.lattice()) log(describe_lattice(*driver_.lattice()));
     }
 
@@ -423,6 +442,7 @@ class CoupledRun {
                                       "stress_yy_Pa",      "stress_xy_Pa",
                                       "strain_xx",         "strain_yy",
                                       "strain_xy"};
+        if (borehole_) c.push_back("borehole_temperature_C");
         for (const std::string& g : boundary_groups_) {
             c.push_back(fmt::format("boundary_{}_force_x_N", g));
             c.push_back(fmt::format("boundary_{}_force_y_N", g));
@@ -465,6 +485,7 @@ class CoupledRun {
                                  strain(0, 0),
                                  strain(1, 1),
                                  strain(0, 1)};
+        if (borehole_) v.push_back(borehole_->temperature(driver_.time()));
         for (const std::string& name : boundary_groups_) {
             const Vec2 f = measure::group_force(world_, prepared_.groups.at(name));
             v.push_back(f.x());
@@ -551,6 +572,7 @@ class CoupledRun {
             }
             r.steps += ramp;
             note_relaxation(r);
+            if (borehole_) borehole_->after_increment(world_, increment_, driver_.time());
             record(r.steps, r);
             while (next_output < outputs.size() && on_thermal_step(outputs[next_output]) <= t) {
                 output_snapshot();
@@ -600,7 +622,11 @@ class CoupledRun {
             ++next_output;
         auto last_progress = clock_type::now();
         for (long step = world_.step_count() + 1; step <= total; ++step) {
+            const std::size_t cracks_before = world_.cracks().size();
             world_.step();
+            if (borehole_ && world_.cracks().size() > cracks_before)
+                world_.set_crack_stage(cracks_before, world_.time(),
+                                       borehole_->temperature(world_.time()));
             if (step % every == 0) {
                 const auto thermal_start = clock_type::now();
                 driver_.advance_to(step * dt, world_.grains());
@@ -670,7 +696,13 @@ class CoupledRun {
             {"stop_reason", stop_reason_},
             {"simulated_time_s", driver_.time()},
             {"time_step_s", world_.config().time_step},
-            {"critical_time_step_s", prepared_.critical_time_step},
+            {"critical_time_step_s", critical_step()},
+            {"density_scaling",
+             scaling_ ? nlohmann::json{{"critical_time_step_before_s", scaling_->critical_before},
+                                       {"mass_factor_mean", scaling_->mass_factor_mean},
+                                       {"mass_factor_max", scaling_->mass_factor_max},
+                                       {"inertia_factor_mean", scaling_->inertia_factor_mean}}
+                      : nlohmann::json()},
             {"reference_temperature_C", driver_.reference_temperature()},
             {"materials", materials},
             {"threads", omp_get_max_threads()},
@@ -688,6 +720,7 @@ class CoupledRun {
                                   {"dem_steps", probe_.steps},
                                   {"in_equilibrium", probe_.converged}};
         }
+        if (borehole_) borehole_->add_summary(j, world_, sc_.coupling->critical_crack_rate);
         if (const Lattice2D* lat = driver_.lattice()) {
             nlohmann::json sides = nlohmann::json::object();
             for (int s = 0; s < 4; ++s)
@@ -721,7 +754,9 @@ class CoupledRun {
                 true);
         const double wall = seconds_since(start_);
         out_.write_text("profiles.csv", profiles_.text());
-        out_.finish(world_, summary(wall));
+        if (borehole_ && !dynamic())
+            out_.write_text("section_forces.csv", borehole_->section_csv());
+        out_.finish(world_, summary(wall), borehole_.has_value());
         log(fmt::format("done: {} increments, {} DEM steps in {:.1f} s ({:.1f} s thermal), {} "
                         "bonds broken",
                         increment_, world_.step_count(), wall, thermal_wall_,
@@ -746,6 +781,8 @@ class CoupledRun {
     dem::World& world_;
     TemperatureDriver driver_;
     ProfileTable profiles_;
+    std::optional<BoreholeMonitor> borehole_;    ///< when the scenario heats a borehole
+    std::optional<dem::DensityScaling> scaling_; ///< [coupling] density_scaling
     coupling::RelaxationSettings settings_;
     std::vector<std::string> boundary_groups_;
     std::vector<Vec2> reference_positions_;

@@ -1,4 +1,5 @@
-// thermodem command line: run, check, figures and calibrate.
+// thermodem command line: run, check, figures, calibrate and study.
+#include "app/borehole_study.hpp"
 #include "app/calibration.hpp"
 #include "app/coupled_run.hpp"
 #include "app/simulation.hpp"
@@ -54,10 +55,34 @@ int main(int argc, char** argv) {
     calibrate->add_flag("--quiet", quiet, "no progress lines");
     calibrate->add_flag("--no-figures", no_figures, "do not make the PNG figures");
 
+    app::BoreholeStudyOptions study_options;
+    CLI::App* study = cli.add_subcommand("study", "run one of the paper's studies");
+    study->require_subcommand(1);
+    CLI::App* borehole = study->add_subcommand(
+        "borehole", "thermal gradient cracking around a heated borehole, homogeneous vs "
+                    "heterogeneous (paper §4.3, Figs. 14-16)");
+    borehole->add_option("homogeneous", study_options.homogeneous, "homogeneous scenario")
+        ->required();
+    borehole->add_option("heterogeneous", study_options.heterogeneous, "heterogeneous scenario")
+        ->required();
+    borehole->add_option("-o,--output", study_options.out_dir, "output folder")->required();
+    borehole
+        ->add_option("--seeds", study_options.seeds,
+                     "[run] seeds of the heterogeneous runs (default 1)")
+        ->delimiter(',')
+        ->check(CLI::Range(0L, 2'000'000'000L));
+    borehole->add_option("--jobs", study_options.jobs, "runs at once, one thread each (default 2)")
+        ->check(CLI::Range(1, 1024));
+    borehole->add_flag("--quiet", quiet, "no progress lines");
+
     CLI11_PARSE(cli, argc, argv);
     install_interrupt_handlers();
     try {
         if (*figures) return app::make_figures(figures_dir);
+        if (*borehole) {
+            study_options.progress = !quiet;
+            return app::run_borehole_study(study_options);
+        }
         if (*calibrate)
             return app::run_calibration(app::load_calibration(calibration_path),
                                         {out_dir, jobs, !quiet, !no_figures});

@@ -20,4 +20,22 @@ struct TimeStepEstimate {
 
 TimeStepEstimate critical_time_step(const World& world);
 
+/// k_i of the estimate above for every grain (N/m).
+std::vector<double> grain_stiffness_bound(const World& world);
+
+struct DensityScaling {
+    double critical_before, critical_after; ///< Δt_crit (s)
+    double mass_factor_mean;                ///< mean m_i' / m_i
+    double mass_factor_max;
+    double inertia_factor_mean; ///< mean I_i' / I_i
+};
+
+/// Density (and rotational inertia) scaling for quasi-static relaxation: every grain whose
+/// own critical step is below the median translational one, Δt_med = median_i √(m_i/k_i), is
+/// made heavier until it reaches it,
+///   m_i' = max(m_i, k_i Δt_med²),   I_i' = max(I_i, k_i R_i² Δt_med²),
+/// so the critical step becomes Δt_med. Equilibrium states do not depend on the masses; the
+/// dynamics do (a crack running during a relaxation runs at the scaled wave speed).
+DensityScaling scale_density_to_median_step(World& world);
+
 } // namespace thermodem::dem

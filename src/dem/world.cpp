@@ -327,6 +327,13 @@ void World::record_breakage() {
     }
 }
 
+void World::set_crack_stage(std::size_t first, double time, double borehole_temperature) {
+    for (std::size_t k = first; k < cracks_.size(); ++k) {
+        cracks_[k].time = time;
+        cracks_[k].borehole_temperature = borehole_temperature;
+    }
+}
+
 } // namespace thermodem::dem
 
 namespace thermodem::dem {
@@ -373,8 +380,8 @@ void World::save(StateSink& sink) const {
     for (const Crack& k : cracks_) {
         crack_int.insert(crack_int.end(),
                          {k.step, static_cast<std::int64_t>(k.mode), k.grain_a, k.grain_b, k.bond});
-        crack_real.insert(crack_real.end(),
-                          {k.time, k.position.x(), k.position.y(), k.temperature});
+        crack_real.insert(crack_real.end(), {k.time, k.position.x(), k.position.y(), k.temperature,
+                                             k.borehole_temperature});
     }
     sink.put("cracks/integers", crack_int);
     sink.put("cracks/reals", crack_real);
@@ -426,7 +433,7 @@ void World::restore(StateSource& source) {
         platens_[k].point = point[k], platens_[k].reaction = reaction[k];
 
     const std::vector<std::int64_t> ci = source.integers("cracks/integers");
-    const std::vector<double> cr = source.doubles("cracks/reals", 4 * (ci.size() / 5));
+    const std::vector<double> cr = source.doubles("cracks/reals", 5 * (ci.size() / 5));
     cracks_.clear();
     for (std::size_t k = 0; k < ci.size() / 5; ++k) {
         Crack crack;
@@ -435,9 +442,10 @@ void World::restore(StateSource& source) {
         crack.grain_a = static_cast<int>(ci[5 * k + 2]);
         crack.grain_b = static_cast<int>(ci[5 * k + 3]);
         crack.bond = static_cast<int>(ci[5 * k + 4]);
-        crack.time = cr[4 * k];
-        crack.position = Vec2(cr[4 * k + 1], cr[4 * k + 2]);
-        crack.temperature = cr[4 * k + 3];
+        crack.time = cr[5 * k];
+        crack.position = Vec2(cr[5 * k + 1], cr[5 * k + 2]);
+        crack.temperature = cr[5 * k + 3];
+        crack.borehole_temperature = cr[5 * k + 4];
         cracks_.push_back(crack);
     }
     broad_phase_.restore(source);

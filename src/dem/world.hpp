@@ -34,14 +34,16 @@ enum class CrackMode { tensile, shear };
 
 /// Record left by a broken bond.
 struct Crack {
-    long step;
-    double time;    ///< (s)
+    long step;      ///< DEM step at breakage
+    double time;    ///< (s): the DEM clock, or the run's own clock given by set_crack_stage()
     Vec2 position;  ///< face midpoint at breakage (m)
     CrackMode mode; ///< tensile when ε_n > 0 dominates at the failing Gauss point
     int grain_a, grain_b;
     int bond;
     double temperature =
         std::numeric_limits<double>::quiet_NaN(); ///< mean of the two grains (°C), coupled runs
+    double borehole_temperature =
+        std::numeric_limits<double>::quiet_NaN(); ///< heated borehole wall (°C), when there is one
 };
 
 class World {
@@ -62,6 +64,10 @@ class World {
     /// Moves the given grains rigidly (a quasi-static boundary displacement); the broad phase
     /// notices the motion by itself.
     void displace(const std::vector<int>& grains, const Vec2& displacement);
+    /// Gives the cracks from index `first` on the time of the run's own clock (a quasi-static
+    /// coupled run: the thermal time of the increment they broke in, not the relaxation's DEM
+    /// clock) and the borehole wall temperature then (NaN when there is none).
+    void set_crack_stage(std::size_t first, double time, double borehole_temperature);
 
     // --- checkpoints ------------------------------------------------------------------------
     /// Writes everything the next steps depend on (state, contact history, broad-phase

@@ -121,21 +121,23 @@ void RunOutput::write_text(const std::string& name, const std::string& text) {
     write_file_atomic(path(name), text);
 }
 
-std::string cracks_csv(const dem::World& world) {
+std::string cracks_csv(const dem::World& world, bool borehole) {
     const bool thermal = !world.grains().temperature.empty();
     std::ostringstream o;
-    o << "step,time_s,x_m,y_m,mode,grain_a,grain_b,bond" << (thermal ? ",temperature_C\n" : "\n");
+    o << "step,time_s,x_m,y_m,mode,grain_a,grain_b,bond" << (thermal ? ",temperature_C" : "")
+      << (borehole ? ",borehole_temperature_C\n" : "\n");
     for (const dem::Crack& c : world.cracks()) {
         o << fmt::format("{},{},{},{},{},{},{},{}", c.step, c.time, c.position.x(), c.position.y(),
                          c.mode == dem::CrackMode::tensile ? "tensile" : "shear", c.grain_a,
                          c.grain_b, c.bond);
-        o << (thermal ? fmt::format(",{}\n", c.temperature) : "\n");
+        if (thermal) o << fmt::format(",{}", c.temperature);
+        o << (borehole ? fmt::format(",{}\n", c.borehole_temperature) : "\n");
     }
     return o.str();
 }
 
-void RunOutput::finish(const dem::World& world, const nlohmann::json& summary) {
-    write_file_atomic(path("cracks.csv"), cracks_csv(world));
+void RunOutput::finish(const dem::World& world, const nlohmann::json& summary, bool borehole) {
+    write_file_atomic(path("cracks.csv"), cracks_csv(world, borehole));
     finish_files(summary);
 }
 

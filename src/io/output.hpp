@@ -43,8 +43,9 @@ class RunOutput {
     const std::vector<PvdEntry>& pvd() const { return pvd_; }
     /// Writes a whole result file at once (temporary name, then rename).
     void write_text(const std::string& name, const std::string& text);
-    /// Writes cracks.csv and summary.json and renames history.csv into place.
-    void finish(const dem::World& world, const nlohmann::json& summary);
+    /// Writes cracks.csv (with borehole_temperature_C when `borehole`) and summary.json and
+    /// renames history.csv into place.
+    void finish(const dem::World& world, const nlohmann::json& summary, bool borehole = false);
     /// Renames history.csv into place and writes summary.json (runs without grains).
     void finish_files(const nlohmann::json& summary);
 
@@ -61,7 +62,7 @@ class RunOutput {
 };
 
 /// cracks.csv text: step,time_s,x_m,y_m,mode,grain_a,grain_b,bond (+ temperature_C when the
-/// run is thermally coupled)
-std::string cracks_csv(const dem::World& world);
+/// run is thermally coupled, + borehole_temperature_C when `borehole`)
+std::string cracks_csv(const dem::World& world, bool borehole = false);
 
 } // namespace thermodem::io

@@ -368,6 +368,13 @@ CouplingSpec read_coupling(Section s) {
     c.relax_check_interval = s.integer("relax_check_interval_steps", 50, 1, 1'000'000);
     c.expansion_ramp_steps = s.integer("expansion_ramp_steps", 200, 0, 100'000'000);
     c.profile_bins = static_cast<int>(s.integer("profile_bins", 0, 0, 100000));
+    c.density_scaling = s.boolean("density_scaling", false);
+    if (c.density_scaling && c.mode == "dynamic")
+        throw InputError(fmt::format("{}: [coupling] density_scaling: only for mode "
+                                     "\"quasi_static\" (it changes the dynamics, not the "
+                                     "equilibria); remove it or use the quasi-static mode",
+                                     s.file()));
+    c.critical_crack_rate = s.number("critical_crack_rate_per_C", 1e-4, {0.0, 1.0, true, false});
     s.finish();
     return c;
 }

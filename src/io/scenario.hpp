@@ -106,6 +106,8 @@ struct CouplingSpec {
     long relax_check_interval = 50;    ///< DEM steps between equilibrium checks
     long expansion_ramp_steps = 200;   ///< DEM steps over which an increment's growth is applied
     int profile_bins = 0;              ///< bins along x of profiles.csv; 0: one per grain size
+    double critical_crack_rate = 1e-4; ///< borehole runs: take-off crack rate, bonds per °C ÷ bonds
+    bool density_scaling = false;      ///< quasi-static: dem::scale_density_to_median_step
 };
 
 /// [modulus_probe]: before heating, compress the specimen elastically by moving one boundary

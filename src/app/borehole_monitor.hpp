@@ -1,0 +1,58 @@
+// The heated borehole of a coupled run (paper §4.2): its wall temperature at each increment,
+// the cracks labelled with it, the bond forces across the horizontal section through its
+// centre (Fig. 16), and at the end the critical borehole temperature and the macro-cracks
+// (measure/crack_analysis.hpp) for summary.json.
+//
+// The borehole is the first [[thermal.region]] that is a circle with role "void" or "heater"
+// and a fixed_temperature condition; its wall temperature is that condition's value at the
+// thermal time (a ramp or a table).
+#pragma once
+
+#include "app/simulation.hpp"
+#include "common/state_io.hpp"
+#include "io/scenario.hpp"
+#include "lbm/time_function.hpp"
+#include "measure/crack_analysis.hpp"
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace thermodem::app {
+
+class BoreholeMonitor {
+  public:
+    /// Nothing when the scenario has no heated borehole.
+    static std::optional<BoreholeMonitor> find(const io::Scenario& sc, const PreparedWorld& p);
+
+    /// Wall temperature (°C) at thermal time t (s).
+    double temperature(double t) const { return wall_(t); }
+
+    /// After increment k (k = 0: the initial state) at thermal time t: labels the cracks of
+    /// the increment with t and the wall temperature, and records the section's bond forces.
+    void after_increment(dem::World& world, long increment, double time);
+
+    void save(StateSink& sink) const;
+    void restore(StateSource& source);
+
+    /// section_forces.csv: every increment's normal forces of the bonds across the section.
+    std::string section_csv() const;
+    /// summary.json's "borehole" object and its top-level keys (critical temperature, first
+    /// crack, first macro-crack).
+    void add_summary(nlohmann::json& j, const dem::World& world, double critical_rate) const;
+
+  private:
+    BoreholeMonitor(const io::ThermalRegionSpec& region, const PreparedWorld& p);
+
+    lbm::TimeFunction wall_;
+    measure::BoreholeGeometry geometry_;
+    std::vector<int> section_bonds_;    ///< bonds joining a grain above the section to one below
+    std::vector<double> section_x_;     ///< their face midpoints' x at the start (m)
+    std::vector<double> temperature_;   ///< wall temperature after each increment (°C)
+    std::vector<double> time_;          ///< thermal time after each increment (s)
+    std::vector<long> cracks_;          ///< cumulative crack count after each increment
+    std::vector<double> section_force_; ///< per increment, per section bond: F_n (N, tension +)
+};
+
+} // namespace thermodem::app

@@ -1,0 +1,29 @@
+// Scenarios run as child `thermodem run` processes (calibration evaluations, the borehole
+// study's specimens): writing a scenario copy that runs from another folder, starting the
+// child, and waiting for it.
+#pragma once
+
+#include <string>
+#include <sys/types.h>
+#include <toml++/toml.h>
+
+namespace thermodem::app {
+
+/// `path` relative to the folder of `file` (absolute paths unchanged).
+std::string resolve_relative_to(const std::string& file, const std::string& path);
+
+/// Writes `scenario` (read from `base_file`) to `out` with its [specimen] path made absolute
+/// (so the copy runs from any folder) and [output] figures removed; `origin` goes into the
+/// first comment line. Throws RunError when the file cannot be written.
+void write_scenario_copy(const std::string& base_file, toml::table scenario, const std::string& out,
+                         const std::string& origin);
+
+/// Starts `thermodem run SCENARIO -o OUT --threads THREADS --quiet [--no-figures]` with its
+/// stdout and stderr in LOG. Throws RunError when it cannot be started.
+pid_t spawn_run(const std::string& scenario, const std::string& out, const std::string& log,
+                int threads = 1, bool figures = false);
+
+/// Waits for a child; its exit code, or 128 + the signal that ended it.
+int wait_for(pid_t pid);
+
+} // namespace thermodem::app
