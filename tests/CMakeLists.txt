@@ -68,3 +68,4 @@ thermodem_cli_test(granite_regression granite_regression.sh
                    ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_triangles_1cm.toml cli)
 thermodem_cli_test(crushed_after_peak crushed_after_peak.sh
                    ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_voronoi_1cm.toml cli)
+thermodem_cli_test(borehole_study borehole_study.sh ${CMAKE_SOURCE_DIR}/examples cli THREADS)

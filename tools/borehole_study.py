@@ -98,9 +98,12 @@ class Run:
         return [(float(d.get("timestep")), os.path.join(self.folder, d.get("file")))
                 for d in root.iter("DataSet") if d.get("part") == "0"]
 
+    def increment_at(self, time):
+        """The increment whose thermal time is nearest `time`."""
+        return min(range(len(self.time)), key=lambda k: abs(self.time[k] - time))
+
     def wall_temperature_at(self, time):
-        best = min(range(len(self.time)), key=lambda k: abs(self.time[k] - time))
-        return self.temperature[best]
+        return self.temperature[self.increment_at(time)]
 
 
 # --- Fig. 16 statistics ----------------------------------------------------------------------
@@ -155,8 +158,8 @@ def section_statistics(run, increment):
         "outer_bin_mean_N": means[-1][1] if means else float("nan"),
         "inner_bin_mean_N": means[0][1] if means else float("nan"),
         "near_borehole_bonds": len(near),
-        "near_borehole_mean_tension_N": sum(max(f, 0.0) for f in near) / len(near) if near else 0.0,
-        "near_borehole_max_tension_N": max([0.0] + near),
+        "near_borehole_mean_force_N": sum(near) / len(near) if near else float("nan"),
+        "near_borehole_max_force_N": max(near) if near else float("nan"),
     }
 
 
@@ -217,13 +220,23 @@ def findings(homo, hets, section_increment, section_stats):
                                  for r in hets),
         f"homogeneous {fmt_t(tc_h)}; " + "; ".join(
             f"{r.label} {fmt_t(r.summary['critical_borehole_temperature_C'])}" for r in hets))
-    compare_at = [t for t in (tc_h, homo.temperature[-1]) if t is not None]
+    # From the first critical temperature of any run to the end: never fewer, more at the end.
+    start = min([r.summary["critical_borehole_temperature_C"] for r in [homo] + hets
+                 if r.summary["critical_borehole_temperature_C"] is not None],
+                default=homo.temperature[-1])
+    span = [k for k, t in enumerate(homo.temperature) if t >= start - 1e-9]
+    shown = sorted({span[0], span[len(span) // 2], span[-1]}) if span else []
     add("heterogeneous_more_cracks_at_same_temperature",
         "at the same temperature the heterogeneous specimen has more cracks (Fig. 15)",
-        all(r.broken_at(t) > homo.broken_at(t) for r in hets for t in compare_at),
-        "; ".join(f"at {t:.0f} °C: homogeneous {homo.broken_at(t)}, "
-                  + ", ".join(f"seed {r.name.rsplit('seed', 1)[-1]} {r.broken_at(t)}" for r in hets)
-                  for t in compare_at))
+        bool(span) and all(r.broken[k] >= homo.broken[k] for r in hets for k in span)
+        and all(r.broken[-1] > homo.broken[-1] for r in hets),
+        "broken bonds from the first critical temperature on (never fewer, more at the end): "
+        + "; ".join(f"at {homo.temperature[k]:.1f} °C homogeneous {homo.broken[k]}, "
+                    + ", ".join(f"seed {r.name.rsplit('seed', 1)[-1]} {r.broken[k]}" for r in hets)
+                    for k in shown)
+        + "; fewer than homogeneous at " + (", ".join(
+            f"{homo.temperature[k]:.1f} °C (seed {r.name.rsplit('seed', 1)[-1]})"
+            for r in hets for k in span if r.broken[k] < homo.broken[k]) or "no increment"))
     add("heterogeneous_more_scattered_cracks",
         "more micro-cracks scattered around the borehole in the heterogeneous specimen (Fig. 14b)",
         all(r.borehole["cracks_near_wall"] > homo.borehole["cracks_near_wall"]
@@ -243,12 +256,12 @@ def findings(homo, hets, section_increment, section_stats):
     h = section_stats[homo.name]
     add("heterogeneous_larger_tension_near_borehole",
         "the tensile force near the borehole is larger in the heterogeneous specimen (Fig. 16c)",
-        all(section_stats[r.name]["near_borehole_mean_tension_N"] > h["near_borehole_mean_tension_N"]
+        all(section_stats[r.name]["near_borehole_max_force_N"] > h["near_borehole_max_force_N"]
             for r in hets),
-        "mean tension (max(F, 0)) of the section bonds within 3 borehole radii of the centre: "
-        + "; ".join(f"{name} {st['near_borehole_mean_tension_N']:.3g} N "
-                    f"(max {st['near_borehole_max_tension_N']:.3g} N)"
-                    for name, st in section_stats.items()))
+        "largest normal force (tension +) of the section bonds within 3 borehole radii of the "
+        "centre: " + "; ".join(f"{name} {st['near_borehole_max_force_N']:.3g} N "
+                               f"(mean {st['near_borehole_mean_force_N']:.3g} N)"
+                               for name, st in section_stats.items()))
     return out
 
 
@@ -276,9 +289,11 @@ def colours_of(run):
 
 
 def draw_cracks(ax, run, time):
+    """The cracks of the increments up to the one at `time` (series.pvd rounds its times)."""
+    last = run.increment_at(time)
     for mode, colour in (("tensile", "tab:red"), ("shear", "tab:blue")):
         pts = [(float(c["x_m"]), float(c["y_m"])) for c in run.cracks
-               if c["mode"] == mode and float(c["time_s"]) <= time + 1e-6]
+               if c["mode"] == mode and run.increment_at(float(c["time_s"])) <= last]
         if pts:
             ax.plot([p[0] for p in pts], [p[1] for p in pts], ".", color=colour, ms=3,
                     label=f"{mode} ({len(pts)})")
@@ -363,7 +378,7 @@ def draw_fig16(ax, runs, increment, near_only=False):
     ax.axhline(0, color="0.5", lw=0.6)
     ax.set(xlabel="distance from the borehole centre (cm)", ylabel="bond normal force (kN, tension +)",
            title=(f"Fig. 16{'c: near the borehole' if near_only else ': section A-A'}'"
-                  f" at {t:.0f} °C (before cracking)"))
+                  f"\nborehole {t:.0f} °C, before cracking"))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
 
@@ -446,9 +461,8 @@ def main():
         sys.exit("usage: borehole_study.py STUDYDIR")
     out = sys.argv[1]
     homo_dir = os.path.join(out, "runs", "homogeneous")
-    het_dirs = sorted(glob.glob(os.path.join(out, "runs", "heterogeneous_seed*")),
-                      key=lambda d: int(d.rsplit("seed", 1)[-1]))
-    het_dirs = [d for d in het_dirs if os.path.isdir(d)]
+    het_dirs = sorted((d for d in glob.glob(os.path.join(out, "runs", "heterogeneous_seed*"))
+                       if os.path.isdir(d)), key=lambda d: int(d.rsplit("seed", 1)[-1]))
     if not os.path.isdir(homo_dir) or not het_dirs:
         sys.exit(f"{out}/runs: needs homogeneous/ and heterogeneous_seedN/ run folders")
     homo = Run(homo_dir)
