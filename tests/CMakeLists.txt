@@ -63,6 +63,7 @@ thermodem_cli_test(coupled_outputs coupled_outputs.sh ${APP}/small_coupled.toml 
 thermodem_cli_test(guard_stops_unstable guard_stops_unstable.sh ${APP}/unstable.toml "cli;unit")
 thermodem_cli_test(resume resume.sh ${APP}/small_ucs_checkpoints.toml cli)
 thermodem_cli_test(coupled_resume coupled_resume.sh ${APP}/small_coupled.toml cli)
+thermodem_cli_test(borehole_resume coupled_resume.sh ${APP}/small_borehole.toml cli)
 thermodem_cli_test(toy_calibration toy_calibration.sh ${APP} cli THREADS)
 thermodem_cli_test(granite_regression granite_regression.sh
                    ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_triangles_1cm.toml cli)

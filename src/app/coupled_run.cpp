@@ -808,11 +808,15 @@ int run_coupled(const io::Scenario& sc, const RunOptions& options) {
 
 std::string check_coupled(const io::Scenario& sc) {
     const PreparedWorld p = prepare_world(sc);
-    std::string text =
-        fmt::format("{} grains, {} bonds, DEM time step {:.4g} s (critical {:.4g} s), "
-                    "coupling {}",
-                    p.world->grains().size(), p.world->bonds().size(), p.world->config().time_step,
-                    p.critical_time_step, sc.coupling->mode);
+    double dt = p.world->config().time_step, critical = p.critical_time_step;
+    if (sc.coupling->density_scaling) {
+        critical = dem::scale_density_to_median_step(*p.world).critical_after;
+        if (!sc.time_step) dt = sc.time_step_fraction * critical;
+    }
+    std::string text = fmt::format(
+        "{} grains, {} bonds, DEM time step {:.4g} s (critical {:.4g} s{}), coupling {}",
+        p.world->grains().size(), p.world->bonds().size(), dt, critical,
+        sc.coupling->density_scaling ? ", density-scaled" : "", sc.coupling->mode);
     if (sc.thermal) {
         const bool dynamic = sc.coupling->mode == "dynamic";
         const auto lat = build_coupled_lattice(

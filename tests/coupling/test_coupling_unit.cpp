@@ -5,12 +5,14 @@
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
+#include "dem/time_step.hpp"
 #include "dem/world_builder.hpp"
 #include "io/scenario.hpp"
 #include "measure/measurements.hpp"
 #include "specimen/material_assignment.hpp"
 #include "specimen/square_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -202,4 +204,50 @@ material = "inclusion"
     EXPECT_EQ(inclusion, 4); // the four cells around the centre
     EXPECT_NEAR(p.material_fractions[2], 4.0 / 36.0, 1e-12);
     EXPECT_NEAR(p.material_fractions[0], a / 36.0, 1e-12);
+}
+
+TEST(DensityScaling, RaisesTheCriticalStepToTheMedianAndKeepsTheEquilibrium) {
+    dem::Material m = thermodem::testing::test_material();
+    m.thermal_expansion = 1e-5;
+    dem::World plain = grid_world(6, 6, 0.01, 5e-4, m);
+    dem::World scaled = grid_world(6, 6, 0.01, 5e-4, m);
+    const std::vector<double> k = dem::grain_stiffness_bound(plain);
+    std::vector<double> steps;
+    for (int i = 0; i < plain.grains().size(); ++i)
+        steps.push_back(std::sqrt(plain.grains().mass[i] / k[i]));
+    std::vector<double> sorted = steps;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+
+    const dem::DensityScaling s = dem::scale_density_to_median_step(scaled);
+    EXPECT_DOUBLE_EQ(s.critical_before, dem::critical_time_step(plain).critical);
+    EXPECT_GT(s.critical_after, 1.5 * s.critical_before); // a square's rotation limit was 0.58x
+    EXPECT_NEAR(s.critical_after, median, 1e-12 * median);
+    for (int i = 0; i < plain.grains().size(); ++i) {
+        EXPECT_GE(scaled.grains().mass[i], plain.grains().mass[i]);
+        if (steps[i] >= median) {
+            EXPECT_EQ(scaled.grains().mass[i], plain.grains().mass[i]);
+        }
+    }
+    // a hot centre in a free specimen: self-equilibrated stresses, the same with both masses
+    // up to the path dependence of the contacts' tangential springs (measured 3e-4)
+    for (dem::World* w : {&plain, &scaled}) {
+        w->set_time_step(0.25 * dem::critical_time_step(*w).critical);
+        dem::Grains& g = w->grains();
+        for (int i = 0; i < g.size(); ++i)
+            g.temperature.push_back((g.position[i] - Vec2(0.03, 0.03)).norm() < 0.015 ? 220.0
+                                                                                      : 20.0);
+        coupling::apply_thermal_expansion(g, w->materials(), 20.0);
+        w->step();
+        EXPECT_TRUE(coupling::relax(*w, {1e-8, 2'000'000, 50}).converged);
+    }
+    double largest = 0.0, difference = 0.0;
+    for (int b = 0; b < plain.bonds().size(); ++b)
+        for (int q = 0; q < 2; ++q) {
+            largest = std::max(largest, std::abs(plain.bonds().normal_strain[b][q]));
+            difference = std::max(difference, std::abs(plain.bonds().normal_strain[b][q] -
+                                                       scaled.bonds().normal_strain[b][q]));
+        }
+    EXPECT_GT(largest, 1e-4); // the hot centre does strain the bonds
+    EXPECT_LT(difference, 1e-3 * largest) << difference / largest;
 }
