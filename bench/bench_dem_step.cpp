@@ -2,23 +2,39 @@
 // DemStep/disc2400/threads:N times one step of a bonded triangle-mesh disc of about 2400 grains
 // (MechSys's Brazilian example size) squeezed between two platens, so that contacts, bonds and
 // platen contacts are all active. Counter us_per_grain_step = wall time per step / grains.
+// DemStep/voronoi2400: the same disc tessellated by Voronoi cells (6 vertices per grain on
+// average). DemStep/fractured2400: the triangle disc with 90% of its bonds broken (chosen
+// with a fixed seed) and squeezed 4x longer, so that contacts between loose grains dominate.
+#include "common/random.hpp"
 #include "dem/time_step.hpp"
 #include "dem/world.hpp"
 #include "specimen/gmsh_mesher.hpp"
 #include "specimen/specimen_builder.hpp"
+#include "specimen/voronoi.hpp"
 
 #include <benchmark/benchmark.h>
+#include <fstream>
 #include <omp.h>
+#include <string>
 
 using namespace thermodem;
 
 namespace {
 
+enum class DiscKind { triangles, voronoi, fractured };
+
 /// A loaded bonded disc of radius 5 cm meshed at the given element size (m).
-dem::World make_disc(double element_size, bool guard = true) {
+dem::World make_disc(double element_size, bool guard = true, DiscKind kind = DiscKind::triangles) {
     const double radius = 0.05;
-    const specimen::Specimen s = specimen::build_specimen(specimen::mesh_disc(radius, element_size),
-                                                          2e-5 * element_size / 0.0028);
+    specimen::Tessellation t;
+    if (kind == DiscKind::voronoi) {
+        specimen::VoronoiSettings v;
+        v.grain_size = 0.74 * element_size; // the equivalent diameter of the triangles
+        t = specimen::voronoi_tessellation(specimen::disc_outline(radius, element_size), v);
+    } else {
+        t = specimen::mesh_disc(radius, element_size);
+    }
+    const specimen::Specimen s = specimen::build_specimen(t, 2e-5 * element_size / 0.0028);
     dem::Material m;
     m.name = "granite";
     dem::WorldConfig c;
@@ -37,14 +53,40 @@ dem::World make_disc(double element_size, bool guard = true) {
         w.add_platen(p);
     }
     w.set_time_step(0.25 * dem::critical_time_step(w).critical);
-    for (int i = 0; i < 2000; ++i)
+    if (kind == DiscKind::fractured) {
+        SplitMix64 random{7};
+        for (int b = 0; b < w.bonds().size(); ++b)
+            if (random.uniform() < 0.9) w.break_bond(b);
+    }
+    const int loading = kind == DiscKind::fractured ? 8000 : 2000;
+    for (int i = 0; i < loading; ++i)
         w.step(); // load it: contacts and bond forces everywhere
     return w;
+}
+
+/// Peak resident set size of this process (bytes), from /proc/self/status (VmHWM).
+double peak_resident_bytes() {
+    std::ifstream status("/proc/self/status");
+    std::string key;
+    while (status >> key) {
+        if (key == "VmHWM:") {
+            double kib = 0;
+            status >> kib;
+            return kib * 1024.0;
+        }
+        status.ignore(1 << 20, '\n');
+    }
+    return 0.0;
 }
 
 void report(benchmark::State& state, const dem::World& world) {
     state.counters["grains"] = world.grains().size();
     state.counters["contact_candidates"] = world.contacts().size();
+    int touching = 0;
+    for (std::uint8_t t : world.contacts().touching)
+        touching += t;
+    state.counters["contacts_touching"] = touching;
+    state.counters["bonds_intact"] = world.bonds_intact();
     state.counters["us_per_grain_step"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * world.grains().size() * 1e-6,
                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -52,6 +94,22 @@ void report(benchmark::State& state, const dem::World& world) {
 
 void DemStepDisc(benchmark::State& state) {
     static dem::World world = make_disc(0.0028);
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    for (auto _ : state)
+        world.step();
+    report(state, world);
+}
+
+void DemStepVoronoi(benchmark::State& state) {
+    static dem::World world = make_disc(0.0028, true, DiscKind::voronoi);
+    omp_set_num_threads(static_cast<int>(state.range(0)));
+    for (auto _ : state)
+        world.step();
+    report(state, world);
+}
+
+void DemStepFractured(benchmark::State& state) {
+    static dem::World world = make_disc(0.0028, true, DiscKind::fractured);
     omp_set_num_threads(static_cast<int>(state.range(0)));
     for (auto _ : state)
         world.step();
@@ -68,18 +126,35 @@ void DemStepDiscNoGuard(benchmark::State& state) {
 }
 
 /// Cost per grain-step against size: element size halved at each level (4x the grains).
+/// Memory: the peak resident set of a process that ran the levels up to this one, over the
+/// grains of this level (the largest level dominates; run one level alone for exact figures).
 void DemStepScaling(benchmark::State& state) {
     dem::World world = make_disc(0.0112 / (1 << state.range(0)));
     omp_set_num_threads(1);
     for (auto _ : state)
         world.step();
     report(state, world);
+    state.counters["peak_rss_bytes_per_grain"] = peak_resident_bytes() / world.grains().size();
 }
 
 } // namespace
 
 BENCHMARK(DemStepDisc)
     ->Name("DemStep/disc2400")
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK(DemStepVoronoi)
+    ->Name("DemStep/voronoi2400")
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK(DemStepFractured)
+    ->Name("DemStep/fractured2400")
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)
@@ -95,7 +170,7 @@ BENCHMARK(DemStepDiscNoGuard)
 BENCHMARK(DemStepScaling)
     ->Name("DemStepScaling/disc")
     ->ArgName("level")
-    ->DenseRange(0, 4)
+    ->DenseRange(0, 6)
     ->UseRealTime()
     ->MinTime(1.0)
     ->Unit(benchmark::kMillisecond);

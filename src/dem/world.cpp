@@ -327,6 +327,14 @@ void World::record_breakage() {
     }
 }
 
+void World::break_bond(int b) {
+    if (bonds_.broken[b]) return;
+    bonds_.broken[b] = 1;
+    bonds_.force[b] = {Vec2::Zero(), Vec2::Zero()};
+    bonds_.torque_a[b] = bonds_.torque_b[b] = 0.0;
+    --bonds_intact_;
+}
+
 void World::set_crack_stage(std::size_t first, double time, double borehole_temperature) {
     for (std::size_t k = first; k < cracks_.size(); ++k) {
         cracks_[k].time = time;

@@ -68,6 +68,9 @@ class World {
     /// coupled run: the thermal time of the increment they broke in, not the relaxation's DEM
     /// clock) and the borehole wall temperature then (NaN when there is none).
     void set_crack_stage(std::size_t first, double time, double borehole_temperature);
+    /// Breaks bond b without a crack record (a damaged state made on purpose: benchmarks,
+    /// pre-existing flaws).
+    void break_bond(int b);
 
     // --- checkpoints ------------------------------------------------------------------------
     /// Writes everything the next steps depend on (state, contact history, broad-phase
