@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace thermodem::lbm {
 
@@ -112,6 +113,7 @@ template <class Desc> void HeatLattice<Desc>::finalize() {
         omega_[p] = void_[c] ? 0.0 : 1.0 / relaxation_time<Desc>(conductivity_[c] / c0_, dt_, dx_);
         ratio_[p] = void_[c] ? 1.0 : c0_ / capacity_[c];
     }
+    index_materials();
     uniform_ = true;
     uniform_omega_ = omega_[padded(0)];
     for (int c = 0; c < cell_count(); ++c)
@@ -161,20 +163,49 @@ template <class Desc> void HeatLattice<Desc>::step() {
         std::swap(f_[q], f_next_[q]);
 }
 
+template <class Desc> void HeatLattice<Desc>::index_materials() {
+    std::map<std::pair<double, double>, int> index;
+    omega_table_ = {0.0}; // 0: ghost and void cells (ω = 0 keeps their populations)
+    ratio_table_ = {1.0};
+    material_of_cell_.assign(omega_.size(), 0);
+    indexed_ = true;
+    for (int c = 0; c < cell_count() && indexed_; ++c) {
+        if (void_[c]) continue;
+        const std::int64_t p = padded(c);
+        const auto [it, added] =
+            index.try_emplace({omega_[p], ratio_[p]}, static_cast<int>(omega_table_.size()));
+        if (added) {
+            omega_table_.push_back(omega_[p]);
+            ratio_table_.push_back(ratio_[p]);
+        }
+        indexed_ = omega_table_.size() <= 256;
+        material_of_cell_[p] = static_cast<std::uint8_t>(it->second);
+    }
+    if (!indexed_) material_of_cell_.clear();
+}
+
 template <class Desc> void HeatLattice<Desc>::collide_and_stream() {
     if (uniform_)
-        stream_rows<true>();
+        stream_rows<CellData::uniform>();
+    else if (indexed_)
+        stream_rows<CellData::indexed>();
     else
-        stream_rows<false>();
+        stream_rows<CellData::per_cell>();
 }
 
 /// The fused collide-and-push kernel. Uniform: one ω for every cell and C = C0 (no per-cell
-/// reads beyond the populations: 2·Q·8 bytes per cell); otherwise ω and C0/C per cell.
-template <class Desc> template <bool Uniform> void HeatLattice<Desc>::stream_rows() {
+/// reads beyond the populations: 2·Q·8 bytes per cell); indexed: one byte per cell selects ω
+/// and C0/C from small tables; otherwise ω and C0/C per cell (16 bytes).
+template <class Desc>
+template <typename HeatLattice<Desc>::CellData Mode>
+void HeatLattice<Desc>::stream_rows() {
     const int rows = n_[1] * n_[2];
     const int nx = n_[0];
     const double* omega = omega_.data();
     const double* ratio = ratio_.data();
+    const std::uint8_t* material = material_of_cell_.data();
+    const double* omega_table = omega_table_.data();
+    const double* ratio_table = ratio_table_.data();
     const double w_uniform = uniform_omega_;
 #pragma omp parallel for schedule(static)
     for (int row = 0; row < rows; ++row) {
@@ -187,13 +218,20 @@ template <class Desc> template <bool Uniform> void HeatLattice<Desc>::stream_row
         }
         const double* w = omega + start;
         const double* r = ratio + start;
+        const std::uint8_t* m = material + start;
 #pragma omp simd
         for (int i = 0; i < nx; ++i) {
             double sum = 0.0;
             for (int q = 0; q < Q; ++q)
                 sum += in[q][i];
-            const double om = Uniform ? w_uniform : w[i];
-            const double t = Uniform ? sum : sum * r[i];
+            double om = w_uniform, t = sum;
+            if constexpr (Mode == CellData::indexed) {
+                om = omega_table[m[i]];
+                t = sum * ratio_table[m[i]];
+            } else if constexpr (Mode == CellData::per_cell) {
+                om = w[i];
+                t = sum * r[i];
+            }
             out[0][i] = in[0][i] + om * (sum - (1.0 - Desc::w[0]) * t - in[0][i]);
             for (int q = 1; q < Q; ++q)
                 out[q][i] = in[q][i] + om * (Desc::w[q] * t - in[q][i]);

@@ -115,7 +115,9 @@ template <class Desc> class HeatLattice {
     };
     std::int64_t padded(int cell) const;
     void collide_and_stream();
-    template <bool Uniform> void stream_rows();
+    enum class CellData { uniform, indexed, per_cell };
+    template <CellData Mode> void stream_rows();
+    void index_materials();
     void apply_boundaries();
 
     std::array<int, 3> n_;
@@ -133,9 +135,15 @@ template <class Desc> class HeatLattice {
     double c0_ = 0.0;                  ///< reference ρ c_p, min over material cells
     std::vector<double> omega_;        ///< 1/τ per padded cell (0 for ghost and void)
     std::vector<double> ratio_;        ///< C0/C per padded cell
-    std::vector<std::uint8_t> void_;   ///< per interior cell
-    std::vector<int> side_condition_;  ///< per Side
-    std::vector<int> void_condition_;  ///< per interior cell, -1 for material
+    /// The kernel's view of the cells when there are at most 256 distinct (ω, C0/C) pairs
+    /// (a few minerals, void): one byte per padded cell indexing the two small tables, so a
+    /// heterogeneous step reads 1 byte of material per cell instead of 16.
+    std::vector<std::uint8_t> material_of_cell_;
+    std::vector<double> omega_table_, ratio_table_;
+    bool indexed_ = false;
+    std::vector<std::uint8_t> void_;  ///< per interior cell
+    std::vector<int> side_condition_; ///< per Side
+    std::vector<int> void_condition_; ///< per interior cell, -1 for material
     std::vector<BoundaryCondition> conditions_;
     std::vector<std::pair<std::int64_t, int>> fixed_; ///< heater cells (padded index, condition)
     std::vector<Link> links_;
