@@ -1,7 +1,7 @@
 // DEM step benchmarks. Run: build/release/thermodem-bench [--benchmark_filter=DemStep]
 // DemStep/disc2400/threads:N times one step of a bonded triangle-mesh disc of about 2400 grains
-// (MechSys's Brazilian example size) squeezed between two platens, so that contacts, bonds and
-// platen contacts are all active. Counter us_per_grain_step = wall time per step / grains.
+// (MechSys's Brazilian example size) squeezed between two platens (then held), so that
+// contacts, bonds and platen contacts are all active. Counter us_per_grain_step = wall time per step / grains.
 // DemStep/voronoi2400: the same disc tessellated by Voronoi cells (6 vertices per grain on
 // average). DemStep/fractured2400: the triangle disc with 90% of its bonds broken (chosen
 // with a fixed seed) and squeezed 4x longer, so that contacts between loose grains dominate.
@@ -61,6 +61,8 @@ dem::World make_disc(double element_size, bool guard = true, DiscKind kind = Dis
     const int loading = kind == DiscKind::fractured ? 8000 : 2000;
     for (int i = 0; i < loading; ++i)
         w.step(); // load it: contacts and bond forces everywhere
+    for (dem::Platen& p : w.platens())
+        p.velocity = Vec2::Zero(); // then hold it: timed steps must not crush the disc
     return w;
 }
 
