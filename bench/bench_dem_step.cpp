@@ -1,9 +1,9 @@
 // DEM step benchmarks. Run: build/release/thermodem-bench [--benchmark_filter=DemStep]
 // DemStep/disc2400/threads:N times one step of a bonded triangle-mesh disc of about 2400 grains
 // (MechSys's Brazilian example size) squeezed between two platens (then held), so that
-// contacts, bonds and platen contacts are all active. Counter us_per_grain_step = wall time per step / grains.
-// DemStep/voronoi2400: the same disc tessellated by Voronoi cells (6 vertices per grain on
-// average). DemStep/fractured2400: the triangle disc with 90% of its bonds broken (chosen
+// contacts, bonds and platen contacts are all active. Counter us_per_grain_step = wall time per
+// step / grains. DemStep/voronoi2400: the same disc tessellated by Voronoi cells (6 vertices per
+// grain on average). DemStep/fractured2400: the triangle disc with 90% of its bonds broken (chosen
 // with a fixed seed) and squeezed 4x longer, so that contacts between loose grains dominate.
 #include "common/random.hpp"
 #include "dem/time_step.hpp"
