@@ -139,8 +139,9 @@ void bond_kernel(const Grains& grains, Bonds& b, const std::vector<BondParams>& 
         just_broken[k] = 0;
         if (b.broken[k]) continue;
         const int ia = b.grain_a[k], ib = b.grain_b[k];
-        const double ca = std::cos(grains.angle[ia]), sa = std::sin(grains.angle[ia]);
-        const double cb = std::cos(grains.angle[ib]), sb = std::sin(grains.angle[ib]);
+        // cos θ, sin θ of this step (World::update_world_vertices)
+        const double ca = grains.rotation[ia].x(), sa = grains.rotation[ia].y();
+        const double cb = grains.rotation[ib].x(), sb = grains.rotation[ib].y();
         const Vec2 normal =
             (rotate(b.normal_a[k], ca, sa) - rotate(b.normal_b[k], cb, sb)).normalized();
         const Vec2 tangent = perp(normal);

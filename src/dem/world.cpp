@@ -75,6 +75,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         mean_radius += s.sweep_radius / n;
     }
     grains_.world_vertex = grains_.local_vertex;
+    grains_.rotation.assign(grains_.size(), Vec2(1.0, 0.0));
     update_world_vertices(); // angle 0: body frame + centre, valid before the first step
 
     const double gauss = 0.5 / std::sqrt(3.0); // Gauss points at s = ±L/(2√3) from the midpoint
@@ -180,6 +181,7 @@ void World::update_world_vertices() {
 #pragma omp parallel for schedule(static)
     for (int g = 0; g < n; ++g) {
         const double c = std::cos(grains_.angle[g]), s = std::sin(grains_.angle[g]);
+        grains_.rotation[g] = Vec2(c, s);
         for (int v = grains_.vertex_begin[g]; v < grains_.vertex_begin[g + 1]; ++v)
             grains_.world_vertex[v] = grains_.position[g] + rotate(grains_.local_vertex[v], c, s);
     }
