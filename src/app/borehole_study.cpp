@@ -6,6 +6,7 @@
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -67,8 +68,9 @@ void run_all(std::vector<StudyRun>& runs, const std::string& out, int jobs, bool
             int status = 0;
             const pid_t done = waitpid(-1, &status, 0);
             if (done < 0) {
+                if (errno != EINTR) throw RunError("study borehole: lost track of its runs");
                 if (interrupt_requested()) break;
-                continue; // EINTR
+                continue;
             }
             for (std::size_t i = 0; i < running.size(); ++i) {
                 if (running[i]->pid != done) continue;
