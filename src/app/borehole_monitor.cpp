@@ -10,14 +10,20 @@
 
 namespace thermodem::app {
 
-std::optional<BoreholeMonitor> BoreholeMonitor::find(const io::Scenario& sc,
-                                                     const PreparedWorld& p) {
-    if (!sc.thermal) return std::nullopt;
+const io::ThermalRegionSpec* find_borehole_region(const io::Scenario& sc) {
+    if (!sc.thermal) return nullptr;
     for (const io::ThermalRegionSpec& r : sc.thermal->regions)
         if (r.shape == "circle" && (r.role == "void" || r.role == "heater") &&
             r.condition.kind == "fixed_temperature")
-            return BoreholeMonitor(r, p);
-    return std::nullopt;
+            return &r;
+    return nullptr;
+}
+
+std::optional<BoreholeMonitor> BoreholeMonitor::find(const io::Scenario& sc,
+                                                     const PreparedWorld& p) {
+    const io::ThermalRegionSpec* region = find_borehole_region(sc);
+    if (!region) return std::nullopt;
+    return BoreholeMonitor(*region, p);
 }
 
 BoreholeMonitor::BoreholeMonitor(const io::ThermalRegionSpec& region, const PreparedWorld& p)

@@ -21,6 +21,9 @@
 
 namespace thermodem::app {
 
+/// The scenario's heated borehole region (the rule above), or nullptr.
+const io::ThermalRegionSpec* find_borehole_region(const io::Scenario& sc);
+
 class BoreholeMonitor {
   public:
     /// Nothing when the scenario has no heated borehole.

@@ -1,5 +1,6 @@
 #include "app/borehole_study.hpp"
 
+#include "app/borehole_monitor.hpp"
 #include "app/child_runs.hpp"
 #include "common/errors.hpp"
 #include "common/interrupt.hpp"
@@ -22,12 +23,8 @@ namespace {
 /// Refuses a scenario the study cannot compare: not coupled, or without a heated borehole.
 void check_study_scenario(const std::string& file) {
     const io::Scenario sc = io::load_scenario(file);
-    bool borehole = false;
-    if (io::is_coupled(sc) && sc.thermal && sc.coupling->mode == "quasi_static")
-        for (const io::ThermalRegionSpec& r : sc.thermal->regions)
-            borehole =
-                borehole || (r.shape == "circle" && (r.role == "void" || r.role == "heater") &&
-                             r.condition.kind == "fixed_temperature");
+    const bool borehole = io::is_coupled(sc) && sc.coupling->mode == "quasi_static" &&
+                          find_borehole_region(sc) != nullptr;
     if (!borehole)
         throw InputError(fmt::format(
             "{}: the borehole study needs a quasi-static coupled scenario with a heated "
@@ -129,12 +126,7 @@ int run_borehole_study(const BoreholeStudyOptions& o) {
             failed +=
                 fmt::format(" {} (exit {}, see {}/runs/{}.log)", r.name, r.rc, o.out_dir, r.name);
     if (!failed.empty()) throw RunError("study borehole: runs failed:" + failed);
-    const char* python =
-        std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd =
-        fmt::format("{} '{}/borehole_study.py' '{}'", python, THERMODEM_TOOLS_DIR, o.out_dir);
-    const int rc = std::system(cmd.c_str());
-    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
+    if (run_tool_script("borehole_study.py", o.out_dir) != 0)
         throw RunError(fmt::format("study borehole: the comparison (tools/borehole_study.py) "
                                    "failed; the runs are complete in {}/runs",
                                    o.out_dir));

@@ -350,10 +350,8 @@ class Calibration {
     }
 
     void make_calibration_figures() {
-        const char* python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-        const std::string cmd = fmt::format("{} '{}/plot_calibration.py' '{}'", python,
-                                            THERMODEM_TOOLS_DIR, options_.out_dir);
-        if (std::system(cmd.c_str()) != 0) log("warning: the fit figure failed");
+        if (run_tool_script("plot_calibration.py", options_.out_dir) != 0)
+            log("warning: the fit figure failed");
         if (best_ > 0)
             for (const char* test : {"compression", "brazilian"})
                 if (fs::exists(fs::path(run_dir(best_)) / test / "summary.json"))

@@ -568,13 +568,17 @@ int run_scenario(const io::Scenario& sc, const RunOptions& options) {
     }
 }
 
-int make_figures(const std::string& out_dir) {
+int run_tool_script(const std::string& script, const std::string& folder) {
     const char* python =
         std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
     const std::string cmd =
-        fmt::format("{} '{}/plot_run.py' '{}'", python, THERMODEM_TOOLS_DIR, out_dir);
+        fmt::format("{} '{}/{}' '{}'", python, THERMODEM_TOOLS_DIR, script, folder);
     const int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
+}
+
+int make_figures(const std::string& out_dir) {
+    return run_tool_script("plot_run.py", out_dir);
 }
 
 } // namespace thermodem::app
