@@ -94,37 +94,34 @@ void report(benchmark::State& state, const dem::World& world) {
                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void DemStepDisc(benchmark::State& state) {
-    static dem::World world = make_disc(0.0028);
+/// Times world.step() at the benchmark's thread count (its argument) and reports per grain.
+void time_steps(benchmark::State& state, dem::World& world) {
     omp_set_num_threads(static_cast<int>(state.range(0)));
     for (auto _ : state)
         world.step();
     report(state, world);
+}
+
+// Each specimen is built once (static) and shared by its thread counts.
+void DemStepDisc(benchmark::State& state) {
+    static dem::World world = make_disc(0.0028);
+    time_steps(state, world);
 }
 
 void DemStepVoronoi(benchmark::State& state) {
     static dem::World world = make_disc(0.0028, true, DiscKind::voronoi);
-    omp_set_num_threads(static_cast<int>(state.range(0)));
-    for (auto _ : state)
-        world.step();
-    report(state, world);
+    time_steps(state, world);
 }
 
 void DemStepFractured(benchmark::State& state) {
     static dem::World world = make_disc(0.0028, true, DiscKind::fractured);
-    omp_set_num_threads(static_cast<int>(state.range(0)));
-    for (auto _ : state)
-        world.step();
-    report(state, world);
+    time_steps(state, world);
 }
 
 /// The same disc without the numerical guards (their cost is the difference).
 void DemStepDiscNoGuard(benchmark::State& state) {
     static dem::World world = make_disc(0.0028, false);
-    omp_set_num_threads(static_cast<int>(state.range(0)));
-    for (auto _ : state)
-        world.step();
-    report(state, world);
+    time_steps(state, world);
 }
 
 /// Cost per grain-step against size: element size halved at each level (4x the grains).
