@@ -32,6 +32,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
+from plot_run import read_vtu_cells  # noqa: E402  (tools/, the script's own folder)
+
 MINERAL_COLOURS = {"quartz": "#f2f2f2", "feldspar": "#e8b4a0", "mica": "#3a3a3a",
                    "granite": "#c8c8c8"}
 FALLBACK_COLOURS = ["#c8c8c8", "#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc"]
@@ -44,15 +46,7 @@ def read_rows(path):
 
 def read_vtu(path):
     """Grain polygons and their cell arrays (material, temperature_C) of a grains_*.vtu."""
-    root = ET.parse(path).getroot()
-    arrays = {a.get("Name"): a.text.split() for a in root.iter("DataArray")}
-    pts = list(map(float, arrays["points"]))
-    xy = [(pts[i], pts[i + 1]) for i in range(0, len(pts), 3)]
-    conn = list(map(int, arrays["connectivity"]))
-    polys, start = [], 0
-    for end in map(int, arrays["offsets"]):
-        polys.append([xy[k] for k in conn[start:end]])
-        start = end
+    polys, arrays = read_vtu_cells(path)
     material = list(map(int, arrays["material"]))
     temperature = list(map(float, arrays["temperature_C"])) if "temperature_C" in arrays else None
     return polys, material, temperature

@@ -44,7 +44,8 @@ def read_csv(path):
     return {k: [float(r[k]) if k != "mode" else r[k] for r in rows] for k in rows[0]}
 
 
-def read_polygons(vtu):
+def read_vtu_cells(vtu):
+    """The cells of a thermodem .vtu as polygons, and its data arrays by name (as text)."""
     root = ET.parse(vtu).getroot()
     arrays = {a.get("Name"): a.text.split() for a in root.iter("DataArray")}
     pts = list(map(float, arrays["points"]))
@@ -55,7 +56,11 @@ def read_polygons(vtu):
     for end in offsets:
         polys.append([xy[k] for k in conn[start:end]])
         start = end
-    return polys
+    return polys, arrays
+
+
+def read_polygons(vtu):
+    return read_vtu_cells(vtu)[0]
 
 
 def draw_stress_strain(ax, hist, summary, title):
