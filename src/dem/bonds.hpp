@@ -3,6 +3,7 @@
 #pragma once
 
 #include "common/vec.hpp"
+#include "dem/wrench.hpp"
 
 #include <array>
 #include <cstdint>
@@ -28,8 +29,7 @@ struct Bonds {
     std::vector<std::array<Vec2, 2>> force; ///< force on grain b at each Gauss point (N)
     std::vector<std::array<double, 2>> normal_strain;     ///< ε_n per Gauss point
     std::vector<std::array<double, 2>> tangential_strain; ///< ε_t per Gauss point
-    std::vector<double> torque_a;                         ///< total torque on a (N m)
-    std::vector<double> torque_b;                         ///< total torque on b (N m)
+    std::vector<Wrench> wrench; ///< two per bond: [2b] total on grain a, [2b+1] on grain b
 
     int size() const { return static_cast<int>(grain_a.size()); }
 };

@@ -13,8 +13,7 @@ void ContactList::resize(int n) {
     force.assign(n, Vec2::Zero());
     point.assign(n, Vec2::Zero());
     normal_force.assign(n, 0.0);
-    torque_vertex.assign(n, 0.0);
-    torque_edge.assign(n, 0.0);
+    wrench.assign(2 * static_cast<std::size_t>(n), Wrench{});
 }
 
 void PlatenContactList::resize(int n) {

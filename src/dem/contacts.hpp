@@ -7,6 +7,7 @@
 #pragma once
 
 #include "common/vec.hpp"
+#include "dem/wrench.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -27,8 +28,8 @@ struct ContactList {
     std::vector<Vec2> force;          ///< force on the vertex grain (N); the edge grain gets -force
     std::vector<Vec2> point;          ///< contact point (m)
     std::vector<double> normal_force; ///< F_n >= 0 (N)
-    std::vector<double> torque_vertex;
-    std::vector<double> torque_edge;
+    std::vector<Wrench> wrench;       ///< two per pair: [2c] on the vertex grain, [2c+1] on the
+                                      ///< edge grain (what World::gather_forces sums)
 
     int size() const { return static_cast<int>(vertex.size()); }
     std::uint64_t key(int c) const {

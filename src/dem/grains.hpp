@@ -38,10 +38,11 @@ struct Grains {
     std::vector<double> prescribed_angular_velocity;
 
     // --- vertices of all grains, flat -----------------------------------------------------
-    std::vector<int> vertex_begin{0}; ///< CSR offsets, size grains + 1
-    std::vector<Vec2> local_vertex;   ///< core vertices in the body frame (m)
-    std::vector<Vec2> world_vertex;   ///< core vertices in the world frame, updated each step
-    std::vector<Vec2> rotation;       ///< (cos θ, sin θ) per grain, updated with world_vertex
+    std::vector<int> vertex_begin{0};        ///< CSR offsets, size grains + 1
+    std::vector<Vec2> local_vertex;          ///< core vertices in the body frame (m)
+    std::vector<double> edge_inverse_length; ///< 1/|edge| of the core edge from each vertex (1/m)
+    std::vector<Vec2> world_vertex; ///< core vertices in the world frame, updated each step
+    std::vector<Vec2> rotation;     ///< (cos θ, sin θ) per grain, updated with world_vertex
 
     int size() const { return static_cast<int>(position.size()); }
     int vertex_count(int g) const { return vertex_begin[g + 1] - vertex_begin[g]; }

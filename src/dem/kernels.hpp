@@ -13,6 +13,7 @@
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/laws/strain_bond.hpp"
 #include "dem/platen.hpp"
+#include "geometry/convex_closest_point.hpp"
 
 #include <cmath>
 #include <vector>
@@ -30,8 +31,23 @@ inline void clear_contact(ContactList& c, int k) {
     c.touching[k] = 0;
     c.force[k] = Vec2::Zero();
     c.normal_force[k] = 0.0;
-    c.torque_vertex[k] = c.torque_edge[k] = 0.0;
     c.spring[k] = Vec2::Zero();
+    c.wrench[2 * k] = c.wrench[2 * k + 1] = Wrench{};
+}
+
+/// Closest point of grain j's core to the world point p, starting from the core edge
+/// `start_edge` (global vertex index) found in the previous step. Edge indices are global.
+inline geometry::ClosestBoundaryPoint closest_core_point(const Grains& grains, int j, const Vec2& p,
+                                                         int start_edge) {
+    const int first = grains.vertex_begin[j];
+    const int n = grains.vertex_begin[j + 1] - first;
+    const Vec2* v = &grains.world_vertex[first];
+    geometry::ClosestBoundaryPoint q;
+    if (!geometry::walk_to_closest_point(v, &grains.edge_inverse_length[first], n,
+                                         start_edge - first, p, q))
+        q = geometry::closest_point_by_search(v, n, start_edge - first, p);
+    q.edge += first;
+    return q;
 }
 
 template <class Law>
@@ -49,53 +65,30 @@ void contact_kernel(const Grains& grains, ContactList& c, const std::vector<Cont
             clear_contact(c, k);
             continue;
         }
-        // Closest point of j's core. Fast path: if p projects inside the edge found last time
-        // and lies on its outer side, that projection is the closest point of the convex core.
-        Vec2 closest;
-        double s = 0.0;
-        int best_edge = c.edge[k];
-        const Vec2& a0 = grains.world_vertex[best_edge];
-        const Vec2& b0 = grains.world_vertex[grains.next_vertex(j, best_edge)];
-        double best2 = geometry::point_segment_squared(p, a0, b0, closest, s);
-        if (!(s > 0.0 && s < 1.0 && cross(b0 - a0, p - a0) < 0.0)) {
-            for (int e = grains.vertex_begin[j]; e < grains.vertex_begin[j + 1]; ++e) {
-                if (e == c.edge[k]) continue;
-                Vec2 q;
-                const double d2 = geometry::point_segment_squared(
-                    p, grains.world_vertex[e], grains.world_vertex[grains.next_vertex(j, e)], q, s);
-                if (d2 < best2) {
-                    best2 = d2;
-                    closest = q;
-                    best_edge = e;
-                }
-            }
-        }
-        const double best = std::sqrt(best2);
-        c.edge[k] = best_edge;
-        const double overlap = ri + rj - best;
+        const geometry::ClosestBoundaryPoint q = closest_core_point(grains, j, p, c.edge[k]);
+        c.edge[k] = q.edge;
+        const double overlap = ri + rj - q.distance;
         if (overlap <= 0.0) {
             clear_contact(c, k);
             continue;
         }
-        Vec2 normal;
-        if (best > 1e-14 * (ri + rj)) {
-            normal = (p - closest) / best;
-        } else { // vertex on the core edge: use the edge's outward normal
-            const Vec2 e = grains.world_vertex[grains.next_vertex(j, best_edge)] -
-                           grains.world_vertex[best_edge];
-            normal = Vec2(e.y(), -e.x()).normalized();
-        }
-        const Vec2 point = 0.5 * (p + closest) + 0.5 * (rj - ri) * normal;
+        const Vec2 point = 0.5 * (p + q.point) + 0.5 * (rj - ri) * q.normal;
         const Vec2 vrel = point_velocity(grains, i, point) - point_velocity(grains, j, point);
-        const double mi = grains.mass[i], mj = grains.mass[j];
-        const ContactKinematics<2> kin{normal, overlap, vrel, mi * mj / (mi + mj), dt};
-        const auto out = Law::evaluate(kin, params[c.pair_params[k]], c.spring[k]);
+        const ContactParams& law_params = params[c.pair_params[k]];
+        // The reduced mass only enters viscous damping; skip its division when there is none.
+        double reduced_mass = 0.0;
+        if (law_params.damping_ratio > 0.0) {
+            const double mi = grains.mass[i], mj = grains.mass[j];
+            reduced_mass = mi * mj / (mi + mj);
+        }
+        const ContactKinematics<2> kin{q.normal, overlap, vrel, reduced_mass, dt};
+        const auto out = Law::evaluate(kin, law_params, c.spring[k]);
         c.touching[k] = 1;
         c.force[k] = out.force;
         c.point[k] = point;
         c.normal_force[k] = out.normal_force;
-        c.torque_vertex[k] = cross(point - grains.position[i], out.force);
-        c.torque_edge[k] = cross(point - grains.position[j], -out.force);
+        c.wrench[2 * k] = {out.force, cross(point - grains.position[i], out.force)};
+        c.wrench[2 * k + 1] = {-out.force, cross(point - grains.position[j], -out.force)};
     }
 }
 
@@ -169,10 +162,12 @@ void bond_kernel(const Grains& grains, Bonds& b, const std::vector<BondParams>& 
         if (criterion > 1.0) {
             just_broken[k] = 1;
             b.force[k] = {Vec2::Zero(), Vec2::Zero()};
-            torque_a = torque_b = 0.0;
+            b.wrench[2 * k] = b.wrench[2 * k + 1] = Wrench{};
+            continue;
         }
-        b.torque_a[k] = torque_a;
-        b.torque_b[k] = torque_b;
+        const Vec2 on_b = b.force[k][0] + b.force[k][1];
+        b.wrench[2 * k] = {-on_b, torque_a};
+        b.wrench[2 * k + 1] = {on_b, torque_b};
     }
 }
 

@@ -24,8 +24,6 @@ BondParams mixed_bond(const Material& a, const Material& b) {
             0.5 * (a.bond_shear_strain_threshold + b.bond_shear_strain_threshold)};
 }
 
-enum GatherKind : std::int64_t { kContactVertex, kContactEdge, kPlaten, kBondA, kBondB };
-
 } // namespace
 
 World::World(const specimen::Specimen& spec, const std::vector<int>& grain_material,
@@ -48,8 +46,11 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         const specimen::GrainShape& s = spec.grains[g];
         const Material& m = materials_.at(grain_material.at(g));
         double bound = 0.0;
-        for (const Vec2& v : s.core) {
+        const int nv = static_cast<int>(s.core.size());
+        for (int k = 0; k < nv; ++k) {
+            const Vec2& v = s.core[k];
             grains_.local_vertex.push_back(v);
+            grains_.edge_inverse_length.push_back(1.0 / (s.core[(k + 1) % nv] - v).norm());
             bound = std::max(bound, v.norm());
         }
         grains_.vertex_begin.push_back(static_cast<int>(grains_.local_vertex.size()));
@@ -107,8 +108,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
     bonds_.force.assign(nb, {Vec2::Zero(), Vec2::Zero()});
     bonds_.normal_strain.assign(nb, {0.0, 0.0});
     bonds_.tangential_strain.assign(nb, {0.0, 0.0});
-    bonds_.torque_a.assign(nb, 0.0);
-    bonds_.torque_b.assign(nb, 0.0);
+    bonds_.wrench.assign(2 * static_cast<std::size_t>(nb), Wrench{});
     just_broken_.assign(nb, 0);
     bonds_intact_ = nb;
 
@@ -156,7 +156,7 @@ int World::contact_pair_params(int a, int b) const {
 //   1. world vertices from positions and angles
 //   2. broad phase (only when displacements exceed the Verlet skin)
 //   3. contact forces (vertex–core pairs), 4. bond forces (+ breakage test),
-//   5. boundary forces (platens), 6. gather per grain in a fixed order,
+//   5. boundary forces (platens), 6. gather per grain in a fixed order, then in the same pass
 //   7. local damping + semi-implicit integration (prescribed DOFs follow their velocity),
 //   8. platens move, 9. breakage recorded as cracks, 10. numerical guards (every few steps).
 // A coupled run changes the sweep radii between steps (app/coupled_run.cpp).
@@ -167,8 +167,7 @@ void World::step() {
     contact_law_->contacts(grains_, contacts_, contact_params_, config_.time_step);
     bond_law_->bonds(grains_, bonds_, bond_params_, just_broken_);
     contact_law_->platens(grains_, platen_contacts_, platens_, config_.time_step);
-    gather_forces();
-    damp_and_integrate();
+    gather_and_integrate();
     move_platens();
     record_breakage();
     ++step_;
@@ -195,98 +194,82 @@ void World::rebuild_contacts_if_needed() {
     contacts_dirty_ = false;
 }
 
+// Per grain, the wrenches it receives, in a fixed order: its contact halves (by pair index),
+// its platen contacts, its intact bonds. Three index lists, so the gather has no branches.
 void World::build_gather_lists() {
     const int n = grains_.size();
-    std::vector<int> count(n + 1, 0);
-    for (int c = 0; c < contacts_.size(); ++c) {
-        ++count[contacts_.vertex_grain[c] + 1];
-        ++count[contacts_.edge_grain[c] + 1];
-    }
-    for (int c = 0; c < platen_contacts_.size(); ++c)
-        ++count[platen_contacts_.grain[c] + 1];
-    for (int b = 0; b < bonds_.size(); ++b) {
-        ++count[bonds_.grain_a[b] + 1];
-        ++count[bonds_.grain_b[b] + 1];
-    }
-    for (int g = 0; g < n; ++g)
-        count[g + 1] += count[g];
-    gather_begin_ = count;
-    gather_entry_.assign(count[n], 0);
-    std::vector<int> fill(count.begin(), count.end() - 1);
-    const auto put = [&](int g, std::int64_t index, GatherKind kind) {
-        gather_entry_[fill[g]++] = (index << 3) | kind;
-    };
-    for (int c = 0; c < contacts_.size(); ++c) {
-        put(contacts_.vertex_grain[c], c, kContactVertex);
-        put(contacts_.edge_grain[c], c, kContactEdge);
-    }
-    for (int c = 0; c < platen_contacts_.size(); ++c)
-        put(platen_contacts_.grain[c], c, kPlaten);
-    for (int b = 0; b < bonds_.size(); ++b) {
-        put(bonds_.grain_a[b], b, kBondA);
-        put(bonds_.grain_b[b], b, kBondB);
-    }
+    GatherList& gl = gather_;
+    gl.contact.build(n, [&](auto&& put) {
+        for (int c = 0; c < contacts_.size(); ++c) {
+            put(contacts_.vertex_grain[c], 2 * c);
+            put(contacts_.edge_grain[c], 2 * c + 1);
+        }
+    });
+    gl.platen.build(n, [&](auto&& put) {
+        for (int c = 0; c < platen_contacts_.size(); ++c)
+            put(platen_contacts_.grain[c], c);
+    });
+    gl.bond.build(n, [&](auto&& put) {
+        for (int b = 0; b < bonds_.size(); ++b)
+            if (!bonds_.broken[b]) {
+                put(bonds_.grain_a[b], 2 * b);
+                put(bonds_.grain_b[b], 2 * b + 1);
+            }
+    });
 }
 
-void World::gather_forces() {
+// Stages 6 and 7 in one pass over the grains: each grain sums what it receives (in the fixed
+// order of build_gather_lists, so any thread count gives the same bits), then is damped and
+// integrated. Nothing else reads or writes a grain between the two.
+void World::gather_and_integrate() {
     const int n = grains_.size();
 #pragma omp parallel for schedule(static)
     for (int g = 0; g < n; ++g) {
-        Vec2 f = Vec2::Zero();
-        double t = 0.0;
-        for (int e = gather_begin_[g]; e < gather_begin_[g + 1]; ++e) {
-            const std::int64_t entry = gather_entry_[e];
-            const int i = static_cast<int>(entry >> 3);
-            switch (entry & 7) {
-            case kContactVertex:
-                f += contacts_.force[i];
-                t += contacts_.torque_vertex[i];
-                break;
-            case kContactEdge:
-                f -= contacts_.force[i];
-                t += contacts_.torque_edge[i];
-                break;
-            case kPlaten:
-                f += platen_contacts_.force[i];
-                t += platen_contacts_.torque[i];
-                break;
-            case kBondA:
-                f -= bonds_.force[i][0] + bonds_.force[i][1];
-                t += bonds_.torque_a[i];
-                break;
-            case kBondB:
-                f += bonds_.force[i][0] + bonds_.force[i][1];
-                t += bonds_.torque_b[i];
-                break;
-            }
-        }
-        grains_.force[g] = f;
-        grains_.torque[g] = t;
+        gather_forces(g);
+        damp_and_integrate(g);
     }
 }
 
-void World::damp_and_integrate() {
-    const int n = grains_.size();
+void World::gather_forces(int g) {
+    Vec2 f = Vec2::Zero();
+    double t = 0.0;
+    const auto sum = [&](const IndexCsr& list, const Wrench* wrench) {
+        for (int e = list.begin[g]; e < list.begin[g + 1]; ++e) {
+            const Wrench& w = wrench[list.index[e]];
+            f += w.force;
+            t += w.torque;
+        }
+    };
+    sum(gather_.contact, contacts_.wrench.data());
+    for (int e = gather_.platen.begin[g]; e < gather_.platen.begin[g + 1]; ++e) {
+        const int c = gather_.platen.index[e];
+        f += platen_contacts_.force[c];
+        t += platen_contacts_.torque[c];
+    }
+    sum(gather_.bond, bonds_.wrench.data());
+    grains_.force[g] = f;
+    grains_.torque[g] = t;
+}
+
+// Local non-viscous damping and semi-implicit Euler (velocity first, then position).
+void World::damp_and_integrate(int g) {
     const double dt = config_.time_step;
     const double eta = config_.local_damping;
-#pragma omp parallel for schedule(static)
-    for (int g = 0; g < n; ++g) {
-        const std::uint8_t mask = grains_.dof_mask[g];
-        Vec2& v = grains_.velocity[g];
-        for (int d = 0; d < 2; ++d) {
-            if (mask & (1 << d))
-                v[d] = grains_.prescribed_velocity[g][d];
-            else
-                v[d] += dt * locally_damped(grains_.force[g][d], v[d], eta) / grains_.mass[g];
-        }
-        grains_.position[g] += dt * v;
-        double& w = grains_.angular_velocity[g];
-        if (mask & kPrescribeRotation)
-            w = grains_.prescribed_angular_velocity[g];
+    const std::uint8_t mask = grains_.dof_mask[g];
+    Vec2& v = grains_.velocity[g];
+    for (int d = 0; d < 2; ++d) {
+        if (mask & (1 << d))
+            v[d] = grains_.prescribed_velocity[g][d];
         else
-            w += dt * locally_damped(grains_.torque[g], w, eta) / grains_.inertia[g];
-        grains_.angle[g] += dt * w;
+            v[d] += dt * locally_damped(grains_.force[g][d], v[d], eta) / grains_.mass[g];
     }
+    grains_.position[g] += dt * v;
+    double& w = grains_.angular_velocity[g];
+    if (mask & kPrescribeRotation)
+        w = grains_.prescribed_angular_velocity[g];
+    else
+        w += dt * locally_damped(grains_.torque[g], w, eta) / grains_.inertia[g];
+    grains_.angle[g] += dt * w;
 }
 
 void World::move_platens() {
@@ -333,7 +316,7 @@ void World::break_bond(int b) {
     if (bonds_.broken[b]) return;
     bonds_.broken[b] = 1;
     bonds_.force[b] = {Vec2::Zero(), Vec2::Zero()};
-    bonds_.torque_a[b] = bonds_.torque_b[b] = 0.0;
+    bonds_.wrench[2 * b] = bonds_.wrench[2 * b + 1] = Wrench{};
     --bonds_intact_;
 }
 

@@ -8,6 +8,7 @@
 #include "dem/contacts.hpp"
 #include "dem/grains.hpp"
 #include "dem/guard.hpp"
+#include "dem/index_csr.hpp"
 #include "dem/laws/law_table.hpp"
 #include "dem/material.hpp"
 #include "dem/platen.hpp"
@@ -100,8 +101,9 @@ class World {
   private:
     void update_world_vertices();
     void rebuild_contacts_if_needed();
-    void gather_forces();
-    void damp_and_integrate();
+    void gather_and_integrate();
+    void gather_forces(int g);
+    void damp_and_integrate(int g);
     void move_platens();
     void record_breakage();
     void build_gather_lists();
@@ -124,9 +126,13 @@ class World {
     std::vector<Crack> cracks_;
     int bonds_intact_ = 0;
 
-    /// Per grain, the interactions whose forces it receives, as CSR of (index << 3 | kind).
-    std::vector<int> gather_begin_;
-    std::vector<std::int64_t> gather_entry_;
+    /// Per grain, the wrenches it receives (World::build_gather_lists).
+    struct GatherList {
+        IndexCsr contact; ///< into contacts_.wrench
+        IndexCsr platen;  ///< into platen_contacts_
+        IndexCsr bond;    ///< into bonds_.wrench
+    };
+    GatherList gather_;
 
     long step_ = 0;
     double time_ = 0.0;

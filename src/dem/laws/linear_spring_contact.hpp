@@ -22,7 +22,7 @@ template <int D> struct ContactKinematics {
     Vec<D> normal;            ///< unit normal
     double overlap;           ///< δ = r_i + r_j − d > 0 (m)
     Vec<D> relative_velocity; ///< velocity of the receiving grain minus the other (m/s)
-    double effective_mass;    ///< m_i m_j/(m_i + m_j) (kg)
+    double effective_mass;    ///< m_i m_j/(m_i + m_j) (kg); read only when ζ > 0
     double dt;                ///< time step (s)
 };
 
@@ -40,23 +40,25 @@ struct LinearSpringContact {
         const Vec<D>& n = k.normal;
         const double vn = k.relative_velocity.dot(n);
         const Vec<D> vt = k.relative_velocity - vn * n;
+        const bool damped = p.damping_ratio > 0.0;
         const double gamma_n =
-            2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.normal_stiffness);
+            damped ? 2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.normal_stiffness) : 0.0;
         const double fn = std::max(0.0, p.normal_stiffness * k.overlap - gamma_n * vn);
 
         // Keep the spring in the current tangent plane, preserving its length.
-        const double len = spring.norm();
+        const double len2 = spring.squaredNorm();
         spring -= spring.dot(n) * n;
-        const double len_t = spring.norm();
-        if (len_t > 0.0) spring *= len / len_t;
+        const double len_t2 = spring.squaredNorm();
+        if (len_t2 > 0.0) spring *= std::sqrt(len2 / len_t2);
         spring += vt * k.dt;
 
         const double gamma_t =
-            2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.tangential_stiffness);
+            damped ? 2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.tangential_stiffness)
+                   : 0.0;
         Vec<D> ft = -p.tangential_stiffness * spring - gamma_t * vt;
-        const double ft_norm = ft.norm();
         const double limit = p.friction * fn;
-        if (ft_norm > limit) {
+        if (ft.squaredNorm() > limit * limit) { // slip: |F_t| = μ F_n
+            const double ft_norm = ft.norm();
             ft *= ft_norm > 0.0 ? limit / ft_norm : 0.0;
             spring = -ft / p.tangential_stiffness;
         }
