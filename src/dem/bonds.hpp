@@ -17,11 +17,12 @@ struct Bonds {
     std::vector<int> grain_b;
     std::vector<std::array<Vec2, 2>> anchor_a; ///< Gauss points on a's core, a's body frame (m)
     std::vector<std::array<Vec2, 2>> anchor_b; ///< Gauss points on b's core, b's body frame (m)
-    std::vector<Vec2> normal_a;   ///< outward face normal of a (toward b), a's body frame
-    std::vector<Vec2> normal_b;   ///< outward face normal of b (toward a), b's body frame
-    std::vector<double> area;     ///< A = face length × thickness (m²)
-    std::vector<double> length0;  ///< reference length L0 = r_a0 + r_b0 (m)
-    std::vector<int> pair_params; ///< index into the bond parameter table
+    std::vector<Vec2> normal_a;          ///< outward face normal of a (toward b), a's body frame
+    std::vector<Vec2> normal_b;          ///< outward face normal of b (toward a), b's body frame
+    std::vector<double> area;            ///< A = face length × thickness (m²)
+    std::vector<double> length0;         ///< reference length L0 = r_a0 + r_b0 (m)
+    std::vector<double> inverse_length0; ///< 1/L0 (1/m)
+    std::vector<int> pair_params;        ///< index into the bond parameter table
 
     // --- state and per-step results ---------------------------------------------------------
     std::vector<std::uint8_t> broken;

@@ -10,9 +10,7 @@ void ContactList::resize(int n) {
         v->resize(n);
     spring.assign(n, Vec2::Zero());
     touching.assign(n, 0);
-    force.assign(n, Vec2::Zero());
     point.assign(n, Vec2::Zero());
-    normal_force.assign(n, 0.0);
     wrench.assign(2 * static_cast<std::size_t>(n), Wrench{});
 }
 
@@ -24,7 +22,6 @@ void PlatenContactList::resize(int n) {
     touching.assign(n, 0);
     force.assign(n, Vec2::Zero());
     point.assign(n, Vec2::Zero());
-    normal_force.assign(n, 0.0);
     torque.assign(n, 0.0);
 }
 

@@ -25,13 +25,13 @@ struct ContactList {
 
     // per-step results (zero when not touching)
     std::vector<std::uint8_t> touching;
-    std::vector<Vec2> force;          ///< force on the vertex grain (N); the edge grain gets -force
-    std::vector<Vec2> point;          ///< contact point (m)
-    std::vector<double> normal_force; ///< F_n >= 0 (N)
-    std::vector<Wrench> wrench;       ///< two per pair: [2c] on the vertex grain, [2c+1] on the
-                                      ///< edge grain (what World::gather_forces sums)
+    std::vector<Vec2> point;    ///< contact point (m)
+    std::vector<Wrench> wrench; ///< two per pair: [2c] on the vertex grain, [2c+1] on the
+                                ///< edge grain (what World::gather_forces sums)
 
     int size() const { return static_cast<int>(vertex.size()); }
+    /// Force of pair c on its vertex grain (N); the edge grain gets its negative.
+    Vec2 force(int c) const { return wrench[2 * static_cast<std::size_t>(c)].force; }
     std::uint64_t key(int c) const {
         return (static_cast<std::uint64_t>(vertex[c]) << 32) |
                static_cast<std::uint32_t>(edge_grain[c]);
@@ -49,7 +49,6 @@ struct PlatenContactList {
     std::vector<std::uint8_t> touching;
     std::vector<Vec2> force; ///< force on the grain (N); the platen gets -force
     std::vector<Vec2> point;
-    std::vector<double> normal_force;
     std::vector<double> torque;
 
     int size() const { return static_cast<int>(vertex.size()); }

@@ -29,8 +29,6 @@ inline Vec2 point_velocity(const Grains& g, int i, const Vec2& p) {
 inline void clear_contact(ContactList& c, int k) {
     if (!c.touching[k]) return;
     c.touching[k] = 0;
-    c.force[k] = Vec2::Zero();
-    c.normal_force[k] = 0.0;
     c.spring[k] = Vec2::Zero();
     c.wrench[2 * k] = c.wrench[2 * k + 1] = Wrench{};
 }
@@ -84,9 +82,7 @@ void contact_kernel(const Grains& grains, ContactList& c, const std::vector<Cont
         const ContactKinematics<2> kin{q.normal, overlap, vrel, reduced_mass, dt};
         const auto out = Law::evaluate(kin, law_params, c.spring[k]);
         c.touching[k] = 1;
-        c.force[k] = out.force;
         c.point[k] = point;
-        c.normal_force[k] = out.normal_force;
         c.wrench[2 * k] = {out.force, cross(point - grains.position[i], out.force)};
         c.wrench[2 * k + 1] = {-out.force, cross(point - grains.position[j], -out.force)};
     }
@@ -105,7 +101,7 @@ void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector
         if (overlap <= 0.0) {
             c.touching[k] = 0;
             c.force[k] = Vec2::Zero();
-            c.normal_force[k] = c.torque[k] = 0.0;
+            c.torque[k] = 0.0;
             c.spring[k] = Vec2::Zero();
             continue;
         }
@@ -116,7 +112,6 @@ void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector
         c.touching[k] = 1;
         c.force[k] = out.force;
         c.point[k] = point;
-        c.normal_force[k] = out.normal_force;
         c.torque[k] = cross(point - grains.position[g], out.force);
     }
 }
@@ -139,6 +134,7 @@ void bond_kernel(const Grains& grains, Bonds& b, const std::vector<BondParams>& 
             (rotate(b.normal_a[k], ca, sa) - rotate(b.normal_b[k], cb, sb)).normalized();
         const Vec2 tangent = perp(normal);
         const double rest_gap = grains.radius[ia] + grains.radius[ib];
+        const double inverse_length0 = b.inverse_length0[k];
         const BondParams& p = params[b.pair_params[k]];
         double criterion = 0.0;
         double torque_a = 0.0, torque_b = 0.0;
@@ -146,8 +142,8 @@ void bond_kernel(const Grains& grains, Bonds& b, const std::vector<BondParams>& 
             const Vec2 pa = grains.position[ia] + rotate(b.anchor_a[k][q], ca, sa);
             const Vec2 pb = grains.position[ib] + rotate(b.anchor_b[k][q], cb, sb);
             const Vec2 gap = pb - pa;
-            const double en = (gap.dot(normal) - rest_gap) / b.length0[k];
-            const double et = gap.dot(tangent) / b.length0[k];
+            const double en = (gap.dot(normal) - rest_gap) * inverse_length0;
+            const double et = gap.dot(tangent) * inverse_length0;
             const BondTraction t = Law::evaluate(en, et, p);
             criterion = std::max(criterion, t.criterion);
             const Vec2 f = -0.5 * b.area[k] * (t.normal * normal + t.tangential * tangent);

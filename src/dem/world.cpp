@@ -100,6 +100,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         bonds_.normal_b.push_back(-normal);
         bonds_.area.push_back(face.norm() * t);
         bonds_.length0.push_back(grains_.radius[a] + grains_.radius[b]);
+        bonds_.inverse_length0.push_back(1.0 / bonds_.length0.back());
         bonds_.pair_params.push_back(grains_.material[a] * nm + grains_.material[b]);
     }
     const int nb = bonds_.size();

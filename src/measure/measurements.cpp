@@ -15,8 +15,8 @@ std::vector<Mat2> grain_stresses(const dem::World& world) {
     const dem::ContactList& c = world.contacts();
     for (int k = 0; k < c.size(); ++k) {
         if (!c.touching[k]) continue;
-        add(c.vertex_grain[k], c.point[k], c.force[k]);
-        add(c.edge_grain[k], c.point[k], -c.force[k]);
+        add(c.vertex_grain[k], c.point[k], c.force(k));
+        add(c.edge_grain[k], c.point[k], -c.force(k));
     }
     const dem::PlatenContactList& p = world.platen_contacts();
     for (int k = 0; k < p.size(); ++k)
@@ -56,7 +56,7 @@ ForceBalance force_balance(const dem::World& world) {
     const dem::ContactList& c = world.contacts();
     for (int k = 0; k < c.size(); ++k)
         if (c.touching[k]) {
-            total += c.force[k].norm();
+            total += c.force(k).norm();
             ++count;
         }
     const dem::Bonds& b = world.bonds();
