@@ -5,6 +5,9 @@
 // step / grains. DemStep/voronoi2400: the same disc tessellated by Voronoi cells (6 vertices per
 // grain on average). DemStep/fractured2400: the triangle disc with 90% of its bonds broken (chosen
 // with a fixed seed) and squeezed 4x longer, so that contacts between loose grains dominate.
+// DemStepScaling/disc/level:L: the squeezed disc at element size 11.2 mm / 2^L (one thread).
+// DemStepScaling/expanded/grains:N: about N grains (10^3 to 10^6), loaded by a 1% growth of
+// every sweep radius instead (set-up independent of the disc's size; one thread).
 #include "common/random.hpp"
 #include "dem/time_step.hpp"
 #include "dem/world.hpp"
@@ -13,6 +16,7 @@
 #include "specimen/voronoi.hpp"
 
 #include <benchmark/benchmark.h>
+#include <cmath>
 #include <fstream>
 #include <omp.h>
 #include <string>
@@ -23,8 +27,15 @@ namespace {
 
 enum class DiscKind { triangles, voronoi, fractured };
 
+/// How the disc is put under load before the timed steps.
+enum class Loading {
+    squeeze,  ///< the platens close on it (2000 steps; 8000 when fractured), then stop
+    expansion ///< every sweep radius grows by 1% at once (a uniform thermal load), 200 steps
+};
+
 /// A loaded bonded disc of radius 5 cm meshed at the given element size (m).
-dem::World make_disc(double element_size, bool guard = true, DiscKind kind = DiscKind::triangles) {
+dem::World make_disc(double element_size, bool guard = true, DiscKind kind = DiscKind::triangles,
+                     Loading loading = Loading::squeeze) {
     const double radius = 0.05;
     specimen::Tessellation t;
     if (kind == DiscKind::voronoi) {
@@ -47,7 +58,7 @@ dem::World make_disc(double element_size, bool guard = true, DiscKind kind = Dis
         p.name = side ? "top" : "bottom";
         p.normal = side ? Vec2(0, -1) : Vec2(0, 1);
         p.point = side ? s.upper : s.lower;
-        p.velocity = 0.5 * p.normal;
+        p.velocity = loading == Loading::squeeze ? Vec2(0.5 * p.normal) : Vec2::Zero();
         p.params = {m.contact_normal_stiffness, m.contact_tangential_stiffness, 0.5, 0.0};
         p.loaded_length = 2 * radius;
         w.add_platen(p);
@@ -58,20 +69,26 @@ dem::World make_disc(double element_size, bool guard = true, DiscKind kind = Dis
         for (int b = 0; b < w.bonds().size(); ++b)
             if (random.uniform() < 0.9) w.break_bond(b);
     }
-    const int loading = kind == DiscKind::fractured ? 8000 : 2000;
-    for (int i = 0; i < loading; ++i)
+    if (loading == Loading::expansion)
+        for (double& r : w.grains().radius)
+            r *= 1.01; // compresses every bonded face and contact, whatever the disc's size
+    const int loading_steps = loading == Loading::expansion ? 200
+                              : kind == DiscKind::fractured ? 8000
+                                                            : 2000;
+    for (int i = 0; i < loading_steps; ++i)
         w.step(); // load it: contacts and bond forces everywhere
     for (dem::Platen& p : w.platens())
         p.velocity = Vec2::Zero(); // then hold it: timed steps must not crush the disc
     return w;
 }
 
-/// Peak resident set size of this process (bytes), from /proc/self/status (VmHWM).
-double peak_resident_bytes() {
+/// A memory figure of this process (bytes) from /proc/self/status: VmHWM (peak resident set)
+/// or VmRSS (resident now).
+double resident_bytes(const std::string& field) {
     std::ifstream status("/proc/self/status");
     std::string key;
     while (status >> key) {
-        if (key == "VmHWM:") {
+        if (key == field) {
             double kib = 0;
             status >> kib;
             return kib * 1024.0;
@@ -79,6 +96,10 @@ double peak_resident_bytes() {
         status.ignore(1 << 20, '\n');
     }
     return 0.0;
+}
+
+double peak_resident_bytes() {
+    return resident_bytes("VmHWM:");
 }
 
 void report(benchmark::State& state, const dem::World& world) {
@@ -136,6 +157,22 @@ void DemStepScaling(benchmark::State& state) {
     state.counters["peak_rss_bytes_per_grain"] = peak_resident_bytes() / world.grains().size();
 }
 
+/// The same against size up to 10^6 grains, with a set-up whose cost does not grow with the
+/// number of loading steps a wave needs to cross the disc: the argument is the target grain
+/// count, the element size follows from the 2395 grains of the 2.8 mm mesh. Memory: also the
+/// resident set after set-up (VmRSS), since the peak includes gmsh's meshing.
+void DemStepScalingExpanded(benchmark::State& state) {
+    const double element_size = 0.0028 * std::sqrt(2395.0 / static_cast<double>(state.range(0)));
+    dem::World world = make_disc(element_size, true, DiscKind::triangles, Loading::expansion);
+    const double resident = resident_bytes("VmRSS:");
+    omp_set_num_threads(1);
+    for (auto _ : state)
+        world.step();
+    report(state, world);
+    state.counters["peak_rss_bytes_per_grain"] = peak_resident_bytes() / world.grains().size();
+    state.counters["rss_bytes_per_grain"] = resident / world.grains().size();
+}
+
 } // namespace
 
 BENCHMARK(DemStepDisc)
@@ -170,6 +207,18 @@ BENCHMARK(DemStepScaling)
     ->Name("DemStepScaling/disc")
     ->ArgName("level")
     ->DenseRange(0, 6)
+    ->UseRealTime()
+    ->MinTime(1.0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(DemStepScalingExpanded)
+    ->Name("DemStepScaling/expanded")
+    ->ArgName("grains")
+    ->Arg(1000)
+    ->Arg(4000)
+    ->Arg(16000)
+    ->Arg(64000)
+    ->Arg(256000)
+    ->Arg(1000000)
     ->UseRealTime()
     ->MinTime(1.0)
     ->Unit(benchmark::kMillisecond);

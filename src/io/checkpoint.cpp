@@ -11,7 +11,8 @@ namespace thermodem::io {
 
 namespace {
 
-constexpr std::int64_t kFormatVersion = 2; // 2: cracks carry the borehole temperature
+constexpr std::int64_t kFormatVersion = 3; // 2: cracks carry the borehole temperature;
+                                           // 3: bonds in grain order (specimen builder)
 
 /// HDF5 error printing off for the lifetime of the object (errors become exceptions).
 struct QuietHdf5 {
