@@ -53,8 +53,10 @@ void merge_history(const PlatenContactList& old_list, PlatenContactList& new_lis
 
 bool BroadPhase::needs_rebuild(const Grains& grains, const std::vector<Platen>& platens) const {
     if (static_cast<int>(ref_position_.size()) != grains.size()) return true;
-    double grain_max = 0.0;
-    for (int g = 0; g < grains.size(); ++g) {
+    double grain_max = 0.0; // a maximum: the same at any thread count
+    const int n = grains.size();
+#pragma omp parallel for schedule(static) reduction(max : grain_max)
+    for (int g = 0; g < n; ++g) {
         const double moved = (grains.position[g] - ref_position_[g]).norm() +
                              std::abs(grains.angle[g] - ref_angle_[g]) * grains.bound_radius[g] +
                              std::abs(grains.radius[g] - ref_radius_[g]);

@@ -4,6 +4,7 @@
 #include "dem/world.hpp"
 #include "geometry/distance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -35,63 +36,85 @@ void Guard::check(const World& world) {
     check_energy(world);
 }
 
+namespace {
+
+/// The lowest index in [0, n) for which bad(k) holds, or n: a parallel search whose answer does
+/// not depend on the thread count (the guards report the same grain whatever the threads).
+template <class Bad> int first_failing(int n, Bad bad) {
+    int first = n;
+#pragma omp parallel for schedule(static) reduction(min : first)
+    for (int k = 0; k < n; ++k)
+        if (bad(k)) first = std::min(first, k);
+    return first;
+}
+
+const char* non_finite_quantity(const Grains& g, int i) {
+    return !finite(g.position[i])                  ? "position"
+           : !finite(g.velocity[i])                ? "velocity"
+           : !std::isfinite(g.angle[i])            ? "angle"
+           : !std::isfinite(g.angular_velocity[i]) ? "angular velocity"
+           : !finite(g.force[i])                   ? "force"
+           : !std::isfinite(g.torque[i])           ? "torque"
+           : !std::isfinite(g.radius[i])           ? "sweep radius"
+                                                   : nullptr;
+}
+
+/// Overlap of touching pair k: r_a + r_b − d, or r_a + r_b + d when the vertex is inside the
+/// other core (deeper than any distance to its edges says).
+double pair_overlap(const Grains& g, const ContactList& c, int k) {
+    const int a = c.vertex_grain[k], b = c.edge_grain[k];
+    const Vec2& p = g.world_vertex[c.vertex[k]];
+    Vec2 closest;
+    double s;
+    const double d = std::sqrt(geometry::point_segment_squared(
+        p, g.world_vertex[c.edge[k]], g.world_vertex[g.next_vertex(b, c.edge[k])], closest, s));
+    const double reach = g.radius[a] + g.radius[b];
+    return inside_core(g, b, p) ? reach + d : reach - d;
+}
+
+} // namespace
+
 void Guard::check_finite(const World& world) const {
     const Grains& g = world.grains();
-    for (int i = 0; i < g.size(); ++i) {
-        const char* what = !finite(g.position[i])                  ? "position"
-                           : !finite(g.velocity[i])                ? "velocity"
-                           : !std::isfinite(g.angle[i])            ? "angle"
-                           : !std::isfinite(g.angular_velocity[i]) ? "angular velocity"
-                           : !finite(g.force[i])                   ? "force"
-                           : !std::isfinite(g.torque[i])           ? "torque"
-                           : !std::isfinite(g.radius[i])           ? "sweep radius"
-                                                                   : nullptr;
-        if (what)
-            throw RunError(fmt::format("step {}: grain {} has a non-finite {} (the time step is "
-                                       "too large or the input inconsistent)",
-                                       world.step_count(), i, what));
-    }
+    const int i = first_failing(g.size(), [&](int k) { return non_finite_quantity(g, k); });
+    if (i < g.size())
+        throw RunError(fmt::format("step {}: grain {} has a non-finite {} (the time step is "
+                                   "too large or the input inconsistent)",
+                                   world.step_count(), i, non_finite_quantity(g, i)));
 }
 
 void Guard::check_displacement(const World& world) const {
     const Grains& g = world.grains();
     const double dt = world.config().time_step;
-    for (int i = 0; i < g.size(); ++i) {
-        const double moved = g.velocity[i].norm() * dt;
-        const double size = g.bound_radius[i] + g.radius[i];
-        if (moved > settings_.max_step_displacement * size)
-            throw RunError(fmt::format(
-                "step {}: grain {} moved {:.4g} m in one step, more than {:g} x its size {:.4g} m "
-                "(speed {:.4g} m/s): the time step is too large for the stiffness, or the grain "
-                "was ejected",
-                world.step_count(), i, moved, settings_.max_step_displacement, size,
-                g.velocity[i].norm()));
-    }
+    const auto size = [&](int k) { return g.bound_radius[k] + g.radius[k]; };
+    const int i = first_failing(g.size(), [&](int k) {
+        return g.velocity[k].norm() * dt > settings_.max_step_displacement * size(k);
+    });
+    if (i < g.size())
+        throw RunError(fmt::format(
+            "step {}: grain {} moved {:.4g} m in one step, more than {:g} x its size {:.4g} m "
+            "(speed {:.4g} m/s): the time step is too large for the stiffness, or the grain "
+            "was ejected",
+            world.step_count(), i, g.velocity[i].norm() * dt, settings_.max_step_displacement,
+            size(i), g.velocity[i].norm()));
 }
 
 void Guard::check_overlap(const World& world) const {
     const Grains& g = world.grains();
     const ContactList& c = world.contacts();
-    for (int k = 0; k < c.size(); ++k) {
-        if (!c.touching[k]) continue;
-        const int a = c.vertex_grain[k], b = c.edge_grain[k];
-        Vec2 closest;
-        double s;
-        const double d = std::sqrt(geometry::point_segment_squared(
-            g.world_vertex[c.vertex[k]], g.world_vertex[c.edge[k]],
-            g.world_vertex[g.next_vertex(b, c.edge[k])], closest, s));
-        const double reach = g.radius[a] + g.radius[b];
-        // a vertex inside the other core is deeper than any distance to its edges says
-        const double overlap =
-            inside_core(g, b, g.world_vertex[c.vertex[k]]) ? reach + d : reach - d;
-        if (overlap > settings_.max_overlap * reach)
-            throw PenetrationError(fmt::format(
-                "step {}: grains {} and {} overlap by {:.4g} m, more than {:g} x (r_a + r_b) = "
-                "{:.4g} m: a vertex is entering the other core (stiffer contacts, a smaller time "
-                "step or a larger sweep radius)",
-                world.step_count(), a, b, overlap, settings_.max_overlap,
-                settings_.max_overlap * reach));
-    }
+    const auto reach = [&](int k) {
+        return g.radius[c.vertex_grain[k]] + g.radius[c.edge_grain[k]];
+    };
+    const int k = first_failing(c.size(), [&](int q) {
+        return c.touching[q] && pair_overlap(g, c, q) > settings_.max_overlap * reach(q);
+    });
+    if (k < c.size())
+        throw PenetrationError(fmt::format(
+            "step {}: grains {} and {} overlap by {:.4g} m, more than {:g} x (r_a + r_b) = "
+            "{:.4g} m: a vertex is entering the other core (stiffer contacts, a smaller time "
+            "step or a larger sweep radius)",
+            world.step_count(), c.vertex_grain[k], c.edge_grain[k], pair_overlap(g, c, k),
+            settings_.max_overlap, settings_.max_overlap * reach(k)));
 }
 
 void Guard::check_energy(const World& world) {
