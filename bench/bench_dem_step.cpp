@@ -123,25 +123,31 @@ void time_steps(benchmark::State& state, dem::World& world) {
     report(state, world);
 }
 
-// Each specimen is built once (static) and shared by its thread counts.
+// Each specimen is built and loaded once (static); every run (thread count, repetition) steps
+// its own copy, so all start from the same state (the loose grains of the fractured disc
+// flow sideways under the held platens: a shared world would give later runs fewer contacts).
 void DemStepDisc(benchmark::State& state) {
-    static dem::World world = make_disc(0.0028);
+    static const dem::World loaded = make_disc(0.0028);
+    dem::World world = loaded;
     time_steps(state, world);
 }
 
 void DemStepVoronoi(benchmark::State& state) {
-    static dem::World world = make_disc(0.0028, true, DiscKind::voronoi);
+    static const dem::World loaded = make_disc(0.0028, true, DiscKind::voronoi);
+    dem::World world = loaded;
     time_steps(state, world);
 }
 
 void DemStepFractured(benchmark::State& state) {
-    static dem::World world = make_disc(0.0028, true, DiscKind::fractured);
+    static const dem::World loaded = make_disc(0.0028, true, DiscKind::fractured);
+    dem::World world = loaded;
     time_steps(state, world);
 }
 
 /// The same disc without the numerical guards (their cost is the difference).
 void DemStepDiscNoGuard(benchmark::State& state) {
-    static dem::World world = make_disc(0.0028, false);
+    static const dem::World loaded = make_disc(0.0028, false);
+    dem::World world = loaded;
     time_steps(state, world);
 }
 
