@@ -69,7 +69,10 @@ double pair_overlap(const Grains& g, const ContactList& c, int k) {
     const double d = std::sqrt(geometry::point_segment_squared(
         p, g.world_vertex[c.edge[k]], g.world_vertex[g.next_vertex(b, c.edge[k])], closest, s));
     const double reach = g.radius[a] + g.radius[b];
-    return inside_core(g, b, p) ? reach + d : reach - d;
+    // On the outer side of one edge's line means outside the convex core: no full test.
+    const Vec2& e0 = g.world_vertex[c.edge[k]];
+    const bool outside = cross(g.world_vertex[g.next_vertex(b, c.edge[k])] - e0, p - e0) < 0.0;
+    return !outside && inside_core(g, b, p) ? reach + d : reach - d;
 }
 
 } // namespace
