@@ -1,5 +1,6 @@
 #include "dem/broad_phase.hpp"
 #include "common/state_io.hpp"
+#include "dem/index_csr.hpp"
 
 #include <cmath>
 
@@ -97,22 +98,23 @@ std::vector<std::pair<int, int>> BroadPhase::grain_pairs(const Grains& grains) c
         cell *= 2.0;
     const int nx = static_cast<int>(extent.x() / cell) + 1;
     const int ny = static_cast<int>(extent.y() / cell) + 1;
-    std::vector<int> cell_of(n), start(static_cast<std::size_t>(nx) * ny + 1, 0), sorted(n);
     const auto cell_xy = [&](int g) {
         const Vec2 q = (grains.position[g] - lo) / cell;
         return std::pair{std::min(nx - 1, static_cast<int>(q.x())),
                          std::min(ny - 1, static_cast<int>(q.y()))};
     };
+    std::vector<int> cell_of(n);
     for (int g = 0; g < n; ++g) {
         const auto [cx, cy] = cell_xy(g);
         cell_of[g] = cy * nx + cx;
-        ++start[cell_of[g] + 1];
     }
-    for (std::size_t c = 1; c < start.size(); ++c)
-        start[c] += start[c - 1];
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int g = 0; g < n; ++g)
-        sorted[fill[cell_of[g]]++] = g;
+    IndexCsr grains_in_cell; // per cell, its grains in index order
+    grains_in_cell.build(nx * ny, [&](auto&& put) {
+        for (int g = 0; g < n; ++g)
+            put(cell_of[g], g);
+    });
+    const std::vector<int>& start = grains_in_cell.begin;
+    const std::vector<int>& sorted = grains_in_cell.index;
 
     for (int i = 0; i < n; ++i) {
         const auto [cx, cy] = cell_xy(i);

@@ -64,14 +64,14 @@ const char* non_finite_quantity(const Grains& g, int i) {
 double pair_overlap(const Grains& g, const ContactList& c, int k) {
     const int a = c.vertex_grain[k], b = c.edge_grain[k];
     const Vec2& p = g.world_vertex[c.vertex[k]];
+    const Vec2& e0 = g.world_vertex[c.edge[k]];
+    const Vec2& e1 = g.world_vertex[g.next_vertex(b, c.edge[k])];
     Vec2 closest;
     double s;
-    const double d = std::sqrt(geometry::point_segment_squared(
-        p, g.world_vertex[c.edge[k]], g.world_vertex[g.next_vertex(b, c.edge[k])], closest, s));
+    const double d = std::sqrt(geometry::point_segment_squared(p, e0, e1, closest, s));
     const double reach = g.radius[a] + g.radius[b];
     // On the outer side of one edge's line means outside the convex core: no full test.
-    const Vec2& e0 = g.world_vertex[c.edge[k]];
-    const bool outside = cross(g.world_vertex[g.next_vertex(b, c.edge[k])] - e0, p - e0) < 0.0;
+    const bool outside = cross(e1 - e0, p - e0) < 0.0;
     return !outside && inside_core(g, b, p) ? reach + d : reach - d;
 }
 

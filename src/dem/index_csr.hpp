@@ -1,5 +1,6 @@
 // Compressed lists of integers per owner (CSR): owner g holds index[begin[g] .. begin[g+1]).
-// Used for the gather lists: per grain, the interaction results it receives, in fill order.
+// Used for the gather lists (per grain, the interaction results it receives, in fill order)
+// and the broad phase's cell grid (per cell, its grains).
 #pragma once
 
 #include <vector>
