@@ -2,6 +2,7 @@
 
 #include "common/errors.hpp"
 #include "dem/world.hpp"
+#include "geometry/convex_closest_point.hpp"
 #include "geometry/distance.hpp"
 
 #include <algorithm>
@@ -18,12 +19,8 @@ bool finite(const Vec2& v) {
 
 /// True when p lies inside the convex core of grain g (counter-clockwise vertices).
 bool inside_core(const Grains& g, int grain, const Vec2& p) {
-    for (int v = g.vertex_begin[grain]; v < g.vertex_begin[grain + 1]; ++v) {
-        const Vec2& a = g.world_vertex[v];
-        const Vec2& b = g.world_vertex[g.next_vertex(grain, v)];
-        if (cross(b - a, p - a) < 0.0) return false;
-    }
-    return true;
+    const int first = g.vertex_begin[grain];
+    return geometry::polygon_contains(&g.world_vertex[first], g.vertex_count(grain), p);
 }
 
 } // namespace
@@ -102,22 +99,22 @@ void Guard::check_displacement(const World& world) const {
             size(i), g.velocity[i].norm()));
 }
 
+// The pairs were tested by this step's contact kernel (World::step passes it the limit); the
+// world vertices and radii are still those it saw, so the reported overlap is the one it found
+// over the limit (up to which edge the depth is measured from).
 void Guard::check_overlap(const World& world) const {
     const Grains& g = world.grains();
     const ContactList& c = world.contacts();
-    const auto reach = [&](int k) {
-        return g.radius[c.vertex_grain[k]] + g.radius[c.edge_grain[k]];
-    };
-    const int k = first_failing(c.size(), [&](int q) {
-        return c.touching[q] && pair_overlap(g, c, q) > settings_.max_overlap * reach(q);
-    });
-    if (k < c.size())
+    const int k = world.first_overlapping_contact();
+    if (k < c.size()) {
+        const double reach = g.radius[c.vertex_grain[k]] + g.radius[c.edge_grain[k]];
         throw PenetrationError(fmt::format(
             "step {}: grains {} and {} overlap by {:.4g} m, more than {:g} x (r_a + r_b) = "
             "{:.4g} m: a vertex is entering the other core (stiffer contacts, a smaller time "
             "step or a larger sweep radius)",
             world.step_count(), c.vertex_grain[k], c.edge_grain[k], pair_overlap(g, c, k),
-            settings_.max_overlap, settings_.max_overlap * reach(k)));
+            settings_.max_overlap, settings_.max_overlap * reach));
+    }
 }
 
 void Guard::check_energy(const World& world) {

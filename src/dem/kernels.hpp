@@ -15,64 +15,114 @@
 #include "dem/platen.hpp"
 #include "geometry/convex_closest_point.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace thermodem::dem {
 
-/// Velocity of grain g's material point at p (m/s).
-inline Vec2 point_velocity(const Grains& g, int i, const Vec2& p) {
-    return g.velocity[i] + cross(g.angular_velocity[i], p - g.position[i]);
-}
+/// Read-only raw pointers to the grain arrays a kernel reads. Kernels work through these
+/// rather than the vectors: their byte stores (flags) may alias anything, which would make the
+/// compiler reload every vector's data pointer after each store.
+struct GrainView {
+    const Vec2* position;
+    const Vec2* velocity;
+    const double* angular_velocity;
+    const double* radius;
+    const double* bound_radius;
+    const double* mass;
+    const int* vertex_begin;
+    const Vec2* world_vertex;
+    const double* edge_inverse_length;
+    const Vec2* rotation;
 
-/// A pair that does not touch: no force, no spring. Writes only when it touched before.
-inline void clear_contact(ContactList& c, int k) {
-    if (!c.touching[k]) return;
-    c.touching[k] = 0;
-    c.spring[k] = Vec2::Zero();
-    c.wrench[2 * k] = c.wrench[2 * k + 1] = Wrench{};
-}
+    explicit GrainView(const Grains& g)
+        : position(g.position.data()), velocity(g.velocity.data()),
+          angular_velocity(g.angular_velocity.data()), radius(g.radius.data()),
+          bound_radius(g.bound_radius.data()), mass(g.mass.data()),
+          vertex_begin(g.vertex_begin.data()), world_vertex(g.world_vertex.data()),
+          edge_inverse_length(g.edge_inverse_length.data()), rotation(g.rotation.data()) {}
+
+    /// Velocity of grain i's material point at p (m/s).
+    Vec2 point_velocity(int i, const Vec2& p) const {
+        return velocity[i] + cross(angular_velocity[i], p - position[i]);
+    }
+};
 
 /// Closest point of grain j's core to the world point p, starting from the core edge
 /// `start_edge` (global vertex index) found in the previous step. Edge indices are global.
-inline geometry::ClosestBoundaryPoint closest_core_point(const Grains& grains, int j, const Vec2& p,
-                                                         int start_edge) {
+inline geometry::ClosestBoundaryPoint closest_core_point(const GrainView& grains, int j,
+                                                         const Vec2& p, int start_edge) {
     const int first = grains.vertex_begin[j];
     const int n = grains.vertex_begin[j + 1] - first;
-    const Vec2* v = &grains.world_vertex[first];
+    const Vec2* v = grains.world_vertex + first;
     geometry::ClosestBoundaryPoint q;
-    if (!geometry::walk_to_closest_point(v, &grains.edge_inverse_length[first], n,
+    if (!geometry::walk_to_closest_point(v, grains.edge_inverse_length + first, n,
                                          start_edge - first, p, q))
         q = geometry::closest_point_by_search(v, n, start_edge - first, p);
     q.edge += first;
     return q;
 }
 
+/// The guard's overlap of a touching vertex p against grain j's core, whose closest boundary
+/// point is q: r_i + r_j − d outside the core, r_i + r_j + d inside it (deeper than any distance
+/// to the boundary says). Only a point the walk could not certify can be inside.
+inline double guard_overlap(const GrainView& grains, int j, const Vec2& p,
+                            const geometry::ClosestBoundaryPoint& q, double reach) {
+    const int first = grains.vertex_begin[j];
+    const int n = grains.vertex_begin[j + 1] - first;
+    const bool inside = !q.outside && geometry::polygon_contains(grains.world_vertex + first, n, p);
+    return inside ? reach + q.distance : reach - q.distance;
+}
+
+/// Contact kernel. Also the guard's overlap check (Guard::check_overlap) on the steps it checks,
+/// where `overlap_limit` is finite: returns the lowest pair index whose overlap exceeds
+/// overlap_limit × (r_i + r_j), counting a vertex inside the other core as r_i + r_j + depth,
+/// or the pair count when none does (a min reduction: the same at any thread count).
 template <class Law>
-void contact_kernel(const Grains& grains, ContactList& c, const std::vector<ContactParams>& params,
-                    double dt) {
+int contact_kernel(const Grains& grain_arrays, ContactList& c,
+                   const std::vector<ContactParams>& params, double dt, double overlap_limit) {
+    const GrainView grains(grain_arrays);
+    // Raw pointers for the same reason as GrainView (the touching flags are bytes).
+    const int* vertex_grain = c.vertex_grain.data();
+    const int* edge_grain = c.edge_grain.data();
+    const int* vertex = c.vertex.data();
+    const int* pair_params = c.pair_params.data();
+    int* edge = c.edge.data();
+    Vec2* spring = c.spring.data();
+    std::uint8_t* touching = c.touching.data();
+    Vec2* contact_point = c.point.data();
+    Wrench* wrench = c.wrench.data();
+    // A pair that does not touch: no force, no spring. Writes only when it touched before.
+    const auto clear = [&](int k) {
+        if (!touching[k]) return;
+        touching[k] = 0;
+        spring[k] = Vec2::Zero();
+        wrench[2 * k] = wrench[2 * k + 1] = Wrench{};
+    };
     const int n = c.size();
-#pragma omp parallel for schedule(static)
+    const bool check_overlap = overlap_limit < std::numeric_limits<double>::infinity();
+    int first_overlapping = n;
+#pragma omp parallel for schedule(static) reduction(min : first_overlapping)
     for (int k = 0; k < n; ++k) {
-        const int i = c.vertex_grain[k], j = c.edge_grain[k];
-        const Vec2& p = grains.world_vertex[c.vertex[k]];
+        const int i = vertex_grain[k], j = edge_grain[k];
+        const Vec2 p = grains.world_vertex[vertex[k]];
         const double ri = grains.radius[i], rj = grains.radius[j];
-        // Cheap rejection: the vertex is farther from j's centre than j's core can reach.
-        const double reach = grains.bound_radius[j] + ri + rj;
-        if ((p - grains.position[j]).squaredNorm() >= reach * reach) {
-            clear_contact(c, k);
-            continue;
-        }
-        const geometry::ClosestBoundaryPoint q = closest_core_point(grains, j, p, c.edge[k]);
-        c.edge[k] = q.edge;
+        // No bounding-circle rejection first: the broad phase keeps only pairs within the
+        // Verlet skin of touching, so it would almost never reject (measured: it cost more).
+        const geometry::ClosestBoundaryPoint q = closest_core_point(grains, j, p, edge[k]);
+        edge[k] = q.edge;
         const double overlap = ri + rj - q.distance;
         if (overlap <= 0.0) {
-            clear_contact(c, k);
+            clear(k);
             continue;
         }
+        if (check_overlap && guard_overlap(grains, j, p, q, ri + rj) > overlap_limit * (ri + rj))
+            first_overlapping = std::min(first_overlapping, k);
         const Vec2 point = 0.5 * (p + q.point) + 0.5 * (rj - ri) * q.normal;
-        const Vec2 vrel = point_velocity(grains, i, point) - point_velocity(grains, j, point);
-        const ContactParams& law_params = params[c.pair_params[k]];
+        const Vec2 vrel = grains.point_velocity(i, point) - grains.point_velocity(j, point);
+        const ContactParams& law_params = params[pair_params[k]];
         // The reduced mass only enters viscous damping; skip its division when there is none.
         double reduced_mass = 0.0;
         if (law_params.damping_ratio > 0.0) {
@@ -80,17 +130,19 @@ void contact_kernel(const Grains& grains, ContactList& c, const std::vector<Cont
             reduced_mass = mi * mj / (mi + mj);
         }
         const ContactKinematics<2> kin{q.normal, overlap, vrel, reduced_mass, dt};
-        const auto out = Law::evaluate(kin, law_params, c.spring[k]);
-        c.touching[k] = 1;
-        c.point[k] = point;
-        c.wrench[2 * k] = {out.force, cross(point - grains.position[i], out.force)};
-        c.wrench[2 * k + 1] = {-out.force, cross(point - grains.position[j], -out.force)};
+        const auto out = Law::evaluate(kin, law_params, spring[k]);
+        touching[k] = 1;
+        contact_point[k] = point;
+        wrench[2 * k] = {out.force, cross(point - grains.position[i], out.force)};
+        wrench[2 * k + 1] = {-out.force, cross(point - grains.position[j], -out.force)};
     }
+    return first_overlapping;
 }
 
 template <class Law>
 void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector<Platen>& platens,
                    double dt) {
+    const GrainView view(grains);
     const int n = c.size();
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < n; ++k) {
@@ -106,7 +158,7 @@ void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector
             continue;
         }
         const Vec2 point = p - (grains.radius[g] - 0.5 * overlap) * pl.normal;
-        const Vec2 vrel = point_velocity(grains, g, point) - pl.velocity;
+        const Vec2 vrel = view.point_velocity(g, point) - pl.velocity;
         const ContactKinematics<2> kin{pl.normal, overlap, vrel, grains.mass[g], dt};
         const auto out = Law::evaluate(kin, pl.params, c.spring[k]);
         c.touching[k] = 1;
@@ -119,51 +171,70 @@ void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector
 /// Bond kernel: strains at the two Gauss points, tractions from the law, breakage flag.
 /// `just_broken[b]` is set to 1 for bonds that break in this step (their force is zero).
 template <class Law>
-void bond_kernel(const Grains& grains, Bonds& b, const std::vector<BondParams>& params,
-                 std::vector<std::uint8_t>& just_broken) {
+void bond_kernel(const Grains& grain_arrays, Bonds& b, const std::vector<BondParams>& params,
+                 std::vector<std::uint8_t>& just_broken_flags) {
+    const GrainView grains(grain_arrays);
+    // Raw pointers for the same reason as GrainView (the flags are bytes).
+    const std::uint8_t* broken = b.broken.data();
+    std::uint8_t* just_broken = just_broken_flags.data();
+    const int* grain_a = b.grain_a.data();
+    const int* grain_b = b.grain_b.data();
+    const Vec2* normal_a = b.normal_a.data();
+    const Vec2* normal_b = b.normal_b.data();
+    const std::array<Vec2, 2>* anchor_a = b.anchor_a.data();
+    const std::array<Vec2, 2>* anchor_b = b.anchor_b.data();
+    const double* area = b.area.data();
+    const double* inverse_length0 = b.inverse_length0.data();
+    const int* pair_params = b.pair_params.data();
+    std::array<double, 2>* normal_strain = b.normal_strain.data();
+    std::array<double, 2>* tangential_strain = b.tangential_strain.data();
+    std::array<Vec2, 2>* bond_point = b.point.data();
+    std::array<Vec2, 2>* force = b.force.data();
+    Wrench* wrench = b.wrench.data();
     const int n = b.size();
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < n; ++k) {
         just_broken[k] = 0;
-        if (b.broken[k]) continue;
-        const int ia = b.grain_a[k], ib = b.grain_b[k];
+        if (broken[k]) continue;
+        const int ia = grain_a[k], ib = grain_b[k];
         // cos θ, sin θ of this step (World::update_world_vertices)
         const double ca = grains.rotation[ia].x(), sa = grains.rotation[ia].y();
         const double cb = grains.rotation[ib].x(), sb = grains.rotation[ib].y();
         const Vec2 normal =
-            (rotate(b.normal_a[k], ca, sa) - rotate(b.normal_b[k], cb, sb)).normalized();
+            (rotate(normal_a[k], ca, sa) - rotate(normal_b[k], cb, sb)).normalized();
         const Vec2 tangent = perp(normal);
         const double rest_gap = grains.radius[ia] + grains.radius[ib];
-        const double inverse_length0 = b.inverse_length0[k];
-        const BondParams& p = params[b.pair_params[k]];
+        const double inv_length0 = inverse_length0[k];
+        const double face_area = area[k];
+        const BondParams& p = params[pair_params[k]];
         double criterion = 0.0;
         double torque_a = 0.0, torque_b = 0.0;
         for (int q = 0; q < 2; ++q) {
-            const Vec2 pa = grains.position[ia] + rotate(b.anchor_a[k][q], ca, sa);
-            const Vec2 pb = grains.position[ib] + rotate(b.anchor_b[k][q], cb, sb);
+            const Vec2 pa = grains.position[ia] + rotate(anchor_a[k][q], ca, sa);
+            const Vec2 pb = grains.position[ib] + rotate(anchor_b[k][q], cb, sb);
             const Vec2 gap = pb - pa;
-            const double en = (gap.dot(normal) - rest_gap) * inverse_length0;
-            const double et = gap.dot(tangent) * inverse_length0;
+            const double en = (gap.dot(normal) - rest_gap) * inv_length0;
+            const double et = gap.dot(tangent) * inv_length0;
             const BondTraction t = Law::evaluate(en, et, p);
             criterion = std::max(criterion, t.criterion);
-            const Vec2 f = -0.5 * b.area[k] * (t.normal * normal + t.tangential * tangent);
+            const Vec2 f = -0.5 * face_area * (t.normal * normal + t.tangential * tangent);
             const Vec2 point = 0.5 * (pa + pb);
-            b.normal_strain[k][q] = en;
-            b.tangential_strain[k][q] = et;
-            b.point[k][q] = point;
-            b.force[k][q] = f;
+            normal_strain[k][q] = en;
+            tangential_strain[k][q] = et;
+            bond_point[k][q] = point;
+            force[k][q] = f;
             torque_a += cross(point - grains.position[ia], -f);
             torque_b += cross(point - grains.position[ib], f);
         }
         if (criterion > 1.0) {
             just_broken[k] = 1;
-            b.force[k] = {Vec2::Zero(), Vec2::Zero()};
-            b.wrench[2 * k] = b.wrench[2 * k + 1] = Wrench{};
+            force[k] = {Vec2::Zero(), Vec2::Zero()};
+            wrench[2 * k] = wrench[2 * k + 1] = Wrench{};
             continue;
         }
-        const Vec2 on_b = b.force[k][0] + b.force[k][1];
-        b.wrench[2 * k] = {-on_b, torque_a};
-        b.wrench[2 * k + 1] = {on_b, torque_b};
+        const Vec2 on_b = force[k][0] + force[k][1];
+        wrench[2 * k] = {-on_b, torque_a};
+        wrench[2 * k + 1] = {on_b, torque_b};
     }
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fmt/format.h>
+#include <limits>
 
 namespace thermodem::dem {
 
@@ -159,13 +160,19 @@ int World::contact_pair_params(int a, int b) const {
 //   3. contact forces (vertex–core pairs), 4. bond forces (+ breakage test),
 //   5. boundary forces (platens), 6. gather per grain in a fixed order, then in the same pass
 //   7. local damping + semi-implicit integration (prescribed DOFs follow their velocity),
-//   8. platens move, 9. breakage recorded as cracks, 10. numerical guards (every few steps).
+//   8. platens move, 9. breakage recorded as cracks, 10. numerical guards (every few steps;
+//   their overlap test is made by the contact kernel of that step, on its configuration).
 // A coupled run changes the sweep radii between steps (app/coupled_run.cpp).
 // ---------------------------------------------------------------------------------------------
 void World::step() {
     update_world_vertices();
     rebuild_contacts_if_needed();
-    contact_law_->contacts(grains_, contacts_, contact_params_, config_.time_step);
+    // The guard's overlap check rides on the contact kernel, on the steps the guard checks.
+    const GuardSettings& guard = guard_.settings();
+    const bool guarded = guard.enabled && (step_ + 1) % guard.check_interval == 0;
+    first_overlapping_contact_ = contact_law_->contacts(
+        grains_, contacts_, contact_params_, config_.time_step,
+        guarded ? guard.max_overlap : std::numeric_limits<double>::infinity());
     bond_law_->bonds(grains_, bonds_, bond_params_, just_broken_);
     contact_law_->platens(grains_, platen_contacts_, platens_, config_.time_step);
     gather_and_integrate();

@@ -13,6 +13,7 @@
 #include "dem/material.hpp"
 #include "dem/platen.hpp"
 #include "specimen/specimen_builder.hpp"
+#include <limits>
 
 #include <cmath>
 #include <limits>
@@ -97,6 +98,9 @@ class World {
     double time() const { return time_; }
     int broad_phase_rebuilds() const { return broad_phase_.rebuilds(); }
     int bonds_intact() const { return bonds_intact_; }
+    /// The lowest contact pair over the guard's overlap limit in the last step the guard
+    /// checks (found by the contact kernel), or the pair count when none is.
+    int first_overlapping_contact() const { return first_overlapping_contact_; }
 
   private:
     void update_world_vertices();
@@ -138,6 +142,7 @@ class World {
     double time_ = 0.0;
     bool contacts_dirty_ = true;
     Guard guard_;
+    int first_overlapping_contact_ = std::numeric_limits<int>::max();
 };
 
 } // namespace thermodem::dem

@@ -18,7 +18,18 @@ struct ClosestBoundaryPoint {
     Vec2 point = Vec2::Zero();  ///< closest boundary point (m)
     Vec2 normal = Vec2::Zero(); ///< unit vector from the boundary point toward p
     double distance = 0.0;      ///< |p − point| (m)
+    bool outside = false;       ///< p is certified to lie outside the polygon (by the walk)
 };
+
+/// True when p lies inside or on the convex polygon v[0..n-1] (counter-clockwise).
+inline bool polygon_contains(const Vec2* v, int n, const Vec2& p) {
+    for (int e = 0; e < n; ++e) {
+        const Vec2& a = v[e];
+        const Vec2& b = v[e + 1 == n ? 0 : e + 1];
+        if (cross(b - a, p - a) < 0.0) return false;
+    }
+    return true;
+}
 
 /// Walks from edge `start` toward the feature (edge interior or vertex) closest to p.
 /// Certifies the answer by the normal cone of the convex polygon: p − q is an outward normal
@@ -45,6 +56,7 @@ inline bool walk_to_closest_point(const Vec2* v, const double* inverse_length, i
             out.edge = e;
             out.point = a;
             out.normal = ap / out.distance;
+            out.outside = true;
             return true;
         }
         const Vec2 bp = p - b;
@@ -59,6 +71,7 @@ inline bool walk_to_closest_point(const Vec2* v, const double* inverse_length, i
             out.edge = e;
             out.point = b;
             out.normal = bp / out.distance;
+            out.outside = true;
             return true;
         }
         const double side = cross(ab, ap); // < 0: p on the outer side of edge e
@@ -67,6 +80,7 @@ inline bool walk_to_closest_point(const Vec2* v, const double* inverse_length, i
         out.normal = Vec2(ab.y(), -ab.x()) * inverse_length[e];
         out.distance = -side * inverse_length[e];
         out.point = p - out.distance * out.normal;
+        out.outside = true;
         return true;
     }
     return false;

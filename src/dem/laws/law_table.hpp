@@ -16,7 +16,9 @@ namespace thermodem::dem {
 
 struct ContactLawEntry {
     const char* keyword;
-    void (*contacts)(const Grains&, ContactList&, const std::vector<ContactParams>&, double dt);
+    /// Returns the first pair over the overlap limit (contact_kernel in dem/kernels.hpp).
+    int (*contacts)(const Grains&, ContactList&, const std::vector<ContactParams>&, double dt,
+                    double overlap_limit);
     void (*platens)(const Grains&, PlatenContactList&, const std::vector<Platen>&, double dt);
 };
 
