@@ -1,6 +1,7 @@
 // Template part of BroadPhase::rebuild (the pair parameter lookup is a callable).
 #pragma once
 
+#include "geometry/convex_closest_point.hpp"
 #include "geometry/distance.hpp"
 
 #include <algorithm>
@@ -33,9 +34,13 @@ void BroadPhase::rebuild(const Grains& grains, const std::vector<Platen>& platen
     std::vector<Candidate> found;
     const auto add_vertices = [&](int vg, int eg) {
         const double reach = grains.radius[vg] + grains.radius[eg] + skin_;
+        const int first = grains.vertex_begin[eg];
         for (int v = grains.vertex_begin[vg]; v < grains.vertex_begin[vg + 1]; ++v) {
-            const auto [dist, edge] = distance_to_core(grains, eg, grains.world_vertex[v]);
-            if (dist < reach)
+            const Vec2& p = grains.world_vertex[v];
+            const auto [dist, edge] = distance_to_core(grains, eg, p);
+            // A vertex inside the core is a candidate at any depth, so that the guard sees it.
+            if (dist < reach ||
+                geometry::polygon_contains(&grains.world_vertex[first], grains.vertex_count(eg), p))
                 found.push_back(
                     {(static_cast<std::uint64_t>(v) << 32) | static_cast<std::uint32_t>(eg), vg, eg,
                      v, edge});

@@ -6,7 +6,8 @@
 //  - step displacement |v| Δt ≤ max_step_displacement × (grain size = bound radius + r);
 //  - contact overlap δ = r_i + r_j − d ≤ max_overlap × (r_i + r_j), with δ = r_i + r_j + depth
 //    for a vertex inside the other core (by default 1: a vertex must not enter the other
-//    core, where the contact normal is no longer defined);
+//    core, where the contact normal is no longer defined); tested by the contact kernel of
+//    the checked step (dem::contact_kernel), which has just found each pair's closest point;
 //  - kinetic energy not growing by more than `energy_growth` between each of
 //    `energy_growth_checks` consecutive checks (the signature of an explicit-integration
 //    instability: it grows geometrically; loading and heating do not, once started).

@@ -65,7 +65,7 @@ inline geometry::ClosestBoundaryPoint closest_core_point(const GrainView& grains
     return q;
 }
 
-/// The guard's overlap of a touching vertex p against grain j's core, whose closest boundary
+/// The guard's overlap of a vertex p against grain j's core, whose closest boundary
 /// point is q: r_i + r_j − d outside the core, r_i + r_j + d inside it (deeper than any distance
 /// to the boundary says). Only a point the walk could not certify can be inside.
 inline double guard_overlap(const GrainView& grains, int j, const Vec2& p,
@@ -113,13 +113,14 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
         // Verlet skin of touching, so it would almost never reject (measured: it cost more).
         const geometry::ClosestBoundaryPoint q = closest_core_point(grains, j, p, edge[k]);
         edge[k] = q.edge;
+        // Before the touching test: a vertex deeper inside than r_i + r_j does not touch.
+        if (check_overlap && guard_overlap(grains, j, p, q, ri + rj) > overlap_limit * (ri + rj))
+            first_overlapping = std::min(first_overlapping, k);
         const double overlap = ri + rj - q.distance;
         if (overlap <= 0.0) {
             clear(k);
             continue;
         }
-        if (check_overlap && guard_overlap(grains, j, p, q, ri + rj) > overlap_limit * (ri + rj))
-            first_overlapping = std::min(first_overlapping, k);
         const Vec2 point = 0.5 * (p + q.point) + 0.5 * (rj - ri) * q.normal;
         const Vec2 vrel = grains.point_velocity(i, point) - grains.point_velocity(j, point);
         const ContactParams& law_params = params[pair_params[k]];

@@ -37,14 +37,13 @@ inline Columns read_columns(const std::string& path) {
 }
 
 struct RunFolder {
-    std::string dir;
     nlohmann::json summary;
     Columns history;
     Columns profiles;
 };
 
 /// Writes `scenario_text` to DIR/scenario.toml under the test temp folder, runs it with
-/// figures off and reads summary.json, history.csv and profiles.csv.
+/// figures off, reads summary.json, history.csv and profiles.csv and removes the folder.
 inline RunFolder run_coupled_scenario(const std::string& name, const std::string& scenario_text) {
     namespace fs = std::filesystem;
     // one folder per process: two test runs (release, sanitizer) may run at the same time
@@ -57,10 +56,10 @@ inline RunFolder run_coupled_scenario(const std::string& name, const std::string
     const fs::path out = dir / "run";
     app::run_coupled(io::load_scenario(file.string()), {out.string(), 0, false, false});
     RunFolder r;
-    r.dir = out.string();
     std::ifstream(out / "summary.json") >> r.summary;
     r.history = read_columns((out / "history.csv").string());
     r.profiles = read_columns((out / "profiles.csv").string());
+    fs::remove_all(dir);
     return r;
 }
 

@@ -113,7 +113,9 @@ dem::World prepared_world(const std::string& name, const std::string& text) {
         (std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".toml"))
             .string();
     std::ofstream(path) << text;
-    return std::move(*app::prepare_world(io::load_scenario(path)).world);
+    dem::World world = std::move(*app::prepare_world(io::load_scenario(path)).world);
+    std::filesystem::remove(path);
+    return world;
 }
 
 } // namespace

@@ -52,6 +52,17 @@ TEST(Guard, OverlapBeyondTheSweepRadiiStopsTheRun) {
     EXPECT_NE(m.find("overlap by"), std::string::npos) << m;
 }
 
+// A vertex deeper inside the other core than r_a + r_b is no longer "touching" (its distance
+// to the boundary exceeds the sweep radii): the broad phase keeps it and the guard still
+// reports it, at the first checked step.
+TEST(Guard, AVertexDeepInsideTheOtherCoreStopsTheRun) {
+    dem::World w = pair(0.01);                    // cores 0.1 m apart, r_a + r_b = 0.02 m
+    thermodem::testing::shift(w, 1, {-0.5, 0.3}); // a vertex of each 0.3 m deep in the other
+    const std::string m = failure_of(w, 10);
+    EXPECT_NE(m.find("step 10: grains"), std::string::npos) << m;
+    EXPECT_NE(m.find("overlap by 0.32"), std::string::npos) << m; // r_a + r_b + depth
+}
+
 TEST(Guard, ARestingPairPassesEveryCheck) {
     dem::World w = pair(0.01);
     EXPECT_EQ(failure_of(w, 200), "");

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 using namespace thermodem;
 namespace fs = std::filesystem;
@@ -61,13 +62,18 @@ figures = false
                     fmt::arg("t", t), fmt::arg("nx", nx), fmt::arg("ny", ny), fmt::arg("h", h),
                     fmt::arg("r", r), fmt::arg("kn", kn), fmt::arg("mn", mn), fmt::arg("kp", kp),
                     fmt::arg("speed", speed));
-    const fs::path dir = fs::temp_directory_path() / ("thermodem_qs_" + name);
+    // one folder per process (a release and a sanitizer test run may overlap), removed after
+    const fs::path dir =
+        fs::temp_directory_path() / ("thermodem_qs_" + name + "_" + std::to_string(getpid()));
+    fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path file = dir / "scenario.toml";
     std::ofstream(file) << text;
     const io::Scenario sc = io::load_scenario(file.string());
     EXPECT_EQ(app::run_scenario(sc, {(dir / "out").string(), 0, false, false}), 0);
-    return nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
+    nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
+    fs::remove_all(dir);
+    return summary;
 }
 
 } // namespace
