@@ -30,7 +30,6 @@ struct GrainView {
     const Vec2* velocity;
     const double* angular_velocity;
     const double* radius;
-    const double* bound_radius;
     const double* mass;
     const int* vertex_begin;
     const Vec2* world_vertex;
@@ -39,8 +38,7 @@ struct GrainView {
 
     explicit GrainView(const Grains& g)
         : position(g.position.data()), velocity(g.velocity.data()),
-          angular_velocity(g.angular_velocity.data()), radius(g.radius.data()),
-          bound_radius(g.bound_radius.data()), mass(g.mass.data()),
+          angular_velocity(g.angular_velocity.data()), radius(g.radius.data()), mass(g.mass.data()),
           vertex_begin(g.vertex_begin.data()), world_vertex(g.world_vertex.data()),
           edge_inverse_length(g.edge_inverse_length.data()), rotation(g.rotation.data()) {}
 
@@ -110,7 +108,7 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
         const Vec2 p = grains.world_vertex[vertex[k]];
         const double ri = grains.radius[i], rj = grains.radius[j];
         // No bounding-circle rejection first: the broad phase keeps only pairs within the
-        // Verlet skin of touching, so it would almost never reject (measured: it cost more).
+        // Verlet skin of touching (or inside), so it would hardly ever reject.
         const geometry::ClosestBoundaryPoint q = closest_core_point(grains, j, p, edge[k]);
         edge[k] = q.edge;
         // Before the touching test: a vertex deeper inside than r_i + r_j does not touch.
