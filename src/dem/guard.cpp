@@ -1,9 +1,8 @@
 #include "dem/guard.hpp"
 
 #include "common/errors.hpp"
+#include "dem/kernels.hpp"
 #include "dem/world.hpp"
-#include "geometry/convex_closest_point.hpp"
-#include "geometry/distance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,12 +14,6 @@ namespace {
 
 bool finite(const Vec2& v) {
     return std::isfinite(v.x()) && std::isfinite(v.y());
-}
-
-/// True when p lies inside the convex core of grain g (counter-clockwise vertices).
-bool inside_core(const Grains& g, int grain, const Vec2& p) {
-    const int first = g.vertex_begin[grain];
-    return geometry::polygon_contains(&g.world_vertex[first], g.vertex_count(grain), p);
 }
 
 } // namespace
@@ -56,22 +49,6 @@ const char* non_finite_quantity(const Grains& g, int i) {
                                                    : nullptr;
 }
 
-/// Overlap of touching pair k: r_a + r_b − d, or r_a + r_b + d when the vertex is inside the
-/// other core (deeper than any distance to its edges says).
-double pair_overlap(const Grains& g, const ContactList& c, int k) {
-    const int a = c.vertex_grain[k], b = c.edge_grain[k];
-    const Vec2& p = g.world_vertex[c.vertex[k]];
-    const Vec2& e0 = g.world_vertex[c.edge[k]];
-    const Vec2& e1 = g.world_vertex[g.next_vertex(b, c.edge[k])];
-    Vec2 closest;
-    double s;
-    const double d = std::sqrt(geometry::point_segment_squared(p, e0, e1, closest, s));
-    const double reach = g.radius[a] + g.radius[b];
-    // On the outer side of one edge's line means outside the convex core: no full test.
-    const bool outside = cross(e1 - e0, p - e0) < 0.0;
-    return !outside && inside_core(g, b, p) ? reach + d : reach - d;
-}
-
 } // namespace
 
 void Guard::check_finite(const World& world) const {
@@ -100,8 +77,8 @@ void Guard::check_displacement(const World& world) const {
 }
 
 // The pairs were tested by this step's contact kernel (World::step passes it the limit); the
-// world vertices and radii are still those it saw, so the reported overlap is the one it found
-// over the limit (up to which edge the depth is measured from).
+// world vertices, radii and closest edges are still those it saw, so the overlap reported is
+// the one it found over the limit.
 void Guard::check_overlap(const World& world) const {
     const Grains& g = world.grains();
     const ContactList& c = world.contacts();
@@ -112,7 +89,7 @@ void Guard::check_overlap(const World& world) const {
             "step {}: grains {} and {} overlap by {:.4g} m, more than {:g} x (r_a + r_b) = "
             "{:.4g} m: a vertex is entering the other core (stiffer contacts, a smaller time "
             "step or a larger sweep radius)",
-            world.step_count(), c.vertex_grain[k], c.edge_grain[k], pair_overlap(g, c, k),
+            world.step_count(), c.vertex_grain[k], c.edge_grain[k], contact_guard_overlap(g, c, k),
             settings_.max_overlap, settings_.max_overlap * reach));
     }
 }

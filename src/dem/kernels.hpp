@@ -74,6 +74,16 @@ inline double guard_overlap(const GrainView& grains, int j, const Vec2& p,
     return inside ? reach + q.distance : reach - q.distance;
 }
 
+/// guard_overlap of pair k as the contact kernel saw it (before the next step's world-vertex
+/// update, starting from the closest edge it found), for the guard's message.
+inline double contact_guard_overlap(const Grains& grain_arrays, const ContactList& c, int k) {
+    const GrainView grains(grain_arrays);
+    const int i = c.vertex_grain[k], j = c.edge_grain[k];
+    const Vec2 p = grains.world_vertex[c.vertex[k]];
+    const double reach = grains.radius[i] + grains.radius[j];
+    return guard_overlap(grains, j, p, closest_core_point(grains, j, p, c.edge[k]), reach);
+}
+
 /// Contact kernel. Also the guard's overlap check (Guard::check_overlap) on the steps it checks,
 /// where `overlap_limit` is finite: returns the lowest pair index whose overlap exceeds
 /// overlap_limit × (r_i + r_j), counting a vertex inside the other core as r_i + r_j + depth,

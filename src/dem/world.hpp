@@ -13,7 +13,6 @@
 #include "dem/material.hpp"
 #include "dem/platen.hpp"
 #include "specimen/specimen_builder.hpp"
-#include <limits>
 
 #include <cmath>
 #include <limits>
