@@ -109,6 +109,15 @@ void report(benchmark::State& state, const dem::World& world) {
     for (std::uint8_t t : world.contacts().touching)
         touching += t;
     state.counters["contacts_touching"] = touching;
+    // Pairs the next step skips as apart unless the grains move (ContactList::apart_until).
+    const dem::ContactList& c = world.contacts();
+    const dem::Grains& g = world.grains();
+    int apart = 0;
+    for (int k = 0; k < c.size(); ++k) {
+        const int i = c.vertex_grain[k], j = c.edge_grain[k];
+        apart += g.travel[i] + g.travel[j] + g.radius[i] + g.radius[j] < c.apart_until[k];
+    }
+    state.counters["candidates_apart"] = apart;
     state.counters["bonds_intact"] = world.bonds_intact();
     state.counters["us_per_grain_step"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * world.grains().size() * 1e-6,

@@ -3,6 +3,7 @@
 #include "dem/index_csr.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace thermodem::dem {
 
@@ -10,6 +11,7 @@ void ContactList::resize(int n) {
     for (auto* v : {&vertex_grain, &edge_grain, &vertex, &edge, &pair_params})
         v->resize(n);
     spring.assign(n, Vec2::Zero());
+    apart_until.assign(n, -std::numeric_limits<double>::infinity());
     touching.assign(n, 0);
     point.assign(n, Vec2::Zero());
     wrench.assign(2 * static_cast<std::size_t>(n), Wrench{});

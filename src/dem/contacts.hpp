@@ -22,6 +22,11 @@ struct ContactList {
     std::vector<int> edge;        ///< closest edge of edge_grain this step (global start vertex)
     std::vector<int> pair_params; ///< index into the contact parameter table
     std::vector<Vec2> spring;     ///< tangential spring displacement ξ (m), history
+    /// The pair cannot touch while travel_i + travel_j + r_i + r_j stays below this (m): set
+    /// when it was found apart, to the travels then plus the distance; −∞ (never skipped)
+    /// after a rebuild. The contact kernel skips the pair meanwhile: evaluating it would give
+    /// no force either, but would move `edge` on, so checkpoints keep this too.
+    std::vector<double> apart_until;
 
     // per-step results (zero when not touching)
     std::vector<std::uint8_t> touching;

@@ -43,6 +43,10 @@ struct Grains {
     std::vector<double> edge_inverse_length; ///< 1/|edge| of the core edge from each vertex (1/m)
     std::vector<Vec2> world_vertex; ///< core vertices in the world frame, updated each step
     std::vector<Vec2> rotation;     ///< (cos θ, sin θ) per grain, updated with world_vertex
+    /// Sum over the world-vertex updates of the largest displacement of a core vertex (m): a
+    /// bound on how far any point of the core has moved since an earlier update (the motion
+    /// is rigid, so no core point moves farther than the farthest vertex).
+    std::vector<double> travel;
 
     int size() const { return static_cast<int>(position.size()); }
     int vertex_count(int g) const { return vertex_begin[g + 1] - vertex_begin[g]; }

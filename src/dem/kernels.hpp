@@ -35,12 +35,14 @@ struct GrainView {
     const Vec2* world_vertex;
     const double* edge_inverse_length;
     const Vec2* rotation;
+    const double* travel;
 
     explicit GrainView(const Grains& g)
         : position(g.position.data()), velocity(g.velocity.data()),
           angular_velocity(g.angular_velocity.data()), radius(g.radius.data()), mass(g.mass.data()),
           vertex_begin(g.vertex_begin.data()), world_vertex(g.world_vertex.data()),
-          edge_inverse_length(g.edge_inverse_length.data()), rotation(g.rotation.data()) {}
+          edge_inverse_length(g.edge_inverse_length.data()), rotation(g.rotation.data()),
+          travel(g.travel.data()) {}
 
     /// Velocity of grain i's material point at p (m/s).
     Vec2 point_velocity(int i, const Vec2& p) const {
@@ -99,6 +101,7 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
     const int* pair_params = c.pair_params.data();
     int* edge = c.edge.data();
     Vec2* spring = c.spring.data();
+    double* apart_until = c.apart_until.data();
     std::uint8_t* touching = c.touching.data();
     Vec2* contact_point = c.point.data();
     Wrench* wrench = c.wrench.data();
@@ -115,8 +118,13 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
 #pragma omp parallel for schedule(static) reduction(min : first_overlapping)
     for (int k = 0; k < n; ++k) {
         const int i = vertex_grain[k], j = edge_grain[k];
-        const Vec2 p = grains.world_vertex[vertex[k]];
         const double ri = grains.radius[i], rj = grains.radius[j];
+        // A pair found apart by d − (r_i + r_j) cannot touch before the two grains have
+        // travelled that far between them: skip it (it stays cleared, as evaluating it would
+        // leave it). The guard's overlap of such a pair is negative as well.
+        const double travel = grains.travel[i] + grains.travel[j];
+        if (travel + ri + rj < apart_until[k]) continue;
+        const Vec2 p = grains.world_vertex[vertex[k]];
         // No bounding-circle rejection first: the broad phase keeps only pairs within the
         // Verlet skin of touching (or inside), so it would hardly ever reject.
         const geometry::ClosestBoundaryPoint q = closest_core_point(grains, j, p, edge[k]);
@@ -127,6 +135,9 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
         const double overlap = ri + rj - q.distance;
         if (overlap <= 0.0) {
             clear(k);
+            // Only a distance the walk certified as outside the core bounds the approach. The
+            // factor keeps the bound safe from rounding in the sums (relative 1e-16).
+            if (q.outside) apart_until[k] = (1.0 - 1e-9) * (travel + q.distance);
             continue;
         }
         const Vec2 point = 0.5 * (p + q.point) + 0.5 * (rj - ri) * q.normal;

@@ -4,6 +4,7 @@
 #include "dem/laws/local_damping.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <limits>
 
@@ -78,6 +79,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
     }
     grains_.world_vertex = grains_.local_vertex;
     grains_.rotation.assign(grains_.size(), Vec2(1.0, 0.0));
+    grains_.travel.assign(grains_.size(), 0.0);
     update_world_vertices(); // angle 0: body frame + centre, valid before the first step
 
     const double gauss = 0.5 / std::sqrt(3.0); // Gauss points at s = ±L/(2√3) from the midpoint
@@ -189,8 +191,13 @@ void World::update_world_vertices() {
     for (int g = 0; g < n; ++g) {
         const double c = std::cos(grains_.angle[g]), s = std::sin(grains_.angle[g]);
         grains_.rotation[g] = Vec2(c, s);
-        for (int v = grains_.vertex_begin[g]; v < grains_.vertex_begin[g + 1]; ++v)
-            grains_.world_vertex[v] = grains_.position[g] + rotate(grains_.local_vertex[v], c, s);
+        double moved2 = 0.0; // largest squared vertex displacement (m²)
+        for (int v = grains_.vertex_begin[g]; v < grains_.vertex_begin[g + 1]; ++v) {
+            const Vec2 w = grains_.position[g] + rotate(grains_.local_vertex[v], c, s);
+            moved2 = std::max(moved2, (w - grains_.world_vertex[v]).squaredNorm());
+            grains_.world_vertex[v] = w;
+        }
+        grains_.travel[g] += std::sqrt(moved2);
     }
 }
 
@@ -341,8 +348,9 @@ namespace thermodem::dem {
 
 // ---------------------------------------------------------------------------------------------
 // Checkpoints. The saved state is everything the next steps read: the grains' state, the
-// bonds' broken flags, the candidate lists with their tangential springs (the gather lists
-// are rebuilt from them), the broad phase's references (they decide the next rebuild), the
+// bonds' broken flags, the candidate lists with their tangential springs and skip bounds (the
+// gather lists are rebuilt from them), the world vertices and travels the next step's skip
+// test starts from, the broad phase's references (they decide the next rebuild), the
 // platens, the cracks and the counters. Per-step results are recomputed by the next step.
 // ---------------------------------------------------------------------------------------------
 void World::save(StateSink& sink) const {
@@ -356,6 +364,10 @@ void World::save(StateSink& sink) const {
     sink.put("grains/prescribed_velocity", flatten(g.prescribed_velocity));
     sink.put("grains/prescribed_angular_velocity", g.prescribed_angular_velocity);
     sink.put("grains/dof_mask", widen(g.dof_mask));
+    // The contact kernel's skip state (ContactList::apart_until): the next step's travel is
+    // measured from these world vertices, so a resumed run skips the same pairs.
+    sink.put("grains/world_vertex", flatten(g.world_vertex));
+    sink.put("grains/travel", g.travel);
     sink.put("bonds/broken", widen(bonds_.broken));
     const ContactList& c = contacts_;
     sink.put("contacts/vertex_grain", widen(c.vertex_grain));
@@ -364,6 +376,7 @@ void World::save(StateSink& sink) const {
     sink.put("contacts/edge", widen(c.edge));
     sink.put("contacts/pair_params", widen(c.pair_params));
     sink.put("contacts/spring", flatten(c.spring));
+    sink.put("contacts/apart_until", c.apart_until);
     sink.put("contacts/touching", widen(c.touching));
     const PlatenContactList& p = platen_contacts_;
     sink.put("platen_contacts/grain", widen(p.grain));
@@ -417,6 +430,7 @@ void World::restore(StateSource& source) {
     c.edge = narrow<int>(source.integers("contacts/edge", nc));
     c.pair_params = narrow<int>(source.integers("contacts/pair_params", nc));
     c.spring = unflatten(source.doubles("contacts/spring", 2 * nc));
+    c.apart_until = source.doubles("contacts/apart_until", nc);
     c.touching = narrow<std::uint8_t>(source.integers("contacts/touching", nc));
     PlatenContactList& p = platen_contacts_;
     const std::vector<std::int64_t> pv = source.integers("platen_contacts/vertex");
@@ -458,7 +472,10 @@ void World::restore(StateSource& source) {
     time_ = time[0];
     config_.time_step = time[1];
     guard_.set_state(source.doubles("world/guard", 2));
-    update_world_vertices();
+    update_world_vertices(); // the rotations; then the saved vertices the travels start from
+    const long nv = static_cast<long>(g.world_vertex.size());
+    g.world_vertex = unflatten(source.doubles("grains/world_vertex", 2 * nv));
+    g.travel = source.doubles("grains/travel", n);
     build_gather_lists();
 }
 

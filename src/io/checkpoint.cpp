@@ -11,8 +11,9 @@ namespace thermodem::io {
 
 namespace {
 
-constexpr std::int64_t kFormatVersion = 3; // 2: cracks carry the borehole temperature;
-                                           // 3: bonds in grain order (specimen builder)
+constexpr std::int64_t kFormatVersion = 4; // 2: cracks carry the borehole temperature;
+                                           // 3: bonds in grain order (specimen builder);
+                                           // 4: world vertices, travels, contact skip bounds
 
 /// HDF5 error printing off for the lifetime of the object (errors become exceptions).
 struct QuietHdf5 {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <gtest/gtest.h>
+#include <map>
 
 using namespace thermodem;
 using namespace thermodem::testing;
@@ -130,4 +131,116 @@ TEST(TwoGrainContact, UndampedElasticCollisionConservesEnergy) {
     // Equal masses, head-on: the velocities are exchanged.
     EXPECT_NEAR(w.grains().velocity[1].x(), 0.5, 1e-3 * 0.5);
     EXPECT_NEAR(w.grains().velocity[0].x(), 0.0, 1e-3 * 0.5);
+}
+
+// The contact kernel skips a pair found apart until the two grains have travelled the gap
+// (ContactList::apart_until): these check that no contact is missed or late because of it.
+
+TEST(SkippedApartPairs, AnApproachingGrainTouchesAtTheFirstStepItsGapCloses) {
+    // B's lower face starts g above A's reach and is driven down by v Δt per step: the kernel
+    // of step k sees the gap g − k v Δt, so the first touching step is k = ⌊g/(v Δt)⌋ + 1.
+    const double gap = 3.0005e-3, v = 1.0;
+    dem::World w = squares(0.25, -gap);
+    ASSERT_LT(gap, w.config().verlet_skin); // a candidate pair from the start
+    w.prescribe(0, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation, Vec2::Zero(),
+                0.0);
+    w.prescribe(1, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation, Vec2(0, -v), 0.0);
+    const double dt = w.config().time_step;
+    const int first_touch = static_cast<int>(std::floor(gap / (v * dt))) + 1;
+    int skippable_steps = 0;
+    for (int k = 0; k < first_touch; ++k) {
+        w.step();
+        ASSERT_EQ(touching(w), 0) << "step " << k;
+        for (double bound : w.contacts().apart_until)
+            skippable_steps += std::isfinite(bound);
+    }
+    EXPECT_GT(skippable_steps, first_touch); // the pairs were skipped on the way
+    w.step();
+    EXPECT_EQ(touching(w), 2);
+    const double overlap = first_touch * v * dt - gap;
+    EXPECT_NEAR(w.grains().force[1].y(), 2 * kn * overlap, 1e-6 * kn * overlap);
+}
+
+TEST(SkippedApartPairs, AJumpAnAngleOrAGrowthOutsideTheIntegratorIsSeen) {
+    // Apart by g, skipped; then brought into overlap δ in one go, without the integrator, and
+    // by less than half the Verlet skin (no rebuild, which would reset the skip bounds).
+    const double gap = 1e-3, delta = 5e-4;
+    const auto skipped_squares = [&] {
+        dem::World w = squares(0.25, -gap);
+        w.step();
+        w.step();
+        EXPECT_EQ(touching(w), 0);
+        int skippable = 0;
+        for (double bound : w.contacts().apart_until)
+            skippable += std::isfinite(bound);
+        EXPECT_GT(skippable, 0);
+        return w;
+    };
+    const auto step_without_rebuild = [](dem::World& w) {
+        const int rebuilds = w.broad_phase_rebuilds();
+        w.step();
+        EXPECT_EQ(w.broad_phase_rebuilds(), rebuilds);
+    };
+    dem::World jumped = skipped_squares();
+    shift(jumped, 1, {0, -(gap + delta)});
+    step_without_rebuild(jumped);
+    EXPECT_EQ(touching(jumped), 2);
+    EXPECT_NEAR(jumped.grains().force[1].y(), 2 * kn * delta, 1e-6 * kn * delta);
+
+    dem::World grown = skipped_squares(); // thermal expansion: both sweep radii grow
+    for (double& radius : grown.grains().radius)
+        radius += 0.5 * (gap + delta);
+    step_without_rebuild(grown);
+    EXPECT_EQ(touching(grown), 2);
+    EXPECT_NEAR(grown.grains().force[1].y(), 2 * kn * delta, 1e-6 * kn * delta);
+
+    // B turned about its centre: its lower-left corner dips by (sin θ + cos θ − 1)/2 ≈ g + δ.
+    dem::World turned = skipped_squares();
+    turned.grains().angle[1] = 0.00302;
+    step_without_rebuild(turned);
+    EXPECT_EQ(touching(turned), 1);
+    EXPECT_GT(turned.grains().force[1].y(), 0.0);
+}
+
+namespace {
+/// A state store in memory, for a checkpoint round trip without a file.
+struct MemoryState : StateSink, StateSource {
+    std::map<std::string, std::vector<double>> reals;
+    std::map<std::string, std::vector<std::int64_t>> integer_arrays;
+    void put(const std::string& name, const std::vector<double>& v) override { reals[name] = v; }
+    void put(const std::string& name, const std::vector<std::int64_t>& v) override {
+        integer_arrays[name] = v;
+    }
+    std::vector<double> doubles(const std::string& name, long) override { return reals.at(name); }
+    std::vector<std::int64_t> integers(const std::string& name, long) override {
+        return integer_arrays.at(name);
+    }
+};
+} // namespace
+
+TEST(SkippedApartPairs, ARestoredWorldSkipsTheSamePairs) {
+    // B sinks onto A; saved half-way, while its pairs are skipped. The restored copy must go on
+    // exactly as the original: same skip bounds, same closest edges, same forces.
+    const auto sinking = [] {
+        dem::World w = squares(0.25, -3e-3);
+        w.prescribe(1, dem::kPrescribeX | dem::kPrescribeY | dem::kPrescribeRotation,
+                    Vec2(0.02, -1.0), 0.3);
+        return w;
+    };
+    dem::World original = sinking();
+    for (int k = 0; k < 1500; ++k)
+        original.step();
+    MemoryState checkpoint;
+    original.save(checkpoint);
+    dem::World restored = sinking();
+    restored.restore(checkpoint);
+    for (int k = 0; k < 3000; ++k) {
+        original.step();
+        restored.step();
+        const dem::ContactList &a = original.contacts(), &b = restored.contacts();
+        ASSERT_EQ(a.apart_until, b.apart_until) << "step " << k;
+        ASSERT_EQ(a.edge, b.edge) << "step " << k;
+        ASSERT_EQ(original.grains().force, restored.grains().force) << "step " << k;
+    }
+    EXPECT_GT(touching(original), 0); // it got there
 }
