@@ -9,6 +9,7 @@
 // DemStepScaling/expanded/grains:N: about N grains (10^3 to 10^6), loaded by a 1% growth of
 // every sweep radius instead (set-up independent of the disc's size; one thread).
 #include "common/random.hpp"
+#include "dem/kernels.hpp"
 #include "dem/time_step.hpp"
 #include "dem/world.hpp"
 #include "specimen/gmsh_mesher.hpp"
@@ -115,7 +116,8 @@ void report(benchmark::State& state, const dem::World& world) {
     int apart = 0;
     for (int k = 0; k < c.size(); ++k) {
         const int i = c.vertex_grain[k], j = c.edge_grain[k];
-        apart += g.travel[i] + g.travel[j] + g.radius[i] + g.radius[j] < c.apart_until[k];
+        apart +=
+            dem::still_apart(g.travel[i] + g.travel[j], g.radius[i], g.radius[j], c.apart_until[k]);
     }
     state.counters["candidates_apart"] = apart;
     state.counters["bonds_intact"] = world.bonds_intact();

@@ -86,6 +86,12 @@ inline double contact_guard_overlap(const Grains& grain_arrays, const ContactLis
     return guard_overlap(grains, j, p, closest_core_point(grains, j, p, c.edge[k]), reach);
 }
 
+/// True while a pair found apart cannot touch yet: `travel` (the sum of its two grains'
+/// travels) plus the current sweep radii is still below its bound (ContactList::apart_until).
+inline bool still_apart(double travel, double ri, double rj, double apart_until) {
+    return travel + ri + rj < apart_until;
+}
+
 /// Contact kernel. Also the guard's overlap check (Guard::check_overlap) on the steps it checks,
 /// where `overlap_limit` is finite: returns the lowest pair index whose overlap exceeds
 /// overlap_limit × (r_i + r_j), counting a vertex inside the other core as r_i + r_j + depth,
@@ -123,7 +129,7 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
         // travelled that far between them: skip it (it stays cleared, as evaluating it would
         // leave it). The guard's overlap of such a pair is negative as well.
         const double travel = grains.travel[i] + grains.travel[j];
-        if (travel + ri + rj < apart_until[k]) continue;
+        if (still_apart(travel, ri, rj, apart_until[k])) continue;
         const Vec2 p = grains.world_vertex[vertex[k]];
         // No bounding-circle rejection first: the broad phase keeps only pairs within the
         // Verlet skin of touching (or inside), so it would hardly ever reject.

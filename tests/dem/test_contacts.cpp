@@ -30,6 +30,14 @@ int touching(const dem::World& w) {
         n += w.contacts().touching[c];
     return n;
 }
+
+/// Pairs that carry a skip bound (found apart since the last rebuild).
+int with_skip_bound(const dem::World& w) {
+    int n = 0;
+    for (double bound : w.contacts().apart_until)
+        n += std::isfinite(bound);
+    return n;
+}
 } // namespace
 
 TEST(TwoGrainContact, VertexOnEdgeGivesKnTimesOverlap) {
@@ -151,8 +159,7 @@ TEST(SkippedApartPairs, AnApproachingGrainTouchesAtTheFirstStepItsGapCloses) {
     for (int k = 0; k < first_touch; ++k) {
         w.step();
         ASSERT_EQ(touching(w), 0) << "step " << k;
-        for (double bound : w.contacts().apart_until)
-            skippable_steps += std::isfinite(bound);
+        skippable_steps += with_skip_bound(w);
     }
     EXPECT_GT(skippable_steps, first_touch); // the pairs were skipped on the way
     w.step();
@@ -170,10 +177,7 @@ TEST(SkippedApartPairs, AJumpAnAngleOrAGrowthOutsideTheIntegratorIsSeen) {
         w.step();
         w.step();
         EXPECT_EQ(touching(w), 0);
-        int skippable = 0;
-        for (double bound : w.contacts().apart_until)
-            skippable += std::isfinite(bound);
-        EXPECT_GT(skippable, 0);
+        EXPECT_GT(with_skip_bound(w), 0);
         return w;
     };
     const auto step_without_rebuild = [](dem::World& w) {
