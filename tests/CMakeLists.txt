@@ -26,8 +26,10 @@ thermodem_unit_test(test_measure measure/test_crack_analysis.cpp)
 
 # Physics tests: longer quasi-static runs (label "physics"), release build only.
 add_executable(test_physics dem/test_quasi_static.cpp lbm/test_heat_lattice.cpp
-               coupling/test_coupled_benchmarks.cpp)
+               coupling/test_coupled_benchmarks.cpp coupling/test_thermal_expansion.cpp)
 target_link_libraries(test_physics PRIVATE thermodem_core GTest::gtest_main)
+target_compile_definitions(test_physics PRIVATE
+                           THERMODEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_include_directories(test_physics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(test_physics PROPERTIES LABELS physics ENVIRONMENT ${THERMODEM_TEST_ENV}
                     DISCOVERY_TIMEOUT 60)

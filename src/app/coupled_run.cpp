@@ -179,9 +179,10 @@ class ProfileTable {
         for (int i = 0; i < g.size(); ++i) {
             if (g.dof_mask[i] != dem::kFree) continue; // held grains miss their reaction
             const int b = bin_of_[i];
-            area[b] += g.cell_area[i];
-            temperature[b] += g.cell_area[i] * g.temperature[i];
-            stress[b] += g.cell_area[i] * sigma[i];
+            const double a = measure::current_cell_area(g, i);
+            area[b] += a;
+            temperature[b] += a * g.temperature[i];
+            stress[b] += a * sigma[i];
             ++count[b];
         }
         const double width = (upper_.x() - lower_.x()) / bins_;
@@ -263,8 +264,8 @@ class CoupledRun {
             resume_from_checkpoint();
         } else {
             driver_.advance_to(0.0, world_.grains());
-            coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
-                                              driver_.reference_temperature());
+            coupling::apply_thermal_expansion(world_, driver_.reference_temperature(),
+                                              sc_.coupling->expansion);
             world_.step(); // fills the contact lists and the forces of the reference state
             if (sc_.modulus_probe) probe_ = probe_modulus();
             out_.history_header(columns());
@@ -383,41 +384,64 @@ class CoupledRun {
         return c;
     }
 
-    /// Length the probe strain refers to: from the moving group's centre to the centre of the
-    /// other groups held along the same axis (the constrained length of the specimen), or
-    /// the specimen's extent when no other group is held.
-    double probe_length(const io::ModulusProbeSpec& p) const {
-        const double moving = group_centre(prepared_.groups.at(p.moving_group), p.axis);
+    /// The grains of the groups other than `p.moving_group` whose [[boundary]] holds them along
+    /// the probe's axis.
+    std::vector<int> probe_held_grains(const io::ModulusProbeSpec& p) const {
         std::vector<int> held;
         for (const auto& b : sc_.boundaries)
             if (b.group != p.moving_group && (p.axis == 0 ? b.velocity_x : b.velocity_y))
                 for (int g : prepared_.groups.at(b.group))
                     held.push_back(g);
-        if (held.empty()) return prepared_.upper[p.axis] - prepared_.lower[p.axis];
-        return std::abs(moving - group_centre(held, p.axis));
+        std::sort(held.begin(), held.end());
+        held.erase(std::unique(held.begin(), held.end()), held.end());
+        return held;
     }
 
-    /// Elastic compression of the same specimen by moving one boundary group: E = σ / ε with
-    /// σ the group's reaction over the specimen's cross-section (width × thickness).
+    /// Elastic compression of the same specimen by its held boundary grains: E = σ / ε with σ
+    /// the moving group's reaction over the specimen's cross-section (width × thickness). Every
+    /// held grain (the moving group and the other groups held along the axis) is moved toward
+    /// the midpoint c of the two groups' centres by ε (X − c): the homogeneous compression ε
+    /// that a constrained thermal expansion α ΔT = ε imposes on the same grains (held in place
+    /// while the specimen would grow by α ΔT (X − c)), so that σ = α ΔT E compares like with
+    /// like even when a held band is several grains thick. Without another held group the
+    /// moving group alone moves by ε × the specimen's extent.
     ProbeResult probe_modulus() {
         const io::ModulusProbeSpec& p = *sc_.modulus_probe;
         const std::vector<int>& moving = prepared_.groups.at(p.moving_group);
         const int axis = p.axis;
         const double centre = 0.5 * (prepared_.lower[axis] + prepared_.upper[axis]);
         const double toward = centre > group_centre(moving, axis) ? 1.0 : -1.0;
-        const double length = probe_length(p);
-        Vec2 shift = Vec2::Zero();
-        shift[axis] = toward * p.strain * length;
+        std::vector<int> held = probe_held_grains(p);
+        std::vector<std::pair<int, double>> shifts; // (grain, displacement along the axis)
+        double length = prepared_.upper[axis] - prepared_.lower[axis];
+        if (held.empty()) {
+            for (int g : moving)
+                shifts.emplace_back(g, toward * p.strain * length);
+        } else {
+            const double moving_centre = group_centre(moving, axis);
+            const double mid = 0.5 * (moving_centre + group_centre(held, axis));
+            length = std::abs(moving_centre - group_centre(held, axis));
+            held.insert(held.end(), moving.begin(), moving.end());
+            for (int g : held)
+                shifts.emplace_back(g, -p.strain * (world_.grains().position[g][axis] - mid));
+        }
+        const auto displace = [&](double sign) {
+            for (const auto& [g, shift] : shifts) {
+                Vec2 d = Vec2::Zero();
+                d[axis] = sign * shift;
+                world_.displace({g}, d);
+            }
+        };
 
         ProbeResult r;
-        world_.displace(moving, shift);
+        displace(1.0);
         const coupling::RelaxationResult loaded = coupling::relax(world_, settings_);
         const double force = -toward * measure::group_force(world_, moving)[axis];
         const double width = (prepared_.upper - prepared_.lower)[1 - axis];
         r.stress = force / (width * world_.config().thickness);
         r.modulus = r.stress / p.strain;
         const double loaded_force = measure::force_balance(world_).mean_interaction;
-        world_.displace(moving, -shift);
+        displace(-1.0);
         const coupling::RelaxationResult unloaded =
             coupling::relax(world_, settings_, loaded_force);
         r.steps = loaded.steps + unloaded.steps;
@@ -441,7 +465,7 @@ class CoupledRun {
                                       "cracks_shear",      "stress_xx_Pa",
                                       "stress_yy_Pa",      "stress_xy_Pa",
                                       "strain_xx",         "strain_yy",
-                                      "strain_xy"};
+                                      "strain_xy",         "grain_stress_max_Pa"};
         if (borehole_) c.push_back("borehole_temperature_C");
         for (const std::string& g : boundary_groups_) {
             c.push_back(fmt::format("boundary_{}_force_x_N", g));
@@ -484,7 +508,8 @@ class CoupledRun {
                                  s.mean_stress(0, 1),
                                  strain(0, 0),
                                  strain(1, 1),
-                                 strain(0, 1)};
+                                 strain(0, 1),
+                                 s.largest_grain_stress};
         if (borehole_) v.push_back(borehole_->temperature(driver_.time()));
         for (const std::string& name : boundary_groups_) {
             const Vec2 f = measure::group_force(world_, prepared_.groups.at(name));
@@ -559,11 +584,12 @@ class CoupledRun {
             ++increment_;
             const auto thermal_start = clock_type::now();
             driver_.advance_to(t, world_.grains());
-            const std::vector<double> target = coupling::thermal_sweep_radii(
-                world_.grains(), world_.materials(), driver_.reference_temperature());
+            const dem::GrainShapes target =
+                coupling::thermal_shapes(world_.grains(), world_.materials(),
+                                         driver_.reference_temperature(), sc_.coupling->expansion);
             thermal_wall_ += seconds_since(thermal_start);
             const long ramp = sc_.coupling->expansion_ramp_steps;
-            coupling::ramp_sweep_radii(world_, target, ramp);
+            coupling::ramp_shapes(world_, target, ramp);
             coupling::RelaxationResult r = coupling::relax(world_, settings_);
             if (interrupt_requested()) { // abandon the increment: resume redoes it
                 stop_reason_ = "interrupted";
@@ -630,8 +656,8 @@ class CoupledRun {
             if (step % every == 0) {
                 const auto thermal_start = clock_type::now();
                 driver_.advance_to(step * dt, world_.grains());
-                coupling::apply_thermal_expansion(world_.grains(), world_.materials(),
-                                                  driver_.reference_temperature());
+                coupling::apply_thermal_expansion(world_, driver_.reference_temperature(),
+                                                  sc_.coupling->expansion);
                 thermal_wall_ += seconds_since(thermal_start);
             }
             if (step % sc_.output_interval == 0 || step == total) {

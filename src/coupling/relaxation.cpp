@@ -1,6 +1,7 @@
 #include "coupling/relaxation.hpp"
 
 #include "common/interrupt.hpp"
+#include "coupling/thermal_expansion.hpp"
 #include "measure/measurements.hpp"
 
 #include <algorithm>
@@ -8,17 +9,20 @@
 
 namespace thermodem::coupling {
 
-void ramp_sweep_radii(dem::World& world, const std::vector<double>& target, long steps) {
-    const std::vector<double> start = world.grains().radius;
+void ramp_shapes(dem::World& world, const dem::GrainShapes& target, long steps) {
+    const dem::GrainShapes start = world.shapes();
     const int n = world.grains().size();
+    dem::GrainShapes now = start;
     for (long s = 1; s <= steps; ++s) {
         const double f = static_cast<double>(s) / steps;
-        std::vector<double>& r = world.grains().radius;
-        for (int g = 0; g < n; ++g)
-            r[g] = start[g] + f * (target[g] - start[g]);
+        for (int g = 0; g < n; ++g) {
+            now.radius[g] = start.radius[g] + f * (target.radius[g] - start.radius[g]);
+            now.scale[g] = start.scale[g] + f * (target.scale[g] - start.scale[g]);
+        }
+        world.set_shapes(now);
         world.step();
     }
-    world.grains().radius = target;
+    world.set_shapes(target);
 }
 
 double thermal_reference_force(const dem::World& world) {
@@ -29,7 +33,7 @@ double thermal_reference_force(const dem::World& world) {
     for (int k = 0; k < b.size(); ++k) {
         if (b.broken[k]) continue;
         const int a = b.grain_a[k], c = b.grain_b[k];
-        const double growth = (g.radius[a] - g.radius0[a]) + (g.radius[c] - g.radius0[c]);
+        const double growth = thermal_face_growth(g, a) + thermal_face_growth(g, c);
         const double stiffness =
             world.bond_params()[b.pair_params[k]].normal_modulus * b.area[k] / b.length0[k];
         sum += stiffness * std::abs(growth);

@@ -5,8 +5,10 @@
 //   R = mean |F_unbalanced| / max(mean |F_interaction|, F_ref)
 // with F_unbalanced the net force on each grain's free degrees of freedom, F_interaction the
 // forces of touching contacts and intact bonds (the classic unbalanced-force ratio), and
-//   F_ref = mean over intact bonds of k_b |Δr_a + Δr_b|,   k_b = M_n A / L0,   Δr = r − r0,
-// the force the thermal growth of the grains would cause if it were fully constrained. F_ref
+//   F_ref = mean over intact bonds of k_b |Δ_a + Δ_b|,   k_b = M_n A / L0,
+// with Δ the outward motion of a grain's faces by its thermal growth
+// (coupling::thermal_face_growth: (s − 1) L_c homothetic, r − r0 by Eq. 8): the force the
+// thermal growth of the grains would cause if it were fully constrained. F_ref
 // keeps R meaningful for a free expansion, whose forces all vanish at equilibrium: there R
 // measures the residual forces against those a constrained expansion would carry.
 #pragma once
@@ -30,12 +32,12 @@ struct RelaxationResult {
     bool converged = false;
 };
 
-/// Moves every grain's sweep radius linearly from its current value to `target` over `steps`
-/// DEM steps. A thermal increment applied at once would load every bond with the whole
-/// unrelaxed expansion jump α L_c ΔT / L0 before its neighbours could follow, and break bonds
-/// that the quasi-static state keeps; a ramp of many grain oscillation periods (≈ 13 steps at
-/// a quarter of the critical step) lets the neighbourhood follow.
-void ramp_sweep_radii(dem::World& world, const std::vector<double>& target, long steps);
+/// Moves every grain's sweep radius and scale linearly from its current value to `target`
+/// over `steps` DEM steps. A thermal increment applied at once would load every bond with the
+/// whole unrelaxed expansion jump α ΔT L_c / L0 before its neighbours could follow, and break
+/// bonds that the quasi-static state keeps; a ramp of many grain oscillation periods (≈ 13
+/// steps at a quarter of the critical step) lets the neighbourhood follow.
+void ramp_shapes(dem::World& world, const dem::GrainShapes& target, long steps);
 
 double thermal_reference_force(const dem::World& world);
 double equilibrium_ratio(const dem::World& world, double reference_force);

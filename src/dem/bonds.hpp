@@ -12,11 +12,14 @@
 namespace thermodem::dem {
 
 struct Bonds {
-    // --- constant -----------------------------------------------------------------------
+    // --- constant, but for the anchors, which follow the grains' scales ------------------
     std::vector<int> grain_a;
     std::vector<int> grain_b;
     std::vector<std::array<Vec2, 2>> anchor_a; ///< Gauss points on a's core, a's body frame (m)
     std::vector<std::array<Vec2, 2>> anchor_b; ///< Gauss points on b's core, b's body frame (m)
+    /// The anchors at scale 1: anchor_a = s_a anchor0_a (World::set_shapes)
+    std::vector<std::array<Vec2, 2>> anchor0_a;
+    std::vector<std::array<Vec2, 2>> anchor0_b;
     std::vector<Vec2> normal_a;          ///< outward face normal of a (toward b), a's body frame
     std::vector<Vec2> normal_b;          ///< outward face normal of b (toward a), b's body frame
     std::vector<double> area;            ///< A = face length × thickness (m²)

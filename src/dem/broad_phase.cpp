@@ -62,7 +62,8 @@ bool BroadPhase::needs_rebuild(const Grains& grains, const std::vector<Platen>& 
     for (int g = 0; g < n; ++g) {
         const double moved = (grains.position[g] - ref_position_[g]).norm() +
                              std::abs(grains.angle[g] - ref_angle_[g]) * grains.bound_radius[g] +
-                             std::abs(grains.radius[g] - ref_radius_[g]);
+                             std::abs(grains.radius[g] - ref_radius_[g]) +
+                             std::abs(grains.bound_radius[g] - ref_bound_radius_[g]);
         grain_max = std::max(grain_max, moved);
     }
     double platen_max = 0.0;
@@ -75,6 +76,7 @@ void BroadPhase::remember(const Grains& grains, const std::vector<Platen>& plate
     ref_position_ = grains.position;
     ref_angle_ = grains.angle;
     ref_radius_ = grains.radius;
+    ref_bound_radius_ = grains.bound_radius;
     ref_platen_.clear();
     for (const Platen& p : platens)
         ref_platen_.push_back(p.point);
@@ -143,6 +145,7 @@ void BroadPhase::save(StateSink& sink) const {
     sink.put("broad_phase/ref_position", flatten(ref_position_));
     sink.put("broad_phase/ref_angle", ref_angle_);
     sink.put("broad_phase/ref_radius", ref_radius_);
+    sink.put("broad_phase/ref_bound_radius", ref_bound_radius_);
     sink.put("broad_phase/ref_platen", flatten(ref_platen_));
     sink.put("broad_phase/rebuilds", std::vector<std::int64_t>{rebuilds_});
 }
@@ -151,6 +154,7 @@ void BroadPhase::restore(StateSource& source) {
     ref_position_ = unflatten(source.doubles("broad_phase/ref_position"));
     ref_angle_ = source.doubles("broad_phase/ref_angle");
     ref_radius_ = source.doubles("broad_phase/ref_radius");
+    ref_bound_radius_ = source.doubles("broad_phase/ref_bound_radius");
     ref_platen_ = unflatten(source.doubles("broad_phase/ref_platen"));
     rebuilds_ = static_cast<int>(source.integers("broad_phase/rebuilds", 1)[0]);
 }

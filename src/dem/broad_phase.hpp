@@ -44,6 +44,7 @@ class BroadPhase {
     std::vector<Vec2> ref_position_;
     std::vector<double> ref_angle_;
     std::vector<double> ref_radius_;
+    std::vector<double> ref_bound_radius_; ///< a core scaled by s moves its vertices by Δs |v|
     std::vector<Vec2> ref_platen_;
 };
 

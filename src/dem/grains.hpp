@@ -21,26 +21,32 @@ struct Grains {
     std::vector<Vec2> force;              ///< net interaction force of this step (N), undamped
     std::vector<double> torque;           ///< net torque of this step (N m)
     std::vector<double> radius;           ///< current sweep radius r (m)
-    std::vector<double> temperature;      ///< T (°C) projected from the heat solver; empty
-                                          ///< when the run has no thermal coupling
+    std::vector<double> scale; ///< homothetic factor s of the shape about its mass centre (1 at
+                               ///< the reference state; thermal expansion, World::set_shapes)
+    std::vector<double> temperature; ///< T (°C) projected from the heat solver; empty
+                                     ///< when the run has no thermal coupling
 
     // --- cold per-grain constants ------------------------------------------------------------
     std::vector<double> mass;           ///< m = ρ t A (kg), constant under heating
-    std::vector<double> inertia;        ///< I = ρ t J (kg m²)
+    std::vector<double> inertia;        ///< I = ρ t J s² (kg m²), at the current scale
+    std::vector<double> inertia0;       ///< I at scale 1 (kg m²)
     std::vector<double> radius0;        ///< r at the reference temperature (m)
-    std::vector<double> area;           ///< sphero-polygon area at r0 (m²)
-    std::vector<double> cell_area;      ///< area of the tessellation cell, voids included (m²)
+    std::vector<double> area;           ///< sphero-polygon area at r0, scale 1 (m²)
+    std::vector<double> cell_area;      ///< area of the tessellation cell at scale 1 (m²)
     std::vector<double> char_length;    ///< L_c = 2A/P of the uneroded cell (m)
     std::vector<double> bound_radius;   ///< max distance of a core vertex from the centre (m)
+    std::vector<double> bound_radius0;  ///< bound_radius at scale 1 (m)
     std::vector<int> material;          ///< index into the materials table
     std::vector<std::uint8_t> dof_mask; ///< DofMask bits
     std::vector<Vec2> prescribed_velocity;
     std::vector<double> prescribed_angular_velocity;
 
     // --- vertices of all grains, flat -----------------------------------------------------
-    std::vector<int> vertex_begin{0};        ///< CSR offsets, size grains + 1
-    std::vector<Vec2> local_vertex;          ///< core vertices in the body frame (m)
-    std::vector<double> edge_inverse_length; ///< 1/|edge| of the core edge from each vertex (1/m)
+    std::vector<int> vertex_begin{0};         ///< CSR offsets, size grains + 1
+    std::vector<Vec2> local_vertex;           ///< core vertices in the body frame, × scale (m)
+    std::vector<double> edge_inverse_length;  ///< 1/|edge| of the core edge from each vertex (1/m)
+    std::vector<Vec2> local_vertex0;          ///< local_vertex at scale 1 (m)
+    std::vector<double> edge_inverse_length0; ///< edge_inverse_length at scale 1 (1/m)
     std::vector<Vec2> world_vertex; ///< core vertices in the world frame, updated each step
     std::vector<Vec2> rotation;     ///< (cos θ, sin θ) per grain, updated with world_vertex
     /// Sum over the world-vertex updates of the largest displacement of a core vertex (m): a
@@ -54,6 +60,14 @@ struct Grains {
     int next_vertex(int g, int k) const {
         return k + 1 < vertex_begin[g + 1] ? k + 1 : vertex_begin[g];
     }
+};
+
+/// The thermal state of the grains' shapes: sweep radius r and homothetic scale s of each grain
+/// (coupling/thermal_expansion.hpp computes them from the temperatures; World::set_shapes
+/// applies them).
+struct GrainShapes {
+    std::vector<double> radius; ///< r (m)
+    std::vector<double> scale;  ///< s (–)
 };
 
 } // namespace thermodem::dem

@@ -61,6 +61,7 @@ DensityScaling scale_density_to_median_step(World& world) {
         s.inertia_factor_mean += inertia / g.inertia[i] / g.size();
         g.mass[i] = mass;
         g.inertia[i] = inertia;
+        g.inertia0[i] = inertia / (g.scale[i] * g.scale[i]);
     }
     s.critical_after = critical_time_step(world).critical;
     return s;

@@ -77,6 +77,11 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         mean_bound += bound / n;
         mean_radius += s.sweep_radius / n;
     }
+    grains_.local_vertex0 = grains_.local_vertex;
+    grains_.edge_inverse_length0 = grains_.edge_inverse_length;
+    grains_.bound_radius0 = grains_.bound_radius;
+    grains_.inertia0 = grains_.inertia;
+    grains_.scale.assign(grains_.size(), 1.0);
     grains_.world_vertex = grains_.local_vertex;
     grains_.rotation.assign(grains_.size(), Vec2(1.0, 0.0));
     grains_.travel.assign(grains_.size(), 0.0);
@@ -99,6 +104,8 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         bonds_.grain_b.push_back(b);
         bonds_.anchor_a.push_back(anchor_a);
         bonds_.anchor_b.push_back(anchor_b);
+        bonds_.anchor0_a.push_back(anchor_a);
+        bonds_.anchor0_b.push_back(anchor_b);
         bonds_.normal_a.push_back(normal);
         bonds_.normal_b.push_back(-normal);
         bonds_.area.push_back(face.norm() * t);
@@ -335,6 +342,39 @@ void World::break_bond(int b) {
     --bonds_intact_;
 }
 
+void World::set_shapes(const GrainShapes& shapes) {
+    Grains& g = grains_;
+    const int n = g.size();
+    if (static_cast<int>(shapes.radius.size()) != n || static_cast<int>(shapes.scale.size()) != n)
+        throw RunError(fmt::format("set_shapes: {} radii and {} scales for {} grains",
+                                   shapes.radius.size(), shapes.scale.size(), n));
+    g.radius = shapes.radius;
+    bool rescaled = false;
+#pragma omp parallel for schedule(static) reduction(|| : rescaled)
+    for (int i = 0; i < n; ++i) {
+        const double s = shapes.scale[i];
+        if (s == g.scale[i]) continue;
+        rescaled = true;
+        g.scale[i] = s;
+        for (int v = g.vertex_begin[i]; v < g.vertex_begin[i + 1]; ++v) {
+            g.local_vertex[v] = s * g.local_vertex0[v];
+            g.edge_inverse_length[v] = g.edge_inverse_length0[v] / s;
+        }
+        g.bound_radius[i] = s * g.bound_radius0[i];
+        g.inertia[i] = s * s * g.inertia0[i];
+    }
+    if (!rescaled) return;
+    const int nb = bonds_.size();
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < nb; ++b) {
+        const double sa = g.scale[bonds_.grain_a[b]], sb = g.scale[bonds_.grain_b[b]];
+        for (int q = 0; q < 2; ++q) {
+            bonds_.anchor_a[b][q] = sa * bonds_.anchor0_a[b][q];
+            bonds_.anchor_b[b][q] = sb * bonds_.anchor0_b[b][q];
+        }
+    }
+}
+
 void World::set_crack_stage(std::size_t first, double time, double borehole_temperature) {
     for (std::size_t k = first; k < cracks_.size(); ++k) {
         cracks_[k].time = time;
@@ -360,6 +400,7 @@ void World::save(StateSink& sink) const {
     sink.put("grains/angle", g.angle);
     sink.put("grains/angular_velocity", g.angular_velocity);
     sink.put("grains/radius", g.radius);
+    sink.put("grains/scale", g.scale);
     sink.put("grains/temperature", g.temperature);
     sink.put("grains/prescribed_velocity", flatten(g.prescribed_velocity));
     sink.put("grains/prescribed_angular_velocity", g.prescribed_angular_velocity);
@@ -413,7 +454,8 @@ void World::restore(StateSource& source) {
     g.velocity = unflatten(source.doubles("grains/velocity", 2 * n));
     g.angle = source.doubles("grains/angle", n);
     g.angular_velocity = source.doubles("grains/angular_velocity", n);
-    g.radius = source.doubles("grains/radius", n);
+    const std::vector<double> radius = source.doubles("grains/radius", n);
+    set_shapes({radius, source.doubles("grains/scale", n)});
     g.temperature = source.doubles("grains/temperature");
     g.prescribed_velocity = unflatten(source.doubles("grains/prescribed_velocity", 2 * n));
     g.prescribed_angular_velocity = source.doubles("grains/prescribed_angular_velocity", n);

@@ -69,6 +69,14 @@ class World {
     /// coupled run: the thermal time of the increment they broke in, not the relaxation's DEM
     /// clock) and the borehole wall temperature then (NaN when there is none).
     void set_crack_stage(std::size_t first, double time, double borehole_temperature);
+    /// The grains' current sweep radii and scales.
+    GrainShapes shapes() const { return {grains_.radius, grains_.scale}; }
+    /// Gives every grain its sweep radius and homothetic scale (thermal expansion). A grain at
+    /// scale s is its reference core scaled by s about its mass centre: body-frame vertices
+    /// × s, edge lengths × s, bound radius × s, moment of inertia × s² (the mass is kept);
+    /// each bond's anchors scale with their own grain. With r = s r0 the whole sphero-polygon
+    /// is the reference one scaled by s (homothetic expansion, docs/model.md).
+    void set_shapes(const GrainShapes& shapes);
     /// Breaks bond b without a crack record (a damaged state made on purpose: benchmarks,
     /// pre-existing flaws).
     void break_bond(int b);

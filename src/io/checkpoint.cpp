@@ -11,9 +11,10 @@ namespace thermodem::io {
 
 namespace {
 
-constexpr std::int64_t kFormatVersion = 4; // 2: cracks carry the borehole temperature;
+constexpr std::int64_t kFormatVersion = 5; // 2: cracks carry the borehole temperature;
                                            // 3: bonds in grain order (specimen builder);
-                                           // 4: world vertices, travels, contact skip bounds
+                                           // 4: world vertices, travels, contact skip bounds;
+                                           // 5: grain scales (homothetic expansion)
 
 /// HDF5 error printing off for the lifetime of the object (errors become exceptions).
 struct QuietHdf5 {

@@ -369,6 +369,8 @@ CouplingSpec read_coupling(Section s) {
     c.expansion_ramp_steps = s.integer("expansion_ramp_steps", 200, 0, 100'000'000);
     c.profile_bins = static_cast<int>(s.integer("profile_bins", 0, 0, 100000));
     c.density_scaling = s.boolean("density_scaling", false);
+    c.expansion = coupling::expansion_model(
+        s.choice("expansion", {"homothetic", "sweep_radius"}, "homothetic"));
     if (c.density_scaling && c.mode == "dynamic")
         throw InputError(fmt::format("{}: [coupling] density_scaling: only for mode "
                                      "\"quasi_static\" (it changes the dynamics, not the "

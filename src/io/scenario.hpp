@@ -3,6 +3,7 @@
 // ranges, unknown keys, references between tables) before anything runs.
 #pragma once
 
+#include "coupling/expansion_model.hpp"
 #include "dem/guard.hpp"
 #include "dem/material.hpp"
 #include "specimen/grain_groups.hpp"
@@ -108,6 +109,8 @@ struct CouplingSpec {
     int profile_bins = 0;              ///< bins along x of profiles.csv; 0: one per grain size
     double critical_crack_rate = 1e-4; ///< borehole runs: take-off crack rate, bonds per °C ÷ bonds
     bool density_scaling = false;      ///< quasi-static: dem::scale_density_to_median_step
+    /// How a grain grows with its temperature (coupling/thermal_expansion.hpp)
+    coupling::ExpansionModel expansion = coupling::ExpansionModel::homothetic;
 };
 
 /// [modulus_probe]: before heating, compress the specimen elastically by moving one boundary

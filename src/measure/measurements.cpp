@@ -31,7 +31,7 @@ std::vector<Mat2> grain_stresses(const dem::World& world) {
     }
     const double t = world.config().thickness;
     for (int i = 0; i < g.size(); ++i) {
-        const Mat2 s = sigma[i] / (g.cell_area[i] * t);
+        const Mat2 s = sigma[i] / (current_cell_area(g, i) * t);
         sigma[i] = 0.5 * (s + s.transpose());
     }
     return sigma;
@@ -126,10 +126,14 @@ Snapshot snapshot(const dem::World& world) {
     const std::vector<Mat2> sigma = grain_stresses(world);
     double volume = 0.0;
     s.mean_stress = Mat2::Zero();
+    s.largest_grain_stress = 0.0;
     for (int i = 0; i < g.size(); ++i) {
         if (g.dof_mask[i] != dem::kFree) continue; // the support's reaction is not in σ
-        s.mean_stress += sigma[i] * g.cell_area[i];
-        volume += g.cell_area[i];
+        const double area = current_cell_area(g, i);
+        s.mean_stress += sigma[i] * area;
+        volume += area;
+        s.largest_grain_stress =
+            std::max(s.largest_grain_stress, largest_principal_magnitude(sigma[i]));
     }
     if (volume > 0.0) s.mean_stress /= volume;
 

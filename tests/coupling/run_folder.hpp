@@ -1,11 +1,16 @@
-// Test helper: write a scenario, run it through the real coupled runner, read the results.
+// Test helpers: write a scenario, run it through the real coupled runner, read the results;
+// or build its world and heat it through the coupling API.
 #pragma once
 
 #include "app/coupled_run.hpp"
+#include "app/simulation.hpp"
+#include "coupling/relaxation.hpp"
+#include "coupling/thermal_expansion.hpp"
 #include "io/scenario.hpp"
 
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -61,6 +66,30 @@ inline RunFolder run_coupled_scenario(const std::string& name, const std::string
     r.profiles = read_columns((out / "profiles.csv").string());
     fs::remove_all(dir);
     return r;
+}
+
+/// The world of a scenario given as text (written to a temp file, read, built, removed).
+inline dem::World prepared_world(const std::string& name, const std::string& text) {
+    const std::string path =
+        (std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".toml"))
+            .string();
+    std::ofstream(path) << text;
+    dem::World world = std::move(*app::prepare_world(io::load_scenario(path)).world);
+    std::filesystem::remove(path);
+    return world;
+}
+
+/// Heats a prepared world uniformly from 20 °C by dT in equal increments through the coupling
+/// API (homothetic expansion applied at once), relaxing to `tolerance` after each.
+inline void heat_uniformly(dem::World& w, double dT, int increments = 1, double tolerance = 1e-6,
+                           long max_steps = 400000) {
+    w.step();
+    for (int k = 1; k <= increments; ++k) {
+        w.grains().temperature.assign(w.grains().size(), 20.0 + dT * k / increments);
+        coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::homothetic);
+        const coupling::RelaxationResult r = coupling::relax(w, {tolerance, max_steps, 50});
+        ASSERT_TRUE(r.converged) << "ratio " << r.ratio;
+    }
 }
 
 } // namespace thermodem::testing

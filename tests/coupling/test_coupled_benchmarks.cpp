@@ -20,6 +20,8 @@
 #include <unistd.h>
 
 using namespace thermodem;
+using thermodem::testing::heat_uniformly;
+using thermodem::testing::prepared_world;
 using thermodem::testing::run_coupled_scenario;
 
 namespace {
@@ -94,28 +96,6 @@ double largest_bond_force(const dem::World& w) {
     for (int b = 0; b < w.bonds().size(); ++b)
         f = std::max(f, (w.bonds().force[b][0] + w.bonds().force[b][1]).norm());
     return f;
-}
-
-/// Heats a prepared world uniformly by dT in equal increments through the coupling API,
-/// relaxing after each.
-void heat_uniformly(dem::World& w, double dT, int increments = 1) {
-    w.step();
-    for (int k = 1; k <= increments; ++k) {
-        w.grains().temperature.assign(w.grains().size(), 20.0 + dT * k / increments);
-        coupling::apply_thermal_expansion(w.grains(), w.materials(), 20.0);
-        const coupling::RelaxationResult r = coupling::relax(w, {1e-6, 400000, 50});
-        ASSERT_TRUE(r.converged) << "ratio " << r.ratio;
-    }
-}
-
-dem::World prepared_world(const std::string& name, const std::string& text) {
-    const std::string path =
-        (std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".toml"))
-            .string();
-    std::ofstream(path) << text;
-    dem::World world = std::move(*app::prepare_world(io::load_scenario(path)).world);
-    std::filesystem::remove(path);
-    return world;
 }
 
 } // namespace

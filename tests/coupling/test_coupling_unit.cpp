@@ -39,14 +39,55 @@ TEST(ThermalExpansion, SweepRadiusGrowsByAlphaTimesCharacteristicLength) {
     dem::Material m = thermodem::testing::test_material();
     m.thermal_expansion = 1e-5;
     dem::World w = grid_world(2, 1, 0.01, 5e-4, m);
+    const std::vector<Vec2> vertices = w.grains().local_vertex;
     w.grains().temperature = {70.0, 20.0};
-    coupling::apply_thermal_expansion(w.grains(), w.materials(), 20.0);
+    coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::sweep_radius);
     // square of side 0.01: L_c = 2A/P = 0.005 (half the side, paper Fig. 2)
     EXPECT_NEAR(w.grains().char_length[0], 0.005, 1e-15);
     EXPECT_NEAR(w.grains().radius[0], 5e-4 + 1e-5 * 0.005 * 50.0, 1e-16);
     EXPECT_EQ(w.grains().radius[1], 5e-4);
-    const double mass = w.grains().mass[0];
-    EXPECT_EQ(w.grains().mass[0], mass);
+    EXPECT_EQ(w.grains().local_vertex, vertices); // Eq. 8: the core is rigid
+    EXPECT_EQ(w.grains().scale, std::vector<double>(2, 1.0));
+}
+
+// Homothetic expansion: the whole sphero-polygon scaled by s = 1 + α ΔT about its mass centre.
+TEST(ThermalExpansion, HomotheticScalesCoreRadiusInertiaAndAnchors) {
+    dem::Material m = thermodem::testing::test_material();
+    m.thermal_expansion = 1e-5;
+    dem::World w = grid_world(2, 1, 0.01, 5e-4, m);
+    const dem::Grains before = w.grains();
+    const dem::Bonds bonds_before = w.bonds();
+    w.grains().temperature = {70.0, 20.0};
+    coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::homothetic);
+    const dem::Grains& g = w.grains();
+    const double s = 1.0 + 1e-5 * 50.0;
+    EXPECT_EQ(g.scale[0], s);
+    EXPECT_EQ(g.scale[1], 1.0);
+    EXPECT_NEAR(g.radius[0], s * 5e-4, 1e-18);
+    EXPECT_EQ(g.radius[1], 5e-4);
+    for (int v = g.vertex_begin[0]; v < g.vertex_begin[1]; ++v) {
+        EXPECT_NEAR((g.local_vertex[v] - s * before.local_vertex[v]).norm(), 0.0, 1e-18);
+        const Vec2 edge = g.local_vertex[g.next_vertex(0, v)] - g.local_vertex[v];
+        EXPECT_NEAR(g.edge_inverse_length[v] * edge.norm(), 1.0, 1e-14);
+    }
+    for (int v = g.vertex_begin[1]; v < g.vertex_begin[2]; ++v)
+        EXPECT_EQ(g.local_vertex[v], before.local_vertex[v]);
+    EXPECT_EQ(g.mass[0], before.mass[0]); // mass kept, density follows
+    EXPECT_NEAR(g.inertia[0], s * s * before.inertia[0], 1e-15 * before.inertia[0]);
+    EXPECT_NEAR(g.bound_radius[0], s * before.bound_radius[0], 1e-18);
+    // the bond's anchors: on grain 0 (side a) scaled by s, on grain 1 unchanged
+    ASSERT_EQ(w.bonds().size(), 1);
+    for (int q = 0; q < 2; ++q) {
+        EXPECT_NEAR((w.bonds().anchor_a[0][q] - s * bonds_before.anchor_a[0][q]).norm(), 0.0,
+                    1e-18);
+        EXPECT_EQ(w.bonds().anchor_b[0][q], bonds_before.anchor_b[0][q]);
+    }
+    // back to the reference temperature: the reference shape, bit for bit
+    w.grains().temperature = {20.0, 20.0};
+    coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::homothetic);
+    EXPECT_EQ(w.grains().local_vertex, before.local_vertex);
+    EXPECT_EQ(w.grains().inertia, before.inertia);
+    EXPECT_EQ(w.grains().radius, before.radius);
 }
 
 TEST(ThermalExpansion, ContractionThatWouldEraseTheRimIsARunError) {
@@ -54,7 +95,14 @@ TEST(ThermalExpansion, ContractionThatWouldEraseTheRimIsARunError) {
     m.thermal_expansion = 1e-4;
     dem::World w = grid_world(1, 1, 0.01, 1e-5, m);
     w.grains().temperature = {-500.0};
-    EXPECT_THROW(coupling::apply_thermal_expansion(w.grains(), w.materials(), 20.0), RunError);
+    EXPECT_THROW(coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::sweep_radius),
+                 RunError);
+    // a homothety shrinks the rim only with its scale, at α ΔT <= -1
+    EXPECT_NO_THROW(
+        coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::homothetic));
+    w.grains().temperature = {-1e4};
+    EXPECT_THROW(coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::homothetic),
+                 RunError);
 }
 
 TEST(GrainLatticeMap, SurfaceDistanceOfASpheroSquare) {
@@ -138,9 +186,12 @@ TEST(Relaxation, ReferenceForceIsTheBondForceOfAFullyConstrainedGrowth) {
     dem::World w = grid_world(2, 1, 0.01, 5e-4, m);
     EXPECT_EQ(coupling::thermal_reference_force(w), 0.0);
     w.grains().temperature = {120.0, 120.0};
-    coupling::apply_thermal_expansion(w.grains(), w.materials(), 20.0);
-    // one bond: k_b = M_n A / L0 with A = 0.01 m x 0.1 m, L0 = 2 r0; growth 2 α L_c ΔT
+    // one bond: k_b = M_n A / L0 with A = 0.01 m x 0.1 m, L0 = 2 r0; each face moves out by
+    // α ΔT L_c by either model (Eq. 8: r − r0; homothety: (s − 1) L_c)
     const double kb = m.bond_normal_modulus * 0.01 * 0.1 / 1e-3;
+    coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::sweep_radius);
+    EXPECT_NEAR(coupling::thermal_reference_force(w), kb * 2 * 1e-5 * 0.005 * 100.0, 1e-9 * kb);
+    coupling::apply_thermal_expansion(w, 20.0, coupling::ExpansionModel::homothetic);
     EXPECT_NEAR(coupling::thermal_reference_force(w), kb * 2 * 1e-5 * 0.005 * 100.0, 1e-9 * kb);
     // a free pair relaxes to equilibrium: the ratio drops below the tolerance
     w.step();
@@ -237,7 +288,7 @@ TEST(DensityScaling, RaisesTheCriticalStepToTheMedianAndKeepsTheEquilibrium) {
         for (int i = 0; i < g.size(); ++i)
             g.temperature.push_back((g.position[i] - Vec2(0.03, 0.03)).norm() < 0.015 ? 220.0
                                                                                       : 20.0);
-        coupling::apply_thermal_expansion(g, w->materials(), 20.0);
+        coupling::apply_thermal_expansion(*w, 20.0, coupling::ExpansionModel::homothetic);
         w->step();
         EXPECT_TRUE(coupling::relax(*w, {1e-8, 2'000'000, 50}).converged);
     }
