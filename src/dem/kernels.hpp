@@ -11,6 +11,7 @@
 #include "dem/grains.hpp"
 #include "dem/laws/contact_params.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
+#include "dem/laws/mechsys_bond.hpp"
 #include "dem/laws/strain_bond.hpp"
 #include "dem/platen.hpp"
 #include "geometry/convex_closest_point.hpp"
@@ -235,22 +236,48 @@ void bond_kernel(const Grains& grain_arrays, Bonds& b, const std::vector<BondPar
         const BondParams& p = params[pair_params[k]];
         double criterion = 0.0;
         double torque_a = 0.0, torque_b = 0.0;
-        for (int q = 0; q < 2; ++q) {
-            const Vec2 pa = grains.position[ia] + rotate(anchor_a[k][q], ca, sa);
-            const Vec2 pb = grains.position[ib] + rotate(anchor_b[k][q], cb, sb);
-            const Vec2 gap = pb - pa;
-            const double en = (gap.dot(normal) - rest_gap) * inv_length0;
-            const double et = gap.dot(tangent) * inv_length0;
-            const BondTraction t = Law::evaluate(en, et, p);
-            criterion = std::max(criterion, t.criterion);
+        // Two branches rather than one loop of strains then one of tractions: the per-point
+        // branch keeps the operation order (and so the rounding) the laws have always had.
+        if constexpr (!evaluated_at_face_centre<Law>) {
+            // the law at each Gauss point
+            for (int q = 0; q < 2; ++q) {
+                const Vec2 pa = grains.position[ia] + rotate(anchor_a[k][q], ca, sa);
+                const Vec2 pb = grains.position[ib] + rotate(anchor_b[k][q], cb, sb);
+                const Vec2 gap = pb - pa;
+                const double en = (gap.dot(normal) - rest_gap) * inv_length0;
+                const double et = gap.dot(tangent) * inv_length0;
+                const BondTraction t = Law::evaluate(en, et, p);
+                criterion = std::max(criterion, t.criterion);
+                const Vec2 f = -0.5 * face_area * (t.normal * normal + t.tangential * tangent);
+                const Vec2 point = 0.5 * (pa + pb);
+                normal_strain[k][q] = en;
+                tangential_strain[k][q] = et;
+                bond_point[k][q] = point;
+                force[k][q] = f;
+                torque_a += cross(point - grains.position[ia], -f);
+                torque_b += cross(point - grains.position[ib], f);
+            }
+        } else {
+            // the law at the face centre: both Gauss points take the mean of their strains
+            std::array<Vec2, 2> point;
+            for (int q = 0; q < 2; ++q) {
+                const Vec2 pa = grains.position[ia] + rotate(anchor_a[k][q], ca, sa);
+                const Vec2 pb = grains.position[ib] + rotate(anchor_b[k][q], cb, sb);
+                const Vec2 gap = pb - pa;
+                normal_strain[k][q] = (gap.dot(normal) - rest_gap) * inv_length0;
+                tangential_strain[k][q] = gap.dot(tangent) * inv_length0;
+                point[q] = bond_point[k][q] = 0.5 * (pa + pb);
+            }
+            const BondTraction t =
+                Law::evaluate(0.5 * (normal_strain[k][0] + normal_strain[k][1]),
+                              0.5 * (tangential_strain[k][0] + tangential_strain[k][1]), p);
+            criterion = t.criterion;
             const Vec2 f = -0.5 * face_area * (t.normal * normal + t.tangential * tangent);
-            const Vec2 point = 0.5 * (pa + pb);
-            normal_strain[k][q] = en;
-            tangential_strain[k][q] = et;
-            bond_point[k][q] = point;
-            force[k][q] = f;
-            torque_a += cross(point - grains.position[ia], -f);
-            torque_b += cross(point - grains.position[ib], f);
+            for (int q = 0; q < 2; ++q) {
+                force[k][q] = f;
+                torque_a += cross(point[q] - grains.position[ia], -f);
+                torque_b += cross(point[q] - grains.position[ib], f);
+            }
         }
         if (criterion > 1.0) {
             just_broken[k] = 1;
@@ -262,6 +289,19 @@ void bond_kernel(const Grains& grain_arrays, Bonds& b, const std::vector<BondPar
         wrench[2 * k] = {-on_b, torque_a};
         wrench[2 * k + 1] = {on_b, torque_b};
     }
+}
+
+/// The Gauss point at which bond k failed and whether its crack is tensile, by the law's own
+/// criterion on the strains it saw in its last step (World::record_breakage).
+template <class Law> BondFailure bond_failure(const Bonds& b, int k, const BondParams& params) {
+    std::array<double, 2> en = b.normal_strain[k], et = b.tangential_strain[k];
+    if constexpr (evaluated_at_face_centre<Law>)
+        en[0] = en[1] = 0.5 * (en[0] + en[1]), et[0] = et[1] = 0.5 * (et[0] + et[1]);
+    const BondTraction t0 = Law::evaluate(en[0], et[0], params);
+    const BondTraction t1 = Law::evaluate(en[1], et[1], params);
+    const int q = t1.criterion > t0.criterion ? 1 : 0;
+    const BondTraction& t = q ? t1 : t0;
+    return {q, t.opening > 0.0 && t.opening >= 0.5 * t.criterion};
 }
 
 } // namespace thermodem::dem

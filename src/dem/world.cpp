@@ -308,22 +308,14 @@ void World::record_breakage() {
         if (!just_broken_[b]) continue;
         bonds_.broken[b] = 1;
         --bonds_intact_;
-        int q = 0; // the Gauss point that failed (larger criterion)
-        const auto measure = [&](int k) {
-            return std::abs(bonds_.normal_strain[b][k]) + std::abs(bonds_.tangential_strain[b][k]);
-        };
-        if (measure(1) > measure(0)) q = 1;
-        const double en = bonds_.normal_strain[b][q], et = bonds_.tangential_strain[b][q];
+        // tensile when opening makes at least half of the active law's criterion
+        const BondFailure failure =
+            bond_law_->failure(bonds_, b, bond_params_[bonds_.pair_params[b]]);
         Crack crack;
         crack.step = step_;
         crack.time = time_;
         crack.position = 0.5 * (bonds_.point[b][0] + bonds_.point[b][1]);
-        // Tensile when opening dominates the criterion (thresholds equal for strain_threshold).
-        const BondParams& p = bond_params_[bonds_.pair_params[b]];
-        crack.mode =
-            (en > 0.0 && en / p.strain_threshold >= std::abs(et) / p.shear_strain_threshold)
-                ? CrackMode::tensile
-                : CrackMode::shear;
+        crack.mode = failure.tensile ? CrackMode::tensile : CrackMode::shear;
         crack.grain_a = bonds_.grain_a[b];
         crack.grain_b = bonds_.grain_b[b];
         crack.bond = b;

@@ -1,6 +1,7 @@
 // The pure laws alone: linear spring contact, strain bond, local damping.
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/laws/local_damping.hpp"
+#include "dem/laws/mechsys_bond.hpp"
 #include "dem/laws/strain_bond.hpp"
 #include "dem/laws/tension_shear_bond.hpp"
 #include "measure/measurements.hpp"
@@ -82,4 +83,17 @@ TEST(LocalDamping, OpposesMotionByAFractionOfTheForce) {
     EXPECT_DOUBLE_EQ(locally_damped(10.0, -1.0, 0.7), 17.0);
     EXPECT_DOUBLE_EQ(locally_damped(-10.0, -1.0, 0.7), -3.0);
     EXPECT_DOUBLE_EQ(locally_damped(10.0, 0.0, 0.7), 10.0);
+}
+
+TEST(MechSysBond, ClipsCompressionAndCountsOnlyOpeningAndSliding) {
+    const BondParams p{2e9, 1e9, 0.02, 0.05};
+    const BondTraction t = MechSysBond::evaluate(0.01, -0.005, p);
+    EXPECT_DOUBLE_EQ(t.normal, 2e7);
+    EXPECT_DOUBLE_EQ(t.tangential, -5e6);
+    EXPECT_DOUBLE_EQ(t.criterion, (0.01 + 0.005) / 0.02); // one threshold, Eq. 3
+    EXPECT_DOUBLE_EQ(t.opening, 0.5);
+    const BondTraction c = MechSysBond::evaluate(-0.2, 0.004, p);
+    EXPECT_EQ(c.normal, 0.0);                    // the bond carries no compression
+    EXPECT_DOUBLE_EQ(c.criterion, 0.004 / 0.02); // and compression does not break it
+    EXPECT_EQ(c.opening, 0.0);
 }

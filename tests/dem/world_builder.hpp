@@ -4,6 +4,7 @@
 #include "dem/world.hpp"
 #include "specimen/specimen_builder.hpp"
 
+#include <string>
 #include <vector>
 
 namespace thermodem::testing {
@@ -25,7 +26,7 @@ inline dem::Material test_material() {
 inline dem::World make_world(const std::vector<Vec2>& nodes,
                              const std::vector<std::vector<int>>& cells, double r,
                              const dem::Material& m = test_material(), double damping = 0.0,
-                             double dt = 1e-6) {
+                             double dt = 1e-6, const std::string& bond_law = "strain_threshold") {
     specimen::Tessellation t;
     t.source = "test cells";
     t.nodes = nodes;
@@ -36,6 +37,7 @@ inline dem::World make_world(const std::vector<Vec2>& nodes,
     config.thickness = 0.1;
     config.local_damping = damping;
     config.time_step = dt;
+    config.bond_law = bond_law;
     return dem::World(s, std::vector<int>(s.grains.size(), 0), {m}, config);
 }
 

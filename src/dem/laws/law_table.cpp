@@ -3,6 +3,7 @@
 #include "common/errors.hpp"
 #include "dem/kernels.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
+#include "dem/laws/mechsys_bond.hpp"
 #include "dem/laws/strain_bond.hpp"
 #include "dem/laws/tension_shear_bond.hpp"
 
@@ -20,8 +21,10 @@ const std::vector<ContactLawEntry>& contact_laws() {
 
 const std::vector<BondLawEntry>& bond_laws() {
     static const std::vector<BondLawEntry> table = {
-        {StrainBond::keyword, &bond_kernel<StrainBond>},
-        {TensionShearBond::keyword, &bond_kernel<TensionShearBond>},
+        {StrainBond::keyword, &bond_kernel<StrainBond>, &bond_failure<StrainBond>},
+        {TensionShearBond::keyword, &bond_kernel<TensionShearBond>,
+         &bond_failure<TensionShearBond>},
+        {MechSysBond::keyword, &bond_kernel<MechSysBond>, &bond_failure<MechSysBond>},
     };
     return table;
 }

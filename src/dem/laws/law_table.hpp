@@ -7,6 +7,7 @@
 #include "dem/contacts.hpp"
 #include "dem/grains.hpp"
 #include "dem/laws/contact_params.hpp"
+#include "dem/laws/strain_bond.hpp"
 #include "dem/platen.hpp"
 
 #include <string>
@@ -26,6 +27,7 @@ struct BondLawEntry {
     const char* keyword;
     void (*bonds)(const Grains&, Bonds&, const std::vector<BondParams>&,
                   std::vector<std::uint8_t>&);
+    BondFailure (*failure)(const Bonds&, int bond, const BondParams&);
 };
 
 const std::vector<ContactLawEntry>& contact_laws();

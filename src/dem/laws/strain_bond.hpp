@@ -11,14 +11,24 @@
 
 #include "dem/laws/contact_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace thermodem::dem {
 
+/// What a bond law returns at one Gauss point.
 struct BondTraction {
-    double normal;     ///< σ_n = M_n ε_n (Pa), positive in tension
-    double tangential; ///< τ = M_t ε_t (Pa)
-    double criterion;  ///< (|ε_n| + |ε_t|)/ε_th; the bond breaks when > 1
+    double normal;     ///< σ_n (Pa), positive in tension
+    double tangential; ///< τ (Pa)
+    double criterion;  ///< the law's breakage measure; the bond breaks when > 1
+    double opening;    ///< the part of `criterion` that opening (ε_n > 0) makes: a bond that
+                       ///< fails with opening >= criterion / 2 leaves a tensile crack
+};
+
+/// Where and how a bond failed, by its law's criterion (dem/kernels.hpp, bond_failure).
+struct BondFailure {
+    int gauss_point; ///< the Gauss point with the larger criterion
+    bool tensile;    ///< opening made at least half the criterion there
 };
 
 struct StrainBond {
@@ -27,7 +37,8 @@ struct StrainBond {
     static BondTraction evaluate(double normal_strain, double tangential_strain,
                                  const BondParams& p) {
         return {p.normal_modulus * normal_strain, p.tangential_modulus * tangential_strain,
-                (std::abs(normal_strain) + std::abs(tangential_strain)) / p.strain_threshold};
+                (std::abs(normal_strain) + std::abs(tangential_strain)) / p.strain_threshold,
+                std::max(normal_strain, 0.0) / p.strain_threshold};
     }
 };
 

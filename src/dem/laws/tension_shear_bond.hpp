@@ -25,9 +25,9 @@ struct TensionShearBond {
 
     static BondTraction evaluate(double normal_strain, double tangential_strain,
                                  const BondParams& p) {
+        const double opening = std::max(normal_strain, 0.0) / p.strain_threshold;
         return {p.normal_modulus * normal_strain, p.tangential_modulus * tangential_strain,
-                std::max(normal_strain, 0.0) / p.strain_threshold +
-                    std::abs(tangential_strain) / p.shear_strain_threshold};
+                opening + std::abs(tangential_strain) / p.shear_strain_threshold, opening};
     }
 };
 
