@@ -82,8 +82,10 @@ class Run:
                 n = b
         return n
 
-    def section_at(self, increment):
-        return [(float(r["x_m"]), float(r["distance_from_centre_m"]), float(r["normal_force_N"]))
+    def section_at(self, increment, column="bond_normal_force_N"):
+        """(x, distance from the centre, force) of the section's bonds at an increment; the
+        column is the bonds' normal force or that of the contacts between the same grains."""
+        return [(float(r["x_m"]), float(r["distance_from_centre_m"]), float(r[column]))
                 for r in self.section if int(r["increment"]) == increment]
 
     def snapshots(self):
@@ -365,12 +367,19 @@ def draw_fig16(ax, runs, increment, near_only=False):
         radius = run.borehole["radius_m"]
         if near_only:
             rows = [r for r in rows if r[1] <= 3 * radius]
+        contacts = run.section_at(increment, "contact_normal_force_N")
+        if near_only:
+            contacts = [r for r in contacts if r[1] <= 3 * radius]
         marker = "o" if not run.heterogeneous else "."
-        ax.plot([100 * d for _, d, _ in rows], [f / 1e3 for _, _, f in rows], marker, ms=3,
-                alpha=0.7, label=run.label)
+        line, = ax.plot([100 * d for _, d, _ in rows], [f / 1e3 for _, _, f in rows], marker,
+                        ms=3, alpha=0.7, label=f"{run.label}: bonds")
+        pushing = [(d, f) for _, d, f in contacts if f != 0.0]
+        ax.plot([100 * d for d, _ in pushing], [f / 1e3 for _, f in pushing], "x", ms=3,
+                alpha=0.7, color=line.get_color(), label=f"{run.label}: contacts")
     t = runs[0].temperature[increment]
     ax.axhline(0, color="0.5", lw=0.6)
-    ax.set(xlabel="distance from the borehole centre (cm)", ylabel="bond normal force (kN, tension +)",
+    ax.set(xlabel="distance from the borehole centre (cm)",
+           ylabel="normal force across A-A' (kN, tension +)",
            title=(f"Fig. 16{'c: near the borehole' if near_only else ': section A-A'}'"
                   f"\nborehole {t:.0f} °C, before cracking"))
     ax.grid(alpha=0.3)
@@ -417,17 +426,22 @@ def write_csvs(out, runs, increment):
                 f.write(f"{run.name},{k},{t},{T},{run.broken[k]},{run.tensile[k]},"
                         f"{run.shear[k]},{run.bonds}\n")
     with open(os.path.join(out, "section_forces_before_cracking.csv"), "w") as f:
-        f.write("run,increment,borehole_temperature_C,x_m,distance_from_centre_m,normal_force_N\n")
+        f.write("run,increment,borehole_temperature_C,x_m,distance_from_centre_m,"
+                "bond_normal_force_N,contact_normal_force_N\n")
         for run in runs:
-            for x, d, force in run.section_at(increment):
-                f.write(f"{run.name},{increment},{run.temperature[increment]},{x},{d},{force}\n")
+            contacts = run.section_at(increment, "contact_normal_force_N")
+            for (x, d, force), (_, _, contact) in zip(run.section_at(increment), contacts):
+                f.write(f"{run.name},{increment},{run.temperature[increment]},{x},{d},{force},"
+                        f"{contact}\n")
 
 
 def write_report(out, runs, result):
     lines = ["# Thermal gradient cracking around a heated borehole: homogeneous vs heterogeneous",
              "",
              "Written by `thermodem study borehole` (tools/borehole_study.py); the paper is",
-             "Yu et al.'s thermo-mechanical DEM (§4.3, Figs. 14-16). Definitions: docs/validation.md.",
+             "*A new thermo-mechanical coupled DEM model with non-spherical grains for thermally",
+             "induced damage of rocks* (J. Mech. Phys. Solids, 2018), §4.3, Figs. 14-16.",
+             "Definitions: docs/validation.md.",
              "", "## Runs", "",
              "| run | grains | critical T (°C) | first crack: edge fraction, T (°C) | macro-cracks |"
              " cracks tensile / shear | near wall | outside macro | wall time (s) |",

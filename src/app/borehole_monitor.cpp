@@ -1,6 +1,7 @@
 #include "app/borehole_monitor.hpp"
 
 #include "app/lattice_setup.hpp"
+#include "dem/kernels.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,15 @@
 #include <sstream>
 
 namespace thermodem::app {
+
+namespace {
+/// The same key for (a, b) and (b, a).
+std::uint64_t grain_pair_key(int a, int b) {
+    const auto lo = static_cast<std::uint64_t>(std::min(a, b)),
+               hi = static_cast<std::uint64_t>(std::max(a, b));
+    return lo << 32 | hi;
+}
+} // namespace
 
 const io::ThermalRegionSpec* find_borehole_region(const io::Scenario& sc) {
     if (!sc.thermal) return nullptr;
@@ -40,6 +50,8 @@ BoreholeMonitor::BoreholeMonitor(const io::ThermalRegionSpec& region, const Prep
     const double yc = region.center.y();
     for (int k = 0; k < b.size(); ++k)
         if ((x[b.grain_a[k]].y() - yc) * (x[b.grain_b[k]].y() - yc) < 0.0) {
+            section_pair_[grain_pair_key(b.grain_a[k], b.grain_b[k])] =
+                static_cast<int>(section_bonds_.size());
             section_bonds_.push_back(k);
             section_x_.push_back(0.5 * (x[b.grain_a[k]].x() + x[b.grain_b[k]].x()));
         }
@@ -55,14 +67,27 @@ void BoreholeMonitor::after_increment(dem::World& world, long increment, double 
     temperature_[increment] = wall;
     time_[increment] = time;
     cracks_[increment] = static_cast<long>(world.cracks().size());
-    // F_n = M_n (A/2) (ε_n,1 + ε_n,2), tension positive (laws/strain_bond.hpp); 0 once broken.
+    // The bond's normal force: −(F_1 + F_2)·n, with F_q the force on grain b at Gauss point q
+    // and n the bond normal from a to b (the active law's traction, tension positive; 0 once
+    // broken). The contacts': the force they put on b along n, negated (a push is compression).
     const dem::Bonds& b = world.bonds();
-    section_force_.resize(increment * section_bonds_.size());
-    for (int k : section_bonds_) {
-        const double modulus = world.bond_params()[b.pair_params[k]].normal_modulus;
-        section_force_.push_back(b.broken[k] ? 0.0
-                                             : modulus * 0.5 * b.area[k] *
-                                                   (b.normal_strain[k][0] + b.normal_strain[k][1]));
+    const dem::Grains& g = world.grains();
+    const std::size_t n = section_bonds_.size();
+    section_force_.resize(increment * n);
+    section_contact_force_.resize(increment * n);
+    for (int k : section_bonds_)
+        section_force_.push_back(
+            b.broken[k] ? 0.0 : -(b.force[k][0] + b.force[k][1]).dot(dem::bond_normal(g, b, k)));
+    section_contact_force_.resize((increment + 1) * n, 0.0);
+    double* contact = section_contact_force_.data() + increment * n;
+    const dem::ContactList& c = world.contacts();
+    for (int k = 0; k < c.size(); ++k) {
+        if (!c.touching[k]) continue;
+        const auto it = section_pair_.find(grain_pair_key(c.vertex_grain[k], c.edge_grain[k]));
+        if (it == section_pair_.end()) continue;
+        const int bond = section_bonds_[it->second];
+        const Vec2 on_b = c.vertex_grain[k] == b.grain_b[bond] ? c.force(k) : Vec2(-c.force(k));
+        contact[it->second] -= on_b.dot(dem::bond_normal(g, b, bond));
     }
 }
 
@@ -71,6 +96,7 @@ void BoreholeMonitor::save(StateSink& sink) const {
     sink.put("borehole/time", time_);
     sink.put("borehole/cracks", widen(cracks_));
     sink.put("borehole/section_force", section_force_);
+    sink.put("borehole/section_contact_force", section_contact_force_);
 }
 
 void BoreholeMonitor::restore(StateSource& source) {
@@ -78,21 +104,22 @@ void BoreholeMonitor::restore(StateSource& source) {
     time_ = source.doubles("borehole/time", static_cast<long>(temperature_.size()));
     cracks_ =
         narrow<long>(source.integers("borehole/cracks", static_cast<long>(temperature_.size())));
-    section_force_ = source.doubles("borehole/section_force",
-                                    static_cast<long>(temperature_.size() * section_bonds_.size()));
+    const long values = static_cast<long>(temperature_.size() * section_bonds_.size());
+    section_force_ = source.doubles("borehole/section_force", values);
+    section_contact_force_ = source.doubles("borehole/section_contact_force", values);
 }
 
 std::string BoreholeMonitor::section_csv() const {
     std::ostringstream o;
     o << "increment,time_s,borehole_temperature_C,bond,x_m,distance_from_centre_m,"
-         "normal_force_N\n";
+         "bond_normal_force_N,contact_normal_force_N\n";
     const std::size_t n = section_bonds_.size();
     for (std::size_t k = 0; k < temperature_.size(); ++k)
         for (std::size_t i = 0; i < n; ++i)
-            o << fmt::format("{},{},{},{},{},{},{}\n", k, time_[k], temperature_[k],
+            o << fmt::format("{},{},{},{},{},{},{},{}\n", k, time_[k], temperature_[k],
                              section_bonds_[i], section_x_[i],
                              std::abs(section_x_[i] - geometry_.centre.x()),
-                             section_force_[k * n + i]);
+                             section_force_[k * n + i], section_contact_force_[k * n + i]);
     return o.str();
 }
 

@@ -1,7 +1,7 @@
 // The heated borehole of a coupled run (paper §4.2): its wall temperature at each increment,
-// the cracks labelled with it, the bond forces across the horizontal section through its
-// centre (Fig. 16), and at the end the critical borehole temperature and the macro-cracks
-// (measure/crack_analysis.hpp) for summary.json.
+// the cracks labelled with it, the normal forces of the bonds across the horizontal section
+// through its centre (Fig. 16) and of the contacts between the same grains, and at the end the
+// critical borehole temperature and the macro-cracks (measure/crack_analysis.hpp) for summary.json.
 //
 // The borehole is the first [[thermal.region]] that is a circle with role "void" or "heater"
 // and a fixed_temperature condition; its wall temperature is that condition's value at the
@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace thermodem::app {
@@ -56,6 +57,10 @@ class BoreholeMonitor {
     std::vector<double> time_;          ///< thermal time after each increment (s)
     std::vector<long> cracks_;          ///< cumulative crack count after each increment
     std::vector<double> section_force_; ///< per increment, per section bond: F_n (N, tension +)
+    /// per increment, per section bond: the normal force of the contacts between the bond's
+    /// two grains (N, tension + like the bond's, so a push is negative)
+    std::vector<double> section_contact_force_;
+    std::unordered_map<std::uint64_t, int> section_pair_; ///< grain pair -> section index
 };
 
 } // namespace thermodem::app

@@ -125,6 +125,19 @@ class TemperatureDriver {
     /// Time step of the temperature field (s): the lattice's, or 0 (continuous) for heating.
     double time_step() const { return lattice_ ? lattice_->time_step() : 0.0; }
 
+    /// The field's state, to go back to (an adaptive increment redone in halves).
+    struct State {
+        std::optional<Lattice2D> lattice;
+        double time;
+    };
+    State state() const {
+        return {lattice_ ? std::optional<Lattice2D>(*lattice_) : std::nullopt, time_};
+    }
+    void restore(const State& s) {
+        if (lattice_) *lattice_ = *s.lattice;
+        time_ = s.time;
+    }
+
     /// Advances the field to time t (the lattice by whole steps, to the step nearest t) and
     /// writes every grain's temperature.
     void advance_to(double t, dem::Grains& grains) {
@@ -291,8 +304,9 @@ class CoupledRun {
         st.vtk_index = out_.vtk_index();
         st.lattice_vtk_index = out_.lattice_vtk_index();
         st.pvd = out_.pvd();
-        st.integers = {increment_, relax_steps_total_, relax_steps_max_,
-                       capped_,    probe_.steps,       probe_.converged ? 1 : 0};
+        st.integers = {increment_,    relax_steps_total_, relax_steps_max_,
+                       capped_,       probe_.steps,       probe_.converged ? 1 : 0,
+                       subdivisions_, relax_steps_undone_};
         st.reals = {driver_.time(), thermal_wall_, probe_.modulus, probe_.stress};
         st.text = profiles_.text();
         io::write_checkpoint(checkpoint_path(), world_, st, [&](StateSink& sink) {
@@ -330,6 +344,8 @@ class CoupledRun {
         capped_ = static_cast<int>(st.integers.at(3));
         probe_.steps = st.integers.at(4);
         probe_.converged = st.integers.at(5) != 0;
+        subdivisions_ = st.integers.at(6);
+        relax_steps_undone_ = st.integers.at(7);
         driver_.restore_time(st.reals.at(0));
         thermal_wall_ = st.reals.at(1);
         probe_.modulus = st.reals.at(2);
@@ -563,53 +579,111 @@ class CoupledRun {
             if (t > 0.0) times.push_back(on_thermal_step(t));
         std::sort(times.begin(), times.end());
         times.erase(std::unique(times.begin(), times.end()), times.end());
-        std::size_t next_output = 0;
-        while (next_output < outputs.size() && on_thermal_step(outputs[next_output]) <= 0.0)
-            ++next_output; // the state at t = 0 was written already
+        next_output_ = 0;
+        while (next_output_ < outputs.size() && on_thermal_step(outputs[next_output_]) <= 0.0)
+            ++next_output_; // the state at t = 0 was written already
         auto last_progress = clock_type::now();
         if (resumed_at_ >= 0.0)
-            while (next_output < outputs.size() &&
-                   on_thermal_step(outputs[next_output]) <= resumed_at_)
-                ++next_output;
-        for (double t : times) {
+            while (next_output_ < outputs.size() &&
+                   on_thermal_step(outputs[next_output_]) <= resumed_at_)
+                ++next_output_;
+        min_increment_ =
+            end / sc_.coupling->increments / std::ldexp(1.0, sc_.coupling->max_subdivisions);
+        for (std::size_t k = 0; k < times.size(); ++k) {
+            const double start = k > 0 ? times[k - 1] : 0.0, t = times[k];
             if (resumed_at_ >= 0.0 && t <= resumed_at_) continue; // done before the checkpoint
             if (world_.step_count() >= sc_.steps) {
                 stop_reason_ = "steps";
                 break;
             }
-            if (interrupt_requested()) {
+            bool interrupted = interrupt_requested();
+            for (const auto& [a, b] : remaining_parts(start, t, driver_.time()))
+                if (!interrupted) interrupted = !advance_increment(a, b, outputs);
+            if (interrupted) {
                 stop_reason_ = "interrupted";
                 break;
             }
-            ++increment_;
-            const auto thermal_start = clock_type::now();
-            driver_.advance_to(t, world_.grains());
-            const dem::GrainShapes target =
-                coupling::thermal_shapes(world_.grains(), world_.materials(),
-                                         driver_.reference_temperature(), sc_.coupling->expansion);
-            thermal_wall_ += seconds_since(thermal_start);
-            const long ramp = sc_.coupling->expansion_ramp_steps;
-            coupling::ramp_shapes(world_, target, ramp);
-            coupling::RelaxationResult r = coupling::relax(world_, settings_);
-            if (interrupt_requested()) { // abandon the increment: resume redoes it
-                stop_reason_ = "interrupted";
-                --increment_;
-                break;
-            }
-            r.steps += ramp;
-            note_relaxation(r);
-            if (borehole_) borehole_->after_increment(world_, increment_, driver_.time());
-            record(r.steps, r);
-            while (next_output < outputs.size() && on_thermal_step(outputs[next_output]) <= t) {
-                output_snapshot();
-                ++next_output;
-            }
-            maybe_checkpoint(true);
             if (options_.progress && seconds_since(last_progress) > 2.0) {
-                progress(increment_, static_cast<long>(times.size()));
+                progress(static_cast<long>(k + 1), static_cast<long>(times.size()));
                 last_progress = clock_type::now();
             }
         }
+    }
+
+    /// Whether the increment (start, end] may be halved: both halves at least the smallest
+    /// part 2^-max_subdivisions of a base increment, and its midpoint a distinct thermal step.
+    /// A function of the two times alone, so a resumed run halves as the first run did.
+    bool can_split(double start, double end) const {
+        const double mid = on_thermal_step(0.5 * (start + end));
+        return end - start >= 1.999 * min_increment_ && mid > start && mid < end;
+    }
+
+    /// The parts of the increment (start, end] still to run when the state is at thermal time
+    /// `now`: the whole increment when now = start; after a resume inside a subdivided
+    /// increment, the halves that the interrupted run had still ahead of it (the right
+    /// siblings along the halving path to `now`), so that it goes on as that run did.
+    std::vector<std::pair<double, double>> remaining_parts(double start, double end,
+                                                           double now) const {
+        const double tolerance = 0.5 * driver_.time_step(); // the lattice's clock vs a midpoint
+        if (std::abs(now - start) <= tolerance) return {{start, end}};
+        if (!can_split(start, end)) return {{now, end}}; // cannot happen after a whole part
+        const double mid = on_thermal_step(0.5 * (start + end));
+        if (std::abs(now - mid) <= tolerance) return {{mid, end}};
+        if (now > mid) return remaining_parts(mid, end, now);
+        std::vector<std::pair<double, double>> parts = remaining_parts(start, mid, now);
+        parts.emplace_back(mid, end);
+        return parts;
+    }
+
+    /// Everything an increment changes, to redo it in halves.
+    struct IncrementStart {
+        dem::World world;
+        TemperatureDriver::State temperature;
+    };
+
+    /// One quasi-static increment from the current state (thermal time `start`) to `end`:
+    /// advance the temperature, ramp the grains' shapes, relax, record. An increment that
+    /// breaks a bond and can be split is undone at its first crack and run as two halves
+    /// (recursively): the critical temperature and the crack sequence then do not depend on
+    /// the increment size down to the smallest part. Returns false when interrupted (the
+    /// increment abandoned: a resumed run redoes it).
+    bool advance_increment(double start, double end, const std::vector<double>& outputs) {
+        const bool splittable = can_split(start, end);
+        std::optional<IncrementStart> before;
+        if (splittable) before = IncrementStart{world_, driver_.state()};
+        const auto thermal_start = clock_type::now();
+        driver_.advance_to(end, world_.grains());
+        const dem::GrainShapes target =
+            coupling::thermal_shapes(world_.grains(), world_.materials(),
+                                     driver_.reference_temperature(), sc_.coupling->expansion);
+        thermal_wall_ += seconds_since(thermal_start);
+        const long ramp = sc_.coupling->expansion_ramp_steps;
+        const std::size_t cracks = world_.cracks().size();
+        coupling::ramp_shapes(world_, target, ramp);
+        coupling::RelaxationSettings settings = settings_;
+        settings.stop_at_first_crack = splittable;
+        coupling::RelaxationResult r;
+        if (!(splittable && world_.cracks().size() > cracks)) r = coupling::relax(world_, settings);
+        if (interrupt_requested()) return false;
+        if (splittable && world_.cracks().size() > cracks) {
+            relax_steps_undone_ += ramp + r.steps;
+            world_ = before->world;
+            driver_.restore(before->temperature);
+            ++subdivisions_;
+            const double mid = on_thermal_step(0.5 * (start + end));
+            return advance_increment(start, mid, outputs) && advance_increment(mid, end, outputs);
+        }
+        r.steps += ramp;
+        ++increment_;
+        note_relaxation(r);
+        if (borehole_) borehole_->after_increment(world_, increment_, driver_.time());
+        record(r.steps, r);
+        while (next_output_ < outputs.size() && on_thermal_step(outputs[next_output_]) <= end) {
+            output_snapshot();
+            ++next_output_;
+        }
+        maybe_checkpoint(true);
+        return true;
     }
 
     void note_relaxation(const coupling::RelaxationResult& r) {
@@ -714,6 +788,9 @@ class CoupledRun {
             {"increments", increment_},
             {"dem_steps", world_.step_count()},
             {"increments_not_in_equilibrium", capped_},
+            {"increments_subdivided", subdivisions_},
+            {"max_subdivisions", sc_.coupling->max_subdivisions},
+            {"dem_steps_undone", relax_steps_undone_},
             {"relax_steps_max", relax_steps_max_},
             {"relax_steps_mean", increment_ > 0 && !dynamic()
                                      ? static_cast<double>(relax_steps_total_) / increment_
@@ -815,6 +892,10 @@ class CoupledRun {
     ProbeResult probe_;
     double diffusivity_ = 0.0, capacity_ = 0.0, length_ = 0.0; ///< of the specimen's material
     long increment_ = 0;
+    long subdivisions_ = 0;       ///< quasi-static increments redone as two halves
+    long relax_steps_undone_ = 0; ///< DEM steps of the tries that were undone
+    double min_increment_ = 0.0;  ///< smallest part of a subdivided increment (s)
+    std::size_t next_output_ = 0; ///< quasi-static: the next output time's index
     long relax_steps_total_ = 0, relax_steps_max_ = 0;
     int capped_ = 0;
     double thermal_wall_ = 0.0;

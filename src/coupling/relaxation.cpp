@@ -52,11 +52,17 @@ RelaxationResult relax(dem::World& world, const RelaxationSettings& settings,
                        std::optional<double> reference_force) {
     const double reference = reference_force ? *reference_force : thermal_reference_force(world);
     RelaxationResult r;
+    const std::size_t cracks = world.cracks().size();
     while (r.steps < settings.max_steps) {
         const long n = std::min(settings.check_interval, settings.max_steps - r.steps);
         for (long i = 0; i < n; ++i)
             world.step();
         r.steps += n;
+        if (settings.stop_at_first_crack && world.cracks().size() > cracks) {
+            r.stopped_at_crack = true;
+            r.ratio = equilibrium_ratio(world, reference);
+            break;
+        }
         r.ratio = equilibrium_ratio(world, reference);
         if (r.ratio < settings.tolerance) {
             r.converged = true;

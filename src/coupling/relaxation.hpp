@@ -24,12 +24,16 @@ struct RelaxationSettings {
     double tolerance = 1e-5;  ///< R below this is equilibrium
     long max_steps = 100000;  ///< cap; the result says when it was hit
     long check_interval = 50; ///< DEM steps between evaluations of R (R is O(grains + bonds))
+    /// Stop at the first check after a bond broke (an adaptive increment that will be redone
+    /// in smaller parts: the rest of its relaxation would be wasted).
+    bool stop_at_first_crack = false;
 };
 
 struct RelaxationResult {
     long steps = 0;
     double ratio = 0.0; ///< R at the end
     bool converged = false;
+    bool stopped_at_crack = false; ///< stop_at_first_crack ended it
 };
 
 /// Moves every grain's sweep radius and scale linearly from its current value to `target`

@@ -291,6 +291,15 @@ void bond_kernel(const Grains& grain_arrays, Bonds& b, const std::vector<BondPar
     }
 }
 
+/// The normal of bond k from grain a to grain b in the world frame, as the bond kernel
+/// computes it (the mean of the two rotated face normals).
+inline Vec2 bond_normal(const Grains& g, const Bonds& b, int k) {
+    const Vec2& ra = g.rotation[b.grain_a[k]];
+    const Vec2& rb = g.rotation[b.grain_b[k]];
+    return (rotate(b.normal_a[k], ra.x(), ra.y()) - rotate(b.normal_b[k], rb.x(), rb.y()))
+        .normalized();
+}
+
 /// The Gauss point at which bond k failed and whether its crack is tensile, by the law's own
 /// criterion on the strains it saw in its last step (World::record_breakage).
 template <class Law> BondFailure bond_failure(const Bonds& b, int k, const BondParams& params) {

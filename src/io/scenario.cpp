@@ -377,6 +377,7 @@ CouplingSpec read_coupling(Section s) {
                                      "equilibria); remove it or use the quasi-static mode",
                                      s.file()));
     c.critical_crack_rate = s.number("critical_crack_rate_per_C", 1e-4, {0.0, 1.0, true, false});
+    c.max_subdivisions = static_cast<int>(s.integer("max_subdivisions", 3, 0, 20));
     s.finish();
     return c;
 }

@@ -108,7 +108,10 @@ struct CouplingSpec {
     long expansion_ramp_steps = 200;   ///< DEM steps over which an increment's growth is applied
     int profile_bins = 0;              ///< bins along x of profiles.csv; 0: one per grain size
     double critical_crack_rate = 1e-4; ///< borehole runs: take-off crack rate, bonds per °C ÷ bonds
-    bool density_scaling = false;      ///< quasi-static: dem::scale_density_to_median_step
+    /// quasi-static: an increment that breaks bonds is redone as two halves, at most this many
+    /// times over (its smallest part is 2^-max_subdivisions of it)
+    int max_subdivisions = 3;
+    bool density_scaling = false; ///< quasi-static: dem::scale_density_to_median_step
     /// How a grain grows with its temperature (coupling/thermal_expansion.hpp)
     coupling::ExpansionModel expansion = coupling::ExpansionModel::homothetic;
 };

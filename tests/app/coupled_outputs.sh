@@ -25,7 +25,8 @@ for col in ("equilibrium_ratio", "temperature_mean_C", "strain_xx", "probe_middl
 assert float(hist[-1]["temperature_max_C"]) <= 320 + 1e-9, hist[-1]
 cracks = list(csv.DictReader(open(os.path.join(out, "cracks.csv"))))
 assert len(cracks) >= 5, len(cracks)
-assert all(20 <= float(c["temperature_C"]) <= 320 for c in cracks), cracks[:3]
+# the mean of two grains' temperatures, within rounding of the bounds
+assert all(20 - 1e-9 <= float(c["temperature_C"]) <= 320 + 1e-9 for c in cracks), cracks[:3]
 prof = list(csv.DictReader(open(os.path.join(out, "profiles.csv"))))
 times = sorted({float(r["time_s"]) for r in prof})  # output times on whole lattice steps
 dt = s["thermal"]["time_step_s"]
