@@ -191,7 +191,16 @@ def second_from_borehole(run):
                 and macro[1]["reaches_outer_edge"])
 
 
-def findings(homo, hets, section_increment, section_stats):
+def common_times(runs):
+    """The thermal times after which every run recorded an increment (the base increments;
+    adaptive runs add their own halves between them), sorted."""
+    times = [t for t in runs[0].time]
+    for run in runs[1:]:
+        times = [t for t in times if abs(run.time[run.increment_at(t)] - t) <= 1e-6 * max(1.0, t)]
+    return times
+
+
+def findings(homo, hets, section_time, section_stats, times):
     tc_h = homo.summary["critical_borehole_temperature_C"]
     out = []
 
@@ -220,19 +229,25 @@ def findings(homo, hets, section_increment, section_stats):
     start = min([r.summary["critical_borehole_temperature_C"] for r in [homo] + hets
                  if r.summary["critical_borehole_temperature_C"] is not None],
                 default=homo.temperature[-1])
-    span = [k for k, t in enumerate(homo.temperature) if t >= start - 1e-9]
+    # compared at the thermal times every run recorded (their wall temperatures are the same)
+    span = [t for t in times if homo.wall_temperature_at(t) >= start - 1e-9]
     shown = sorted({span[0], span[len(span) // 2], span[-1]}) if span else []
+
+    def broken(run, t):
+        return run.broken[run.increment_at(t)]
+
     add("heterogeneous_more_cracks_at_same_temperature",
         "at the same temperature the heterogeneous specimen has more cracks (Fig. 15)",
-        bool(span) and all(r.broken[k] >= homo.broken[k] for r in hets for k in span)
+        bool(span) and all(broken(r, t) >= broken(homo, t) for r in hets for t in span)
         and all(r.broken[-1] > homo.broken[-1] for r in hets),
         "broken bonds from the first critical temperature on (never fewer, more at the end): "
-        + "; ".join(f"at {homo.temperature[k]:.1f} °C homogeneous {homo.broken[k]}, "
-                    + ", ".join(f"seed {r.name.rsplit('seed', 1)[-1]} {r.broken[k]}" for r in hets)
-                    for k in shown)
+        + "; ".join(f"at {homo.wall_temperature_at(t):.1f} °C homogeneous {broken(homo, t)}, "
+                    + ", ".join(f"seed {r.name.rsplit('seed', 1)[-1]} {broken(r, t)}"
+                                for r in hets)
+                    for t in shown)
         + "; fewer than homogeneous at " + (", ".join(
-            f"{homo.temperature[k]:.1f} °C (seed {r.name.rsplit('seed', 1)[-1]})"
-            for r in hets for k in span if r.broken[k] < homo.broken[k]) or "no increment"))
+            f"{homo.wall_temperature_at(t):.1f} °C (seed {r.name.rsplit('seed', 1)[-1]})"
+            for r in hets for t in span if broken(r, t) < broken(homo, t)) or "no increment"))
     add("heterogeneous_more_scattered_cracks",
         "more micro-cracks scattered around the borehole in the heterogeneous specimen (Fig. 14b)",
         all(r.borehole["cracks_near_wall"] > homo.borehole["cracks_near_wall"]
@@ -245,7 +260,8 @@ def findings(homo, hets, section_increment, section_stats):
         "the bond tensile force along A-A' grows with the distance from the centre (Fig. 16a,b)",
         all(st["spearman_force_vs_distance"] > 0.5 and st["outer_bin_mean_N"] > 0
             and st["outer_bin_mean_N"] > st["inner_bin_mean_N"] for st in section_stats.values()),
-        f"at increment {section_increment}: " + "; ".join(
+        f"at t = {section_time:.6g} s (borehole {homo.wall_temperature_at(section_time):.1f} °C): "
+        + "; ".join(
             f"{name}: Spearman {st['spearman_force_vs_distance']:.2f}, mean force inner bin "
             f"{st['inner_bin_mean_N']:.3g} N, outer bin {st['outer_bin_mean_N']:.3g} N"
             for name, st in section_stats.items()))
@@ -361,8 +377,9 @@ def draw_fig15(ax, runs):
     ax.legend(fontsize=8)
 
 
-def draw_fig16(ax, runs, increment, near_only=False):
+def draw_fig16(ax, runs, time, near_only=False):
     for run in runs:
+        increment = run.increment_at(time)
         rows = run.section_at(increment)
         radius = run.borehole["radius_m"]
         if near_only:
@@ -376,7 +393,7 @@ def draw_fig16(ax, runs, increment, near_only=False):
         pushing = [(d, f) for _, d, f in contacts if f != 0.0]
         ax.plot([100 * d for d, _ in pushing], [f / 1e3 for _, f in pushing], "x", ms=3,
                 alpha=0.7, color=line.get_color(), label=f"{run.label}: contacts")
-    t = runs[0].temperature[increment]
+    t = runs[0].wall_temperature_at(time)
     ax.axhline(0, color="0.5", lw=0.6)
     ax.set(xlabel="distance from the borehole centre (cm)",
            ylabel="normal force across A-A' (kN, tension +)",
@@ -386,15 +403,15 @@ def draw_fig16(ax, runs, increment, near_only=False):
     ax.legend(fontsize=7)
 
 
-def plot_figures(out, runs, increment):
+def plot_figures(out, runs, time):
     fig, ax = plt.subplots(figsize=(6, 4.5))
     draw_fig15(ax, runs)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig15_broken_bonds.png"), dpi=150)
     plt.close(fig)
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.5))
-    draw_fig16(a, runs, increment)
-    draw_fig16(b, runs, increment, near_only=True)
+    draw_fig16(a, runs, time)
+    draw_fig16(b, runs, time, near_only=True)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig16_section_forces.png"), dpi=150)
     plt.close(fig)
@@ -408,8 +425,8 @@ def plot_figures(out, runs, increment):
     grid = fig.add_gridspec(2, 4)
     draw_fig14([[fig.add_subplot(grid[i, j]) for j in range(2)] for i in range(2)], runs, fig)
     draw_fig15(fig.add_subplot(grid[0, 2:]), runs)
-    draw_fig16(fig.add_subplot(grid[1, 2]), runs, increment)
-    draw_fig16(fig.add_subplot(grid[1, 3]), runs, increment, near_only=True)
+    draw_fig16(fig.add_subplot(grid[1, 2]), runs, time)
+    draw_fig16(fig.add_subplot(grid[1, 3]), runs, time, near_only=True)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "study_sheet.png"), dpi=130)
     plt.close(fig)
@@ -417,7 +434,7 @@ def plot_figures(out, runs, increment):
 
 # --- files ---------------------------------------------------------------------------------------
 
-def write_csvs(out, runs, increment):
+def write_csvs(out, runs, time):
     with open(os.path.join(out, "broken_bonds_vs_borehole_temperature.csv"), "w") as f:
         f.write("run,increment,time_s,borehole_temperature_C,broken_bonds,cracks_tensile,"
                 "cracks_shear,bonds\n")
@@ -429,10 +446,10 @@ def write_csvs(out, runs, increment):
         f.write("run,increment,borehole_temperature_C,x_m,distance_from_centre_m,"
                 "bond_normal_force_N,contact_normal_force_N\n")
         for run in runs:
-            contacts = run.section_at(increment, "contact_normal_force_N")
-            for (x, d, force), (_, _, contact) in zip(run.section_at(increment), contacts):
-                f.write(f"{run.name},{increment},{run.temperature[increment]},{x},{d},{force},"
-                        f"{contact}\n")
+            k = run.increment_at(time)
+            contacts = run.section_at(k, "contact_normal_force_N")
+            for (x, d, force), (_, _, contact) in zip(run.section_at(k), contacts):
+                f.write(f"{run.name},{k},{run.temperature[k]},{x},{d},{force},{contact}\n")
 
 
 def write_report(out, runs, result):
@@ -476,22 +493,24 @@ def main():
     homo = Run(homo_dir)
     hets = [Run(d) for d in het_dirs]
     runs = [homo] + hets
-    if any(len(r.temperature) != len(homo.temperature) for r in hets):
-        sys.exit(f"{out}: the runs have different increments; the study compares runs of the "
-                 "same heating schedule")
-    first = [r.first_cracked_increment() for r in runs]
-    cracked = [k for k in first if k is not None]
-    increment = max(0, min(cracked) - 1) if cracked else len(homo.temperature) - 1
-    stats = {r.name: section_statistics(r, increment) for r in runs}
+    times = common_times(runs)
+    if not times:
+        sys.exit(f"{out}: the runs share no thermal time; the study compares runs of the same "
+                 "heating schedule")
+    # "before cracking": the last time all runs reached before the first crack of any of them
+    first = [r.time[k] for r in runs if (k := r.first_cracked_increment()) is not None]
+    before = [t for t in times if not first or t < min(first) - 1e-9] or [times[0]]
+    section_time = before[-1]
+    stats = {r.name: section_statistics(r, r.increment_at(section_time)) for r in runs}
     result = {"runs": {r.name: run_numbers(r) for r in runs},
               "section_before_cracking": stats,
-              "findings": findings(homo, hets, increment, stats)}
+              "findings": findings(homo, hets, section_time, stats, times)}
     result["all_findings_hold"] = all(f["holds"] for f in result["findings"])
-    write_csvs(out, runs, increment)
+    write_csvs(out, runs, section_time)
     with open(os.path.join(out, "study.json"), "w") as f:
         json.dump(result, f, indent=2)
     write_report(out, runs, result)
-    plot_figures(out, runs, increment)
+    plot_figures(out, runs, section_time)
     for run in runs:
         plot_snapshots(run, out)
     print(f"study written to {out}: report.md, study.json, study_sheet.png")

@@ -322,7 +322,9 @@ def plot_uniform_heating(out, hist, summary):
     if E and alpha is not None:
         a2.plot(dT, [E * alpha * d / 1e6 for d in dT], "k-", lw=1,
                 label=f"α ΔT E (Eq. 18), E = {E / 1e9:.4g} GPa")
-    title = "mean stress" if E else "mean stress (free: zero up to the relaxation residual)"
+    if not E and "grain_stress_max_Pa" in hist:
+        a2.plot(dT, hist["grain_stress_max_Pa"], "^", ms=3, label="largest grain |σ|")
+    title = "mean stress" if E else "stresses (free: zero up to the relaxation residual)"
     a2.set(xlabel="ΔT (°C)", ylabel=f"stress ({unit}, compression +)", title=title)
     for ax in (a1, a2):
         ax.grid(alpha=0.3)

@@ -563,10 +563,11 @@ class CoupledRun {
     }
 
     // -------------------------------------------------------------------------------------
-    // Quasi-static coupling: for each thermal increment
+    // Quasi-static coupling: for each thermal increment (advance_increment)
     //   1. advance the temperature field to the increment's end time,
-    //   2. project it to the grains and set their sweep radii (Eq. 8),
-    //   3. relax the mechanics until equilibrium (or the step cap: a warning),
+    //   2. project it to the grains and ramp their shapes to it (thermal expansion),
+    //   3. relax the mechanics until equilibrium (or the step cap: a warning); an increment
+    //      in which a bond breaks is undone and run as two halves (adaptive increments),
     //   4. record the equilibrium state (history row; profiles and VTK at output times).
     // -------------------------------------------------------------------------------------
     void run_quasi_static() {

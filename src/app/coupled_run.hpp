@@ -1,5 +1,5 @@
 // Thermo-mechanically coupled runs: a heat lattice ([thermal]) or a prescribed uniform
-// temperature ([heating]) drives the grains' sweep radii (Eq. 8), and the mechanics follows
+// temperature ([heating]) drives the grains' shapes (thermal expansion), and the mechanics follows
 //  - quasi-statically (default): after each thermal increment the DEM relaxes with damping
 //    until it is in equilibrium (coupling/relaxation.hpp) or a step cap is hit;
 //  - dynamically: one clock, the lattice step a whole number of DEM steps.

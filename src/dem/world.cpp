@@ -171,7 +171,7 @@ int World::contact_pair_params(int a, int b) const {
 //   7. local damping + semi-implicit integration (prescribed DOFs follow their velocity),
 //   8. platens move, 9. breakage recorded as cracks, 10. numerical guards (every few steps;
 //   their overlap test is made by the contact kernel of that step, on its configuration).
-// A coupled run changes the sweep radii between steps (app/coupled_run.cpp).
+// A coupled run changes the grains' shapes between steps (World::set_shapes).
 // ---------------------------------------------------------------------------------------------
 void World::step() {
     update_world_vertices();
