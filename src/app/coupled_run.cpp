@@ -192,7 +192,7 @@ class ProfileTable {
         for (int i = 0; i < g.size(); ++i) {
             if (g.dof_mask[i] != dem::kFree) continue; // held grains miss their reaction
             const int b = bin_of_[i];
-            const double a = measure::current_cell_area(g, i);
+            const double a = g.cell_area[i];
             area[b] += a;
             temperature[b] += a * g.temperature[i];
             stress[b] += a * sigma[i];

@@ -31,7 +31,7 @@ std::vector<Mat2> grain_stresses(const dem::World& world) {
     }
     const double t = world.config().thickness;
     for (int i = 0; i < g.size(); ++i) {
-        const Mat2 s = sigma[i] / (current_cell_area(g, i) * t);
+        const Mat2 s = sigma[i] / (g.cell_area[i] * t);
         sigma[i] = 0.5 * (s + s.transpose());
     }
     return sigma;
@@ -129,7 +129,7 @@ Snapshot snapshot(const dem::World& world) {
     s.largest_grain_stress = 0.0;
     for (int i = 0; i < g.size(); ++i) {
         if (g.dof_mask[i] != dem::kFree) continue; // the support's reaction is not in σ
-        const double area = current_cell_area(g, i);
+        const double area = g.cell_area[i];
         s.mean_stress += sigma[i] * area;
         volume += area;
         s.largest_grain_stress =

@@ -52,11 +52,6 @@ Mat2 affine_strain(const std::vector<Vec2>& reference, const std::vector<Vec2>& 
 /// force the rest of the specimen exerts on it (the opposite of the support's reaction).
 Vec2 group_force(const dem::World& world, const std::vector<int>& grains);
 
-/// The area of grain i's tessellation cell at its current scale (m²): cell_area s².
-inline double current_cell_area(const dem::Grains& g, int i) {
-    return g.cell_area[i] * (g.scale[i] * g.scale[i]);
-}
-
 /// max(|σ1|, |σ2|) of a symmetric 2 x 2 stress (Pa).
 inline double largest_principal_magnitude(const Mat2& s) {
     const double mean = 0.5 * (s(0, 0) + s(1, 1));
@@ -65,9 +60,9 @@ inline double largest_principal_magnitude(const Mat2& s) {
 }
 
 /// Love–Weber stress of each grain, σ = (1/V) Σ_c (x_c − x) ⊗ f_c over its contacts, bonds and
-/// platen contacts, with V = A_cell s² t, A_cell the grain's tessellation cell (its share of the
-/// specimen, pores included, so that volume averages are averages over the specimen) and s its
-/// thermal scale
+/// platen contacts, with V = A_cell t, A_cell the grain's tessellation cell in the reference
+/// state (its share of the specimen, pores included, so that volume averages are averages over
+/// the specimen; nominal stresses, like the platens' and the boundary groups')
 /// (Pa, tension positive).
 std::vector<Mat2> grain_stresses(const dem::World& world);
 

@@ -165,8 +165,8 @@ TEST(ConstrainedExpansion, StressIsAlphaDeltaTTimesTheMeasuredModulus) {
                 E / 1e9, sigma_y, reaction, expected, sigma_x);
     EXPECT_GT(E, 10e9); // the lattice of Table 2 parameters is ≈ 13.7 GPa
     EXPECT_LT(E, 16e9);
-    EXPECT_NEAR(sigma_y, expected, 0.02 * expected);
-    EXPECT_NEAR(reaction, expected, 0.02 * expected);
+    EXPECT_NEAR(sigma_y, expected, 1e-4 * expected); // measured 1e-5 (docs/validation.md)
+    EXPECT_NEAR(reaction, expected, 1e-4 * expected);
     EXPECT_LT(std::abs(sigma_x), 1e-3 * expected);
 }
 

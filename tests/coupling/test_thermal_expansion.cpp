@@ -193,19 +193,31 @@ TEST_P(ExpansionOn, FreeHeatingIsStressFreeAndConstrainedHeatingGivesAlphaDeltaT
 INSTANTIATE_TEST_SUITE_P(Tessellations, ExpansionOn, ::testing::ValuesIn(tessellations()),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// The paper's Eq. 8 (sweep radius only) on the same free triangles: the stress it leaves is
-// what homothetic expansion removes (a guard that the test above can fail).
-TEST(SweepRadiusExpansion, LeavesStressInAFreeSpecimenOfTriangles) {
-    const Tessellation t = tessellations()[0];
+// The paper's Eq. 8 (sweep radius only) on the same free specimens, heated by 200 °C: the
+// stress it leaves is what homothetic expansion removes (and the test above can fail).
+class SweepRadiusExpansionOn : public ::testing::TestWithParam<Tessellation> {};
+
+TEST_P(SweepRadiusExpansionOn, LeavesStressInAFreeSpecimen) {
+    const Tessellation& t = GetParam();
     std::string heat = heating(100.0, 2);
     heat.replace(heat.find("[coupling]"), 10, "[coupling]\nexpansion = \"sweep_radius\"");
-    const auto run = run_coupled_scenario(
-        "free_eq8", specimen_toml(t) + granite("granite", kAlpha) + kMechanics + heat);
+    const auto run =
+        run_coupled_scenario(std::string("free_eq8_") + t.name,
+                             specimen_toml(t) + granite("granite", kAlpha) + kMechanics + heat);
     const double sigma = run.history.at("grain_stress_max_Pa").back();
-    std::printf("[ measured ] Eq. 8, free triangles, dT 200: largest grain stress %.3g Pa\n",
-                sigma);
-    EXPECT_GT(sigma, 1e6); // 8.8 MPa measured (8% of alpha dT E)
+    const double bonds = run.summary.at("bonds");
+    const double strain = kAlpha * 200.0;
+    std::printf("[ measured ] Eq. 8, %s free, dT 200: largest grain stress %.3g Pa; %d of %.0f "
+                "bonds broken; strain x %+.2e y %+.2e relative to alpha dT\n",
+                t.name, sigma, static_cast<int>(run.summary.at("bonds_broken")), bonds,
+                run.history.at("strain_xx").back() / strain - 1.0,
+                run.history.at("strain_yy").back() / strain - 1.0);
+    EXPECT_GT(sigma, 1e6); // 6.7 to 14 MPa measured (the tensile strength is 9.3 MPa)
 }
+
+INSTANTIATE_TEST_SUITE_P(Tessellations, SweepRadiusExpansionOn,
+                         ::testing::ValuesIn(tessellations()),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 namespace {
 
@@ -332,8 +344,8 @@ TEST(CircularInclusion, CarriesTheEshelbyStressOfAFreeDisc) {
     double area = 0.0;
     for (int i = 0; i < g.size(); ++i)
         if (g.position[i].norm() < 0.7 * a) {
-            mean += measure::current_cell_area(g, i) * sigma[i];
-            area += measure::current_cell_area(g, i);
+            mean += g.cell_area[i] * sigma[i];
+            area += g.cell_area[i];
         }
     mean /= area;
     const double expected = -0.5 * E * kAlpha * dT * (1.0 - a_eff * a_eff / (b_eff * b_eff));
