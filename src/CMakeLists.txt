@@ -30,6 +30,7 @@ add_library(thermodem_core
   coupling/thermal_expansion.cpp
   coupling/grain_lattice_map.cpp
   coupling/relaxation.cpp
+  coupling/increment_halving.cpp
   specimen/material_assignment.cpp
   io/vti_writer.cpp
   lbm/heat_lattice.cpp

@@ -21,7 +21,7 @@ thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_contacts.cpp dem/test_bo
                     dem/test_guard.cpp)
 thermodem_unit_test(test_io io/test_scenario.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp)
-thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp)
+thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp coupling/test_increment_halving.cpp)
 thermodem_unit_test(test_measure measure/test_crack_analysis.cpp)
 
 # Physics tests: longer quasi-static runs (label "physics"), release build only.

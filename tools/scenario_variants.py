@@ -4,9 +4,11 @@
 Each variant sets scenario keys ("table.key=value", TOML values) in a copy of the base scenario
 (written beside the run, mesh paths made absolute), runs `thermodem run` on it (one thread,
 --jobs at a time) and reads its summary.json. The table (markdown on stdout, CSV in
-OUT/variants.csv) has per variant: increments (accepted / base), subdivided increments, DEM
+OUT/variants.csv) has per variant: increments, subdivided increments, DEM
 steps, broken bonds, tensile / shear cracks, the critical borehole temperature, the
 temperature of the first crack and the macro-cracks (count, cracks, where they start).
+`increments` counts the accepted ones (halved increments count their parts), `subdivided` how
+many were halved.
 
     tools/scenario_variants.py THERMODEM BASE.toml OUT [--jobs 2] \\
         --variant NAME KEY=VALUE [KEY=VALUE ...] [--variant NAME ...]

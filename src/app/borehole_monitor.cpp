@@ -145,8 +145,8 @@ nlohmann::json macro_crack_json(const measure::MacroCrack& m) {
 
 } // namespace
 
-void BoreholeMonitor::add_summary(nlohmann::json& j, const dem::World& world,
-                                  double critical_rate) const {
+void BoreholeMonitor::add_summary(nlohmann::json& j, const dem::World& world, double critical_rate,
+                                  double rate_window, double time_tolerance) const {
     const std::vector<dem::Crack>& cracks = world.cracks();
     const std::vector<measure::MacroCrack> macro = measure::macro_cracks(cracks, geometry_);
     nlohmann::json macro_json = nlohmann::json::array();
@@ -161,8 +161,9 @@ void BoreholeMonitor::add_summary(nlohmann::json& j, const dem::World& world,
                      {"section_bonds", section_bonds_.size()},
                      {"critical_crack_rate_per_C", critical_rate},
                      {"macro_cracks", macro_json}};
-    j["critical_borehole_temperature_C"] = number_or_null(measure::critical_borehole_temperature(
-        temperature_, cracks_, world.bonds().size(), critical_rate));
+    j["critical_borehole_temperature_C"] = number_or_null(
+        measure::critical_borehole_temperature({time_, temperature_, cracks_}, world.bonds().size(),
+                                               critical_rate, rate_window, time_tolerance));
     j["first_crack"] = nlohmann::json();
     if (!cracks.empty())
         j["first_crack"] = {

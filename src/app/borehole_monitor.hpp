@@ -42,9 +42,11 @@ class BoreholeMonitor {
 
     /// section_forces.csv: every increment's normal forces of the bonds across the section.
     std::string section_csv() const;
-    /// summary.json's "borehole" object and its top-level keys (critical temperature, first
-    /// crack, first macro-crack).
-    void add_summary(nlohmann::json& j, const dem::World& world, double critical_rate) const;
+    /// summary.json's "borehole" object and its top-level keys (critical temperature, its
+    /// crack rate measured over `rate_window` s, a base increment, with `time_tolerance` s;
+    /// first crack, first macro-crack).
+    void add_summary(nlohmann::json& j, const dem::World& world, double critical_rate,
+                     double rate_window, double time_tolerance) const;
 
   private:
     BoreholeMonitor(const io::ThermalRegionSpec& region, const PreparedWorld& p);

@@ -5,6 +5,7 @@
 #include "common/errors.hpp"
 #include "common/interrupt.hpp"
 #include "coupling/grain_lattice_map.hpp"
+#include "coupling/increment_halving.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
 #include "dem/time_step.hpp"
@@ -192,10 +193,9 @@ class ProfileTable {
         for (int i = 0; i < g.size(); ++i) {
             if (g.dof_mask[i] != dem::kFree) continue; // held grains miss their reaction
             const int b = bin_of_[i];
-            const double a = g.cell_area[i];
-            area[b] += a;
-            temperature[b] += a * g.temperature[i];
-            stress[b] += a * sigma[i];
+            area[b] += g.cell_area[i];
+            temperature[b] += g.cell_area[i] * g.temperature[i];
+            stress[b] += g.cell_area[i] * sigma[i];
             ++count[b];
         }
         const double width = (upper_.x() - lower_.x()) / bins_;
@@ -438,15 +438,14 @@ class CoupledRun {
             const double mid = 0.5 * (moving_centre + group_centre(held, axis));
             length = std::abs(moving_centre - group_centre(held, axis));
             held.insert(held.end(), moving.begin(), moving.end());
+            std::sort(held.begin(), held.end()); // a grain in two groups moves once
+            held.erase(std::unique(held.begin(), held.end()), held.end());
             for (int g : held)
                 shifts.emplace_back(g, -p.strain * (world_.grains().position[g][axis] - mid));
         }
         const auto displace = [&](double sign) {
-            for (const auto& [g, shift] : shifts) {
-                Vec2 d = Vec2::Zero();
-                d[axis] = sign * shift;
-                world_.displace({g}, d);
-            }
+            for (const auto& [g, shift] : shifts)
+                world_.grains().position[g][axis] += sign * shift;
         };
 
         ProbeResult r;
@@ -588,18 +587,19 @@ class CoupledRun {
             while (next_output_ < outputs.size() &&
                    on_thermal_step(outputs[next_output_]) <= resumed_at_)
                 ++next_output_;
-        min_increment_ =
-            end / sc_.coupling->increments / std::ldexp(1.0, sc_.coupling->max_subdivisions);
+        const coupling::IncrementHalving halving(
+            end / sc_.coupling->increments, sc_.coupling->max_subdivisions, driver_.time_step());
         for (std::size_t k = 0; k < times.size(); ++k) {
             const double start = k > 0 ? times[k - 1] : 0.0, t = times[k];
-            if (resumed_at_ >= 0.0 && t <= resumed_at_) continue; // done before the checkpoint
+            // done before the checkpoint (the lattice's clock may differ from t by rounding)
+            if (resumed_at_ >= 0.0 && t <= resumed_at_ + 0.5 * driver_.time_step()) continue;
             if (world_.step_count() >= sc_.steps) {
                 stop_reason_ = "steps";
                 break;
             }
             bool interrupted = interrupt_requested();
-            for (const auto& [a, b] : remaining_parts(start, t, driver_.time()))
-                if (!interrupted) interrupted = !advance_increment(a, b, outputs);
+            for (const auto& [a, b] : halving.remaining_parts(start, t, driver_.time()))
+                if (!interrupted) interrupted = !advance_increment(a, b, halving, outputs);
             if (interrupted) {
                 stop_reason_ = "interrupted";
                 break;
@@ -611,31 +611,6 @@ class CoupledRun {
         }
     }
 
-    /// Whether the increment (start, end] may be halved: both halves at least the smallest
-    /// part 2^-max_subdivisions of a base increment, and its midpoint a distinct thermal step.
-    /// A function of the two times alone, so a resumed run halves as the first run did.
-    bool can_split(double start, double end) const {
-        const double mid = on_thermal_step(0.5 * (start + end));
-        return end - start >= 1.999 * min_increment_ && mid > start && mid < end;
-    }
-
-    /// The parts of the increment (start, end] still to run when the state is at thermal time
-    /// `now`: the whole increment when now = start; after a resume inside a subdivided
-    /// increment, the halves that the interrupted run had still ahead of it (the right
-    /// siblings along the halving path to `now`), so that it goes on as that run did.
-    std::vector<std::pair<double, double>> remaining_parts(double start, double end,
-                                                           double now) const {
-        const double tolerance = 0.5 * driver_.time_step(); // the lattice's clock vs a midpoint
-        if (std::abs(now - start) <= tolerance) return {{start, end}};
-        if (!can_split(start, end)) return {{now, end}}; // cannot happen after a whole part
-        const double mid = on_thermal_step(0.5 * (start + end));
-        if (std::abs(now - mid) <= tolerance) return {{mid, end}};
-        if (now > mid) return remaining_parts(mid, end, now);
-        std::vector<std::pair<double, double>> parts = remaining_parts(start, mid, now);
-        parts.emplace_back(mid, end);
-        return parts;
-    }
-
     /// Everything an increment changes, to redo it in halves.
     struct IncrementStart {
         dem::World world;
@@ -644,12 +619,15 @@ class CoupledRun {
 
     /// One quasi-static increment from the current state (thermal time `start`) to `end`:
     /// advance the temperature, ramp the grains' shapes, relax, record. An increment that
-    /// breaks a bond and can be split is undone at its first crack and run as two halves
-    /// (recursively): the critical temperature and the crack sequence then do not depend on
-    /// the increment size down to the smallest part. Returns false when interrupted (the
-    /// increment abandoned: a resumed run redoes it).
-    bool advance_increment(double start, double end, const std::vector<double>& outputs) {
-        const bool splittable = can_split(start, end);
+    /// breaks a bond and can be split is undone (at the end of its ramp, or at the first
+    /// equilibrium check after the crack) and run as two halves, recursively
+    /// (coupling::IncrementHalving): cracks then start and run in the smallest parts, so the
+    /// crack sequence does not depend on the base increment size. Returns false when
+    /// interrupted: the increment is abandoned as it is (the outputs written at the stop show
+    /// that state; a resumed run redoes the increment from the last checkpoint).
+    bool advance_increment(double start, double end, const coupling::IncrementHalving& halving,
+                           const std::vector<double>& outputs) {
+        const bool splittable = halving.can_split(start, end);
         std::optional<IncrementStart> before;
         if (splittable) before = IncrementStart{world_, driver_.state()};
         const auto thermal_start = clock_type::now();
@@ -668,11 +646,13 @@ class CoupledRun {
         if (interrupt_requested()) return false;
         if (splittable && world_.cracks().size() > cracks) {
             relax_steps_undone_ += ramp + r.steps;
-            world_ = before->world;
+            world_ = std::move(before->world);
             driver_.restore(before->temperature);
+            before.reset(); // each half keeps its own copy
             ++subdivisions_;
-            const double mid = on_thermal_step(0.5 * (start + end));
-            return advance_increment(start, mid, outputs) && advance_increment(mid, end, outputs);
+            const double mid = halving.midpoint(start, end);
+            return advance_increment(start, mid, halving, outputs) &&
+                   advance_increment(mid, end, halving, outputs);
         }
         r.steps += ramp;
         ++increment_;
@@ -790,7 +770,8 @@ class CoupledRun {
             {"dem_steps", world_.step_count()},
             {"increments_not_in_equilibrium", capped_},
             {"increments_subdivided", subdivisions_},
-            {"max_subdivisions", sc_.coupling->max_subdivisions},
+            {"max_subdivisions",
+             dynamic() ? nlohmann::json() : nlohmann::json(sc_.coupling->max_subdivisions)},
             {"dem_steps_undone", relax_steps_undone_},
             {"relax_steps_max", relax_steps_max_},
             {"relax_steps_mean", increment_ > 0 && !dynamic()
@@ -824,7 +805,10 @@ class CoupledRun {
                                   {"dem_steps", probe_.steps},
                                   {"in_equilibrium", probe_.converged}};
         }
-        if (borehole_) borehole_->add_summary(j, world_, sc_.coupling->critical_crack_rate);
+        if (borehole_) // the crack rate over a base increment, the lattice's clock within a step
+            borehole_->add_summary(j, world_, sc_.coupling->critical_crack_rate,
+                                   driver_.end_time() / sc_.coupling->increments,
+                                   std::max(driver_.time_step(), 1e-9 * driver_.end_time()));
         if (const Lattice2D* lat = driver_.lattice()) {
             nlohmann::json sides = nlohmann::json::object();
             for (int s = 0; s < 4; ++s)
@@ -895,7 +879,6 @@ class CoupledRun {
     long increment_ = 0;
     long subdivisions_ = 0;       ///< quasi-static increments redone as two halves
     long relax_steps_undone_ = 0; ///< DEM steps of the tries that were undone
-    double min_increment_ = 0.0;  ///< smallest part of a subdivided increment (s)
     std::size_t next_output_ = 0; ///< quasi-static: the next output time's index
     long relax_steps_total_ = 0, relax_steps_max_ = 0;
     int capped_ = 0;

@@ -59,7 +59,6 @@ RelaxationResult relax(dem::World& world, const RelaxationSettings& settings,
             world.step();
         r.steps += n;
         if (settings.stop_at_first_crack && world.cracks().size() > cracks) {
-            r.stopped_at_crack = true;
             r.ratio = equilibrium_ratio(world, reference);
             break;
         }

@@ -5,7 +5,7 @@
 //   R = mean |F_unbalanced| / max(mean |F_interaction|, F_ref)
 // with F_unbalanced the net force on each grain's free degrees of freedom, F_interaction the
 // forces of touching contacts and intact bonds (the classic unbalanced-force ratio), and
-//   F_ref = mean over intact bonds of k_b |Δ_a + Δ_b|,   k_b = M_n A / L0,
+//   F_ref = mean over intact bonds of k_b |Δ_a + Δ_b|   (N),   k_b = M_n A / L0   (N/m),
 // with Δ the outward motion of a grain's faces by its thermal growth
 // (coupling::thermal_face_growth: (s − 1) L_c homothetic, r − r0 by Eq. 8): the force the
 // thermal growth of the grains would cause if it were fully constrained. F_ref
@@ -33,7 +33,6 @@ struct RelaxationResult {
     long steps = 0;
     double ratio = 0.0; ///< R at the end
     bool converged = false;
-    bool stopped_at_crack = false; ///< stop_at_first_crack ended it
 };
 
 /// Moves every grain's sweep radius and scale linearly from its current value to `target`

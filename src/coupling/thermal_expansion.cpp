@@ -41,8 +41,8 @@ dem::GrainShapes thermal_shapes(const dem::Grains& grains,
     if (collapsed >= 0)
         throw RunError(fmt::format(
             "grain {} at {:.4g} °C: thermal contraction ({} expansion) shrinks its sweep radius "
-            "r0 = {:.4g} m to {:.4g} m and its scale to {:.4g}; use a larger sweep radius or a "
-            "smaller temperature drop",
+            "r0 = {:.4g} m to {:.4g} m and its scale to {:.4g}; use a smaller temperature drop "
+            "(or, with sweep_radius expansion, a larger sweep radius)",
             collapsed, grains.temperature[collapsed], expansion_keyword(model),
             grains.radius0[collapsed], shape.radius[collapsed], shape.scale[collapsed]));
     return shape;

@@ -38,7 +38,8 @@ struct Crack {
     long step;      ///< DEM step at breakage
     double time;    ///< (s): the DEM clock, or the run's own clock given by set_crack_stage()
     Vec2 position;  ///< face midpoint at breakage (m)
-    CrackMode mode; ///< tensile when ε_n > 0 dominates at the failing Gauss point
+    CrackMode mode; ///< tensile when opening makes at least half of the active law's criterion
+                    ///< at the failing Gauss point (the face centre for face-centre laws)
     int grain_a, grain_b;
     int bond;
     double temperature =

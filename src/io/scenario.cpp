@@ -377,6 +377,11 @@ CouplingSpec read_coupling(Section s) {
                                      "equilibria); remove it or use the quasi-static mode",
                                      s.file()));
     c.critical_crack_rate = s.number("critical_crack_rate_per_C", 1e-4, {0.0, 1.0, true, false});
+    if (c.mode == "dynamic" && s.has("max_subdivisions"))
+        throw InputError(fmt::format("{}: [coupling] max_subdivisions: only for mode "
+                                     "\"quasi_static\" (a dynamic run has no increments to "
+                                     "halve); remove it or use the quasi-static mode",
+                                     s.file()));
     c.max_subdivisions = static_cast<int>(s.integer("max_subdivisions", 3, 0, 20));
     s.finish();
     return c;

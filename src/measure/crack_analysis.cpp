@@ -120,14 +120,18 @@ std::vector<MacroCrack> macro_cracks(const std::vector<dem::Crack>& cracks,
     return result;
 }
 
-std::optional<double> critical_borehole_temperature(const std::vector<double>& temperature,
-                                                    const std::vector<long>& cracks, int bonds,
-                                                    double critical_rate) {
+std::optional<double> critical_borehole_temperature(const CrackHistory& h, int bonds,
+                                                    double critical_rate, double window,
+                                                    double tolerance) {
     const double threshold = critical_rate * bonds; // broken bonds per °C
-    for (std::size_t k = 1; k < temperature.size() && k < cracks.size(); ++k) {
-        const double rise = temperature[k] - temperature[k - 1];
-        const long broken = cracks[k] - cracks[k - 1];
-        if (broken > 0 && rise > 0.0 && broken / rise >= threshold) return temperature[k];
+    const std::size_t n = std::min({h.time.size(), h.temperature.size(), h.cracks.size()});
+    for (std::size_t k = 1; k < n; ++k) {
+        if (h.cracks[k] == h.cracks[k - 1]) continue;
+        std::size_t j = k - 1; // the window's start: at least a base increment back
+        while (j > 0 && h.time[j] > h.time[k] - window + tolerance)
+            --j;
+        const double rise = h.temperature[k] - h.temperature[j];
+        if (rise > 0.0 && (h.cracks[k] - h.cracks[j]) / rise >= threshold) return h.temperature[k];
     }
     return std::nullopt;
 }

@@ -11,10 +11,14 @@
 //                   a fifth of the half-width; it starts at its first crack (the DEM order of
 //                   breakage is the order of propagation within a relaxation);
 //   critical borehole temperature
-//                   the borehole temperature T_k at the end of the first increment whose crack
-//                   rate (N_k − N_{k−1}) / (T_k − T_{k−1}) reaches `critical_rate` × the number
-//                   of bonds per °C (default 1e-4: one bond in ten thousand per degree), i.e.
-//                   where the broken-bond curve of Fig. 15 takes off.
+//                   the borehole temperature T_k at the end of the first increment k whose
+//                   crack rate over the last base increment, (N_k − N_j) / (T_k − T_j) with
+//                   j the latest increment at least a base increment (the window) before k,
+//                   reaches `critical_rate` × the number of bonds per °C (default 1e-4: one
+//                   bond in ten thousand per degree), i.e. where the broken-bond curve of
+//                   Fig. 15 takes off. With equal increments j = k − 1; with adaptive ones
+//                   (halved where bonds break) the window keeps the rate that of a base
+//                   increment, so one early crack in a small part does not count as take-off.
 #pragma once
 
 #include "common/vec.hpp"
@@ -60,11 +64,18 @@ struct MacroCrack {
 std::vector<MacroCrack> macro_cracks(const std::vector<dem::Crack>& cracks,
                                      const BoreholeGeometry& geometry);
 
-/// The critical borehole temperature of the definition above: `temperature[k]` and
-/// `cracks[k]` (cumulative) at the end of increment k, k = 0 the initial state; nothing when
-/// the rate never reaches the threshold.
-std::optional<double> critical_borehole_temperature(const std::vector<double>& temperature,
-                                                    const std::vector<long>& cracks, int bonds,
-                                                    double critical_rate);
+/// The record of a heated borehole run, after each increment k (k = 0: the initial state).
+struct CrackHistory {
+    std::vector<double> time;        ///< thermal time (s)
+    std::vector<double> temperature; ///< borehole wall temperature (°C)
+    std::vector<long> cracks;        ///< cumulative broken bonds
+};
+
+/// The critical borehole temperature of the definition above, the rate measured over
+/// `window` (s, a base increment; a time within `tolerance` s of it counts as in it);
+/// nothing when the rate never reaches the threshold.
+std::optional<double> critical_borehole_temperature(const CrackHistory& history, int bonds,
+                                                    double critical_rate, double window,
+                                                    double tolerance);
 
 } // namespace thermodem::measure

@@ -53,8 +53,13 @@ for run in ("homogeneous", "heterogeneous_seed1"):
             break
     section = [r for r in csv.DictReader(open(os.path.join(out, "runs", run, "section_forces.csv")))
                if r["increment"] == "0"]
-    if not section or max(abs(float(r["normal_force_N"])) for r in section) > 1e-6:
+    if not section or max(max(abs(float(r["bond_normal_force_N"])),
+                              abs(float(r["contact_normal_force_N"]))) for r in section) > 1e-6:
         failures.append(f"{run}: the section is not force-free at the start")
+    contacts = [float(r["contact_normal_force_N"])
+                for r in csv.DictReader(open(os.path.join(out, "runs", run, "section_forces.csv")))]
+    if max(contacts) > 0.0 or min(contacts) >= 0.0:
+        failures.append(f"{run}: contact forces across the section must push (< 0), and some do")
 for name in ("study_sheet.png", "fig15_broken_bonds.png", "fig16_section_forces.png",
              "report.md", "broken_bonds_vs_borehole_temperature.csv",
              "section_forces_before_cracking.csv", "snapshots_heterogeneous_seed1.png"):

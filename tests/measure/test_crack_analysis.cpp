@@ -78,13 +78,31 @@ TEST(MacroCracks, AnEdgeCrackRunningInwardStartsInTheOuterFifthAndReachesTheBore
 }
 
 TEST(CriticalBoreholeTemperature, IsWhereTheCrackRateFirstReachesTheThreshold) {
-    // 10 000 bonds, threshold 1e-4 per °C: 1 bond per °C, 5 per 5 °C increment
-    const std::vector<double> t = {20, 25, 30, 35, 40, 45, 50};
-    const std::vector<long> n = {0, 1, 2, 6, 11, 40, 90}; // rates 0.2 0.2 0.8 1.0 5.8 10
-    const auto tc = measure::critical_borehole_temperature(t, n, 10000, 1e-4);
+    // 10 000 bonds, threshold 1e-4 per °C: 1 bond per °C, 5 per 5 °C increment (of 10 s)
+    const measure::CrackHistory h{{0, 10, 20, 30, 40, 50, 60},
+                                  {20, 25, 30, 35, 40, 45, 50},
+                                  {0, 1, 2, 6, 11, 40, 90}}; // rates 0.2 0.2 0.8 1.0 5.8 10
+    const auto tc = measure::critical_borehole_temperature(h, 10000, 1e-4, 10.0, 0.1);
     ASSERT_TRUE(tc.has_value());
     EXPECT_DOUBLE_EQ(*tc, 40.0);
-    EXPECT_FALSE(measure::critical_borehole_temperature(t, {0, 1, 2, 3, 4, 5, 6}, 10000, 1e-4));
+    measure::CrackHistory slow = h;
+    slow.cracks = {0, 1, 2, 3, 4, 5, 6};
+    EXPECT_FALSE(measure::critical_borehole_temperature(slow, 10000, 1e-4, 10.0, 0.1));
     // a tenfold threshold moves it to the steep part
-    EXPECT_DOUBLE_EQ(*measure::critical_borehole_temperature(t, n, 10000, 1e-3), 50.0);
+    EXPECT_DOUBLE_EQ(*measure::critical_borehole_temperature(h, 10000, 1e-3, 10.0, 0.1), 50.0);
+}
+
+// Adaptive increments: the 5 °C (10 s) increments that broke bonds were halved twice (1.25 °C
+// parts). The rate is taken over a base increment, so the 4 bonds of the part ending at
+// 36.25 °C are not yet the take-off (over their own part they would be: 3.2 per °C).
+TEST(CriticalBoreholeTemperature, TakesTheRateOverABaseIncrementWhenIncrementsWereHalved) {
+    const measure::CrackHistory h{{0, 10, 12.5, 15, 17.5, 20, 30, 32.5, 35, 37.5, 40},
+                                  {20, 25, 26.25, 27.5, 28.75, 30, 35, 36.25, 37.5, 38.75, 40},
+                                  {0, 0, 1, 1, 1, 1, 1, 5, 7, 8, 12}};
+    // over base increments (10 s): at 36.25 °C, 5 - 1 = 4 bonds over 36.25 - 30 = 6.25 °C: 0.64
+    // per °C; at 37.5 °C 6 over 7.5 °C = 0.8; at 38.75 °C 7 over 8.75 = 0.8; at 40 °C
+    // 11 over 5 = 2.2 per °C >= 1: the take-off
+    EXPECT_DOUBLE_EQ(*measure::critical_borehole_temperature(h, 10000, 1e-4, 10.0, 0.1), 40.0);
+    // over each part alone the crack at 36.25 °C (4 per 1.25 °C) would already count
+    EXPECT_DOUBLE_EQ(*measure::critical_borehole_temperature(h, 10000, 1e-4, 2.5, 0.1), 36.25);
 }

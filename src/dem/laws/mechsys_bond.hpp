@@ -7,11 +7,11 @@
 // applied half at each Gauss point (a single force at the face centre: the bond resists no
 // relative rotation), and it breaks for ever when
 //   (⟨ε̄_n⟩ + |ε̄_t|)/ε_th > 1                                              (paper Eq. 3)
-// Compression between the bonded grains goes through their contacts only (their cores start
-// exactly touching); a relative rotation does not enter the breakage test (MechSys weights
-// the twist angle by 0). thermodem's default laws (strain_threshold, tension_shear) evaluate
-// the traction at each Gauss point instead, so that the bond also carries compression and
-// bending.
+// Compression between the bonded grains goes through their contacts only (their rims start
+// exactly touching: the cores are r_a + r_b apart); a relative rotation does not enter the breakage
+// test (MechSys weights the twist angle by 0). thermodem's default laws (strain_threshold,
+// tension_shear) evaluate the traction at each Gauss point instead, so that the bond also carries
+// compression and bending.
 #pragma once
 
 #include "dem/laws/contact_params.hpp"
