@@ -53,8 +53,10 @@ def variant_text(base_path, settings):
     return text
 
 
-def run(exe, name, text, out):
+def run(exe, name, text, out, reuse=False):
     folder = os.path.join(out, name)
+    if reuse and os.path.exists(os.path.join(folder, "summary.json")):
+        return json.load(open(os.path.join(folder, "summary.json")))
     os.makedirs(out, exist_ok=True)
     scenario = os.path.join(out, f"{name}.toml")
     with open(scenario, "w") as f:
@@ -91,12 +93,16 @@ def main():
     p.add_argument("base")
     p.add_argument("out")
     p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--reuse", action="store_true",
+                   help="take the summary of a variant whose run folder has one instead of "
+                        "running it again")
     p.add_argument("--variant", nargs="+", action="append", required=True,
                    metavar=("NAME", "KEY=VALUE"))
     a = p.parse_args()
     variants = [(v[0], v[1:]) for v in a.variant]
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        futures = {name: pool.submit(run, a.exe, name, variant_text(a.base, settings), a.out)
+        futures = {name: pool.submit(run, a.exe, name, variant_text(a.base, settings), a.out,
+                                     a.reuse)
                    for name, settings in variants}
         rows = [row(name, futures[name].result()) for name, _ in variants]
     with open(os.path.join(a.out, "variants.csv"), "w", newline="") as f:
