@@ -58,11 +58,8 @@ RelaxationResult relax(dem::World& world, const RelaxationSettings& settings,
         for (long i = 0; i < n; ++i)
             world.step();
         r.steps += n;
-        if (settings.stop_at_first_crack && world.cracks().size() > cracks) {
-            r.ratio = equilibrium_ratio(world, reference);
-            break;
-        }
         r.ratio = equilibrium_ratio(world, reference);
+        if (settings.stop_at_first_crack && world.cracks().size() > cracks) break;
         if (r.ratio < settings.tolerance) {
             r.converged = true;
             break;

@@ -9,6 +9,7 @@
 #include "io/scenario.hpp"
 
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <map>
@@ -66,6 +67,34 @@ inline RunFolder run_coupled_scenario(const std::string& name, const std::string
     r.profiles = read_columns((out / "profiles.csv").string());
     fs::remove_all(dir);
     return r;
+}
+
+/// [[group]]s bottom_row and top_row (the grains within `band_width` m of the specimen's bottom
+/// and top sides), held in y and free in x (the paper's §3.2), and the modulus probe by the top
+/// row: a specimen whose thermal expansion is constrained along y.
+inline std::string held_rows(double band_width) {
+    return fmt::format(R"(
+[[group]]
+name = "bottom_row"
+select = "band"
+side = "bottom"
+width_m = {h}
+[[group]]
+name = "top_row"
+select = "band"
+side = "top"
+width_m = {h}
+[[boundary]]
+group = "bottom_row"
+velocity_y_m_s = 0.0
+[[boundary]]
+group = "top_row"
+velocity_y_m_s = 0.0
+[modulus_probe]
+moving_group = "top_row"
+strain = 1e-5
+)",
+                       fmt::arg("h", band_width));
 }
 
 /// The world of a scenario given as text (written to a temp file, read, built, removed).

@@ -67,30 +67,9 @@ heat_capacity_J_kgK = 1015
                        cells(grid, nx, ny, cell), 0.075 * cell, kAlpha);
 }
 
-/// Bottom and top rows fixed in y, free in x (paper §3.2), and the modulus probe.
+/// Bottom and top rows (half a cell wide) fixed in y, free in x (paper §3.2), and the probe.
 std::string constrained_rows(double cell) {
-    return fmt::format(R"(
-[[group]]
-name = "bottom_row"
-select = "band"
-side = "bottom"
-width_m = {h}
-[[group]]
-name = "top_row"
-select = "band"
-side = "top"
-width_m = {h}
-[[boundary]]
-group = "bottom_row"
-velocity_y_m_s = 0.0
-[[boundary]]
-group = "top_row"
-velocity_y_m_s = 0.0
-[modulus_probe]
-moving_group = "top_row"
-strain = 1e-5
-)",
-                       fmt::arg("h", 0.5 * cell));
+    return thermodem::testing::held_rows(0.5 * cell);
 }
 
 const std::string kUniformHeating = R"(

@@ -98,27 +98,7 @@ relax_max_steps = 400000
 }
 
 /// Bottom and top rows held in y (free in x), and the modulus probe by the top row.
-const std::string kHeldRows = R"(
-[[group]]
-name = "bottom_row"
-select = "band"
-side = "bottom"
-width_m = 0.004
-[[group]]
-name = "top_row"
-select = "band"
-side = "top"
-width_m = 0.004
-[[boundary]]
-group = "bottom_row"
-velocity_y_m_s = 0.0
-[[boundary]]
-group = "top_row"
-velocity_y_m_s = 0.0
-[modulus_probe]
-moving_group = "top_row"
-strain = 1e-5
-)";
+const std::string kHeldRows = thermodem::testing::held_rows(0.004);
 
 struct Constrained {
     double modulus, sigma_love_weber, sigma_reaction, sigma_lateral;
