@@ -555,12 +555,6 @@ class CoupledRun {
         return t;
     }
 
-    /// Snaps t to the temperature field's step (the lattice advances in whole steps).
-    double on_thermal_step(double t) const {
-        const double dt = driver_.time_step();
-        return dt > 0.0 ? std::round(t / dt) * dt : t;
-    }
-
     // -------------------------------------------------------------------------------------
     // Quasi-static coupling: for each thermal increment (advance_increment)
     //   1. advance the temperature field to the increment's end time,
@@ -572,23 +566,25 @@ class CoupledRun {
     void run_quasi_static() {
         const double end = driver_.end_time();
         const std::vector<double> outputs = output_times();
+        // the base increments and their halving; times snap to the field's step (the lattice
+        // advances in whole steps)
+        const coupling::IncrementHalving halving(
+            end / sc_.coupling->increments, sc_.coupling->max_subdivisions, driver_.time_step());
         std::vector<double> times;
         for (int k = 1; k <= sc_.coupling->increments; ++k)
-            times.push_back(on_thermal_step(end * k / sc_.coupling->increments));
+            times.push_back(halving.on_step(end * k / sc_.coupling->increments));
         for (double t : outputs)
-            if (t > 0.0) times.push_back(on_thermal_step(t));
+            if (t > 0.0) times.push_back(halving.on_step(t));
         std::sort(times.begin(), times.end());
         times.erase(std::unique(times.begin(), times.end()), times.end());
         next_output_ = 0;
-        while (next_output_ < outputs.size() && on_thermal_step(outputs[next_output_]) <= 0.0)
+        while (next_output_ < outputs.size() && halving.on_step(outputs[next_output_]) <= 0.0)
             ++next_output_; // the state at t = 0 was written already
         auto last_progress = clock_type::now();
         if (resumed_at_ >= 0.0)
             while (next_output_ < outputs.size() &&
-                   on_thermal_step(outputs[next_output_]) <= resumed_at_)
+                   halving.on_step(outputs[next_output_]) <= resumed_at_)
                 ++next_output_;
-        const coupling::IncrementHalving halving(
-            end / sc_.coupling->increments, sc_.coupling->max_subdivisions, driver_.time_step());
         for (std::size_t k = 0; k < times.size(); ++k) {
             const double start = k > 0 ? times[k - 1] : 0.0, t = times[k];
             // done before the checkpoint (the lattice's clock may differ from t by rounding)
@@ -659,7 +655,7 @@ class CoupledRun {
         note_relaxation(r);
         if (borehole_) borehole_->after_increment(world_, increment_, driver_.time());
         record(r.steps, r);
-        while (next_output_ < outputs.size() && on_thermal_step(outputs[next_output_]) <= end) {
+        while (next_output_ < outputs.size() && halving.on_step(outputs[next_output_]) <= end) {
             output_snapshot();
             ++next_output_;
         }
