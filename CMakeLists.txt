@@ -51,11 +51,16 @@ find_package(ZLIB REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 
-# Plotting scripts are found next to the sources (tools/) by the installed program.
-set(THERMODEM_TOOLS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tools")
+include(GNUInstallDirs)
+# The Python package's folder under the install prefix; the program finds it relative to
+# itself (bin/../THERMODEM_PYTHON_DIR), the build tree's in BUILD/python.
+set(THERMODEM_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING
+    "folder of the thermodem Python package, relative to the install prefix")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_subdirectory(src)
+add_subdirectory(python)
+include(cmake/install.cmake)
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

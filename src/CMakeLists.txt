@@ -1,5 +1,7 @@
+# thermodem_core: the library (geometry, specimens, DEM, heat lattice, coupling, measurements,
+# I/O and the run drivers behind thermodem::Simulation). It knows nothing of processes,
+# signals or stdout, and is position-independent so that the Python module can link it.
 add_library(thermodem_core
-  common/interrupt.cpp
   geometry/sphero_polygon.cpp
   specimen/tessellation.cpp
   specimen/square_grid.cpp
@@ -7,6 +9,7 @@ add_library(thermodem_core
   specimen/voronoi.cpp
   specimen/specimen_builder.cpp
   specimen/grain_groups.cpp
+  specimen/material_assignment.cpp
   dem/world.cpp
   dem/guard.cpp
   dem/laws/law_table.cpp
@@ -20,29 +23,44 @@ add_library(thermodem_core
   io/vtk_writer.cpp
   io/output.cpp
   io/checkpoint.cpp
-  app/simulation.cpp
-  app/thermal_run.cpp
-  app/lattice_setup.cpp
-  app/coupled_run.cpp
-  app/staged_run.cpp
-  app/borehole_monitor.cpp
-  app/calibration.cpp
-  app/child_runs.cpp
-  app/borehole_study.cpp
+  io/vti_writer.cpp
+  lbm/heat_lattice.cpp
   coupling/thermal_expansion.cpp
   coupling/grain_lattice_map.cpp
   coupling/relaxation.cpp
   coupling/increment_halving.cpp
-  specimen/material_assignment.cpp
-  io/vti_writer.cpp
-  lbm/heat_lattice.cpp
+  run/simulation.cpp
+  run/prepared_world.cpp
+  run/mechanical_run.cpp
+  run/thermal_run.cpp
+  run/lattice_setup.cpp
+  run/coupled_run.cpp
+  run/staged_run.cpp
+  run/borehole_monitor.cpp
 )
-target_include_directories(thermodem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
+set_target_properties(thermodem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(thermodem_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/thermodem-${PROJECT_VERSION}>
+  ${GMSH_INCLUDE_DIR})
 target_link_libraries(thermodem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX HDF5::HDF5 ${GMSH_LIBRARY} CGAL::CGAL
-  NLopt::nlopt ZLIB::ZLIB)
-target_compile_definitions(thermodem_core PUBLIC THERMODEM_TOOLS_DIR="${THERMODEM_TOOLS_DIR}"
-  THERMODEM_VERSION="${PROJECT_VERSION}")
+  ZLIB::ZLIB)
+target_compile_definitions(thermodem_core PUBLIC THERMODEM_VERSION="${PROJECT_VERSION}")
+
+# thermodem_app: the command line's orchestration (calibration, studies, child processes,
+# signals, the figure scripts), shared by the program and the Python module.
+add_library(thermodem_app
+  app/interrupt.cpp
+  app/installation.cpp
+  app/child_runs.cpp
+  app/calibration.cpp
+  app/borehole_study.cpp
+)
+set_target_properties(thermodem_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(thermodem_app PUBLIC thermodem_core NLopt::nlopt)
+target_compile_definitions(thermodem_app PRIVATE THERMODEM_PYTHON_DIR="${THERMODEM_PYTHON_DIR}")
 
 add_executable(thermodem app/main.cpp)
-target_link_libraries(thermodem PRIVATE thermodem_core CLI11::CLI11)
+target_link_libraries(thermodem PRIVATE thermodem_app CLI11::CLI11)

@@ -78,3 +78,17 @@ thermodem_cli_test(granite_regression granite_regression.sh
 thermodem_cli_test(crushed_after_peak crushed_after_peak.sh
                    ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_voronoi_1cm.toml cli)
 thermodem_cli_test(borehole_study borehole_study.sh ${CMAKE_SOURCE_DIR}/examples cli THREADS)
+
+# Python package tests (label "python"): pytest on the build tree's package (tests/python).
+if(TARGET thermodem_python)
+  add_test(NAME python.package
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.package PROPERTIES LABELS "python"
+                       ENVIRONMENT "THERMODEM_BUILD=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
+  # cmake --install into a fresh prefix: the program, the Python package (found relative to
+  # it) and a C++ program built against the installed CMake package
+  add_test(NAME cli.install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli.install PROPERTIES LABELS "cli" ENVIRONMENT ${THERMODEM_TEST_ENV})
+endif()

@@ -1,9 +1,9 @@
 #include "app/borehole_study.hpp"
 
-#include "app/borehole_monitor.hpp"
+#include "run/borehole_monitor.hpp"
 #include "app/child_runs.hpp"
 #include "common/errors.hpp"
-#include "common/interrupt.hpp"
+#include "app/interrupt.hpp"
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
 
@@ -23,8 +23,8 @@ namespace {
 /// Refuses a scenario the study cannot compare: not coupled, or without a heated borehole.
 void check_study_scenario(const std::string& file) {
     const io::Scenario sc = io::load_scenario(file);
-    const bool borehole = io::is_coupled(sc) && sc.coupling->mode == "quasi_static" &&
-                          find_borehole_region(sc) != nullptr;
+    const bool borehole = io::is_coupled(sc) && sc.coupling->mode == io::CouplingMode::quasi_static &&
+                          run::find_borehole_region(sc) != nullptr;
     if (!borehole)
         throw InputError(fmt::format(
             "{}: the borehole study needs a quasi-static coupled scenario with a heated "
@@ -126,7 +126,7 @@ int run_borehole_study(const BoreholeStudyOptions& o) {
             failed +=
                 fmt::format(" {} (exit {}, see {}/runs/{}.log)", r.name, r.rc, o.out_dir, r.name);
     if (!failed.empty()) throw RunError("study borehole: runs failed:" + failed);
-    if (run_tool_script("borehole_study.py", o.out_dir) != 0)
+    if (run_python_module("borehole_report", {o.out_dir}) != 0)
         throw RunError(fmt::format("study borehole: the comparison (tools/borehole_study.py) "
                                    "failed; the runs are complete in {}/runs",
                                    o.out_dir));

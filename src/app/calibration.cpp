@@ -1,9 +1,9 @@
 #include "app/calibration.hpp"
 
 #include "app/child_runs.hpp"
-#include "app/simulation.hpp"
+#include "run/prepared_world.hpp"
 #include "common/errors.hpp"
-#include "common/interrupt.hpp"
+#include "app/interrupt.hpp"
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
 
@@ -350,7 +350,7 @@ class Calibration {
     }
 
     void make_calibration_figures() {
-        if (run_tool_script("plot_calibration.py", options_.out_dir) != 0)
+        if (run_python_module("calibration_figures", {options_.out_dir}) != 0)
             log("warning: the fit figure failed");
         if (best_ > 0)
             for (const char* test : {"compression", "brazilian"})
@@ -408,7 +408,7 @@ CalibrationSpec load_calibration(const std::string& path) {
         }
         if (file.empty()) c.fail(key, fmt::format("missing: the targets need a {} test", type));
         const io::Scenario sc = io::load_scenario(file);
-        if (!sc.lab_test || sc.lab_test->type != type)
+        if (!sc.lab_test || io::to_string(sc.lab_test->type) != type)
             c.fail(key, fmt::format("{} has no [test] type = \"{}\"", file, type));
     };
     check_base(spec.ucs_scenario, needs_ucs, "compression_scenario", "uniaxial_compression");

@@ -6,6 +6,7 @@
 #include <string>
 #include <sys/types.h>
 #include <toml++/toml.h>
+#include <vector>
 
 namespace thermodem::app {
 
@@ -26,9 +27,13 @@ pid_t spawn_run(const std::string& scenario, const std::string& out, const std::
 /// Waits for a child; its exit code, or 128 + the signal that ended it.
 int wait_for(pid_t pid);
 
-/// Runs `python3 TOOLS_DIR/SCRIPT FOLDER` (the project's plotting and comparison scripts) as a
-/// child process with its arguments as they are (no shell: any folder name works). Returns its
-/// exit code (1 when it could not be started).
-int run_tool_script(const std::string& script, const std::string& folder);
+/// Runs `python3 -m thermodem.MODULE ARGUMENTS...` (the package's figure and report scripts)
+/// as a child process with its arguments as they are (no shell: any folder name works), the
+/// package next to the program first on PYTHONPATH. Returns its exit code (1 when it could
+/// not be started).
+int run_python_module(const std::string& module, const std::vector<std::string>& arguments);
+
+/// The PNG figures of a run folder (thermodem.figures). Returns its exit code.
+int make_figures(const std::string& out_dir);
 
 } // namespace thermodem::app

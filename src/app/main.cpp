@@ -1,14 +1,11 @@
 // thermodem command line: run, check, figures, calibrate and study.
 #include "app/borehole_study.hpp"
 #include "app/calibration.hpp"
-#include "app/coupled_run.hpp"
-#include "app/simulation.hpp"
-#include "app/staged_run.hpp"
-#include "app/thermal_run.hpp"
+#include "app/cli_observer.hpp"
+#include "app/installation.hpp"
+#include "app/interrupt.hpp"
 #include "common/errors.hpp"
-#include "common/interrupt.hpp"
-#include "dem/time_step.hpp"
-#include "io/scenario.hpp"
+#include "thermodem/simulation.hpp"
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -24,19 +21,19 @@ int main(int argc, char** argv) {
     std::string scenario_path, out_dir;
     int threads = 0;
     bool quiet = false, no_figures = false;
-    CLI::App* run = cli.add_subcommand("run", "run a scenario and write its results");
-    run->add_option("scenario", scenario_path, "scenario TOML file")->required();
-    run->add_option("-o,--output", out_dir, "output folder")->required();
-    run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+    CLI::App* run_command = cli.add_subcommand("run", "run a scenario and write its results");
+    run_command->add_option("scenario", scenario_path, "scenario TOML file")->required();
+    run_command->add_option("-o,--output", out_dir, "output folder")->required();
+    run_command->add_option("--threads", threads, "OpenMP threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
-    run->add_flag("--quiet", quiet, "no progress lines");
-    run->add_flag("--no-figures", no_figures, "do not make the PNG figures");
+    run_command->add_flag("--quiet", quiet, "no progress lines");
+    run_command->add_flag("--no-figures", no_figures, "do not make the PNG figures");
     bool resume = false, overwrite = false;
-    run->add_flag("--overwrite", overwrite,
+    run_command->add_flag("--overwrite", overwrite,
                   "replace the results in a non-empty output folder (default: refuse)");
     long max_steps = 0;
-    run->add_flag("--resume", resume, "continue from OUTPUT/checkpoint.h5 (same scenario file)");
-    run->add_option("--max-steps", max_steps,
+    run_command->add_flag("--resume", resume, "continue from OUTPUT/checkpoint.h5 (same scenario file)");
+    run_command->add_option("--max-steps", max_steps,
                     "stop after this step as if interrupted (checkpoint written, exit code 4)")
         ->check(CLI::Range(1L, 2'000'000'000L));
 
@@ -92,6 +89,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     install_interrupt_handlers();
+    app::set_program_path("/proc/self/exe"); // this program: child runs start it again
     try {
         if (resume && overwrite)
             throw InputError("--resume continues the run in the folder, --overwrite replaces "
@@ -108,45 +106,14 @@ int main(int argc, char** argv) {
         if (*calibrate)
             return app::run_calibration(app::load_calibration(calibration_path),
                                         {out_dir, jobs, !quiet, !no_figures});
-        if (std::vector<io::Scenario> stages = io::load_stages(scenario_path); !stages.empty()) {
-            if (*check) {
-                fmt::print("{}: ok: {}\n", scenario_path, app::check_staged(stages));
-                return 0;
-            }
-            return app::run_staged(std::move(stages), {out_dir, threads, !quiet, !no_figures,
-                                                       resume, max_steps, overwrite});
-        }
-        const io::Scenario sc = io::load_scenario(scenario_path);
-        if (!sc.has_mechanics) {
-            if (*check) {
-                fmt::print("{}: ok: {}\n", scenario_path, app::check_thermal(sc));
-                return 0;
-            }
-            if (resume || max_steps > 0)
-                throw InputError(fmt::format("{}: --resume and --max-steps are for runs with "
-                                             "grains; a heat-only run is short and restarts "
-                                             "from the beginning",
-                                             scenario_path));
-            return app::run_thermal(sc,
-                                    {out_dir, threads, !quiet, !no_figures, false, 0, overwrite});
-        }
-        if (io::is_coupled(sc)) {
-            if (*check) {
-                fmt::print("{}: ok: {}\n", scenario_path, app::check_coupled(sc));
-                return 0;
-            }
-            return app::run_coupled(
-                sc, {out_dir, threads, !quiet, !no_figures, resume, max_steps, overwrite});
-        }
         if (*check) {
-            const app::PreparedWorld p = app::prepare_world(sc);
-            fmt::print("{}: ok: {}\n  time step {:.4g} s (critical {:.4g} s), {} steps\n",
-                       scenario_path, app::describe_specimen(p), p.world->config().time_step,
-                       p.critical_time_step, sc.steps);
+            fmt::print("{}: ok: {}\n", scenario_path, check_scenario_file(scenario_path));
             return 0;
         }
-        return app::run_scenario(
-            sc, {out_dir, threads, !quiet, !no_figures, resume, max_steps, overwrite});
+        app::CliObserver observer(quiet, !no_figures);
+        RunOptions options{out_dir, threads, resume, max_steps, overwrite, &observer, {}};
+        Simulation simulation = Simulation::from_file(scenario_path, options);
+        return simulation.run();
     } catch (const InputError& e) {
         fmt::print(stderr, "error: {}\n", e.what());
         return 2;

@@ -20,4 +20,7 @@ class RunError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// Exit code of an interrupted run (its checkpoint lets `--resume` continue it).
+inline constexpr int kExitInterrupted = 4;
+
 } // namespace thermodem

@@ -1,6 +1,5 @@
 #include "coupling/relaxation.hpp"
 
-#include "common/interrupt.hpp"
 #include "coupling/thermal_expansion.hpp"
 #include "measure/measurements.hpp"
 
@@ -67,9 +66,8 @@ RelaxationResult relax(dem::World& world, const RelaxationSettings& settings,
             r.converged = true;
             break;
         }
-        const bool stop =
-            settings.stop_requested ? settings.stop_requested() : interrupt_requested();
-        if (stop) break; // the run writes what it has and stops
+        if (settings.stop_requested && settings.stop_requested())
+            break; // the run writes what it has and stops
     }
     return r;
 }

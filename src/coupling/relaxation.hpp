@@ -29,7 +29,7 @@ struct RelaxationSettings {
     /// in smaller parts: the rest of its relaxation would be wasted).
     bool stop_at_first_crack = false;
     /// Checked after each check interval: true ends the relaxation where it is (a run asked
-    /// to stop: SIGINT/SIGTERM, or a step budget). Absent: the interrupt flag.
+    /// to stop: SIGINT/SIGTERM, or a step budget). Absent: never.
     std::function<bool()> stop_requested = {};
     /// F_ref is at least this (N): a run that starts from a heated specimen (a cooling stage)
     /// keeps the scale of the thermal forces it started with, where F_ref of the current

@@ -11,11 +11,12 @@ namespace thermodem::io {
 
 namespace {
 
-constexpr std::int64_t kFormatVersion = 6; // 2: cracks carry the borehole temperature;
+constexpr std::int64_t kFormatVersion = 7; // 2: cracks carry the borehole temperature;
                                            // 3: bonds in grain order (specimen builder);
                                            // 4: world vertices, travels, contact skip bounds;
                                            // 5: grain scales (homothetic expansion);
-                                           // 6: grain materials, reference temperature
+                                           // 6: grain materials, reference temperature;
+                                           // 7: the run loop's state by name
 
 /// HDF5 error printing off for the lifetime of the object (errors become exceptions).
 struct QuietHdf5 {
@@ -111,6 +112,76 @@ std::uint64_t file_digest(const std::string& path) {
     return h;
 }
 
+namespace {
+
+void put_text(StateSink& sink, const std::string& name, const std::string& text) {
+    sink.put(name, std::vector<std::int64_t>(text.begin(), text.end()));
+}
+
+std::string get_text(StateSource& source, const std::string& name) {
+    const std::vector<std::int64_t> chars = source.integers(name);
+    return std::string(chars.begin(), chars.end());
+}
+
+std::string join_lines(const std::vector<std::string>& names) {
+    std::string text;
+    for (const std::string& n : names)
+        text += n + '\n';
+    return text;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+    std::vector<std::string> out;
+    for (std::size_t start = 0, end; (end = text.find('\n', start)) != std::string::npos;
+         start = end + 1)
+        out.push_back(text.substr(start, end - start));
+    return out;
+}
+
+/// A name → number map as two datasets: run/KIND_names (the names, one per line) and
+/// run/KINDs (the numbers in the same order).
+template <class T>
+void put_named(StateSink& sink, const std::string& kind, const std::map<std::string, T>& map) {
+    std::vector<std::string> names;
+    std::vector<T> numbers;
+    for (const auto& [name, x] : map)
+        names.push_back(name), numbers.push_back(x);
+    put_text(sink, "run/" + kind + "_names", join_lines(names));
+    sink.put("run/" + kind + "s", numbers);
+}
+
+template <class T> std::map<std::string, T> get_named(StateSource& source, const std::string& kind) {
+    const std::vector<std::string> names = split_lines(get_text(source, "run/" + kind + "_names"));
+    std::vector<T> numbers;
+    if constexpr (std::is_same_v<T, double>)
+        numbers = source.doubles("run/" + kind + "s", static_cast<long>(names.size()));
+    else
+        numbers = source.integers("run/" + kind + "s", static_cast<long>(names.size()));
+    std::map<std::string, T> map;
+    for (std::size_t i = 0; i < names.size(); ++i)
+        map[names[i]] = numbers[i];
+    return map;
+}
+
+template <class Map> const auto& named(const Map& map, const std::string& name, const char* what) {
+    const auto it = map.find(name);
+    if (it == map.end())
+        throw InputError(fmt::format("the checkpoint has no {} '{}' (it was written by another kind "
+                                     "of run)",
+                                     what, name));
+    return it->second;
+}
+
+} // namespace
+
+std::int64_t RunLoopState::counter(const std::string& name) const {
+    return named(counters, name, "counter");
+}
+double RunLoopState::value(const std::string& name) const { return named(values, name, "value"); }
+const std::vector<double>& RunLoopState::series_of(const std::string& name) const {
+    return named(series, name, "series");
+}
+
 void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
                       const ExtraSave& extra) {
     const QuietHdf5 quiet;
@@ -137,8 +208,14 @@ void write_checkpoint(const std::string& path, const dem::World& world, const Ru
         sink.put("run/curve_strain", run.curve_strain);
         sink.put("run/curve_stress", run.curve_stress);
         sink.put("run/lattice_vtk_index", std::vector<std::int64_t>{run.lattice_vtk_index});
-        sink.put("run/reals", run.reals);
-        sink.put("run/integers", run.integers);
+        put_named(sink, "counter", run.counters);
+        put_named(sink, "value", run.values);
+        std::vector<std::string> series_names;
+        for (const auto& [name, v] : run.series) {
+            series_names.push_back(name);
+            sink.put("run/series_" + name, v);
+        }
+        put_text(sink, "run/series_names", join_lines(series_names));
         sink.put("run/text", std::vector<std::int64_t>(run.text.begin(), run.text.end()));
         sink.put("run/reference_temperature_C", std::vector<double>{run.reference_temperature});
         const std::string stop = run.stop_reason + '\n' + run.stop_detail;
@@ -223,8 +300,10 @@ RunLoopState read_checkpoint(const std::string& path, dem::World& world,
     run.curve_strain = source.doubles("run/curve_strain");
     run.curve_stress = source.doubles("run/curve_stress", run.curve_strain.size());
     run.lattice_vtk_index = static_cast<int>(source.integers("run/lattice_vtk_index", 1)[0]);
-    run.reals = source.doubles("run/reals");
-    run.integers = source.integers("run/integers");
+    run.counters = get_named<std::int64_t>(source, "counter");
+    run.values = get_named<double>(source, "value");
+    for (const std::string& name : split_lines(get_text(source, "run/series_names")))
+        run.series[name] = source.doubles("run/series_" + name);
     const std::vector<std::int64_t> text = source.integers("run/text");
     run.text.assign(text.begin(), text.end());
     run.reference_temperature = source.doubles("run/reference_temperature_C", 1)[0];

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,16 @@ struct RunLoopState {
     std::vector<double> curve_strain, curve_stress;
     std::int64_t curve_peak = 0;
     int lattice_vtk_index = 0;
-    // a runner's own values (the coupled run: its counters, statistics and profiles so far)
-    std::vector<double> reals;
-    std::vector<std::int64_t> integers;
+    /// The driver's own loop state, each piece by its name (the coupled run: its counters,
+    /// statistics and profiles so far; the mechanical run: the specimen strains of its curve).
+    std::map<std::string, std::int64_t> counters;
+    std::map<std::string, double> values;
+    std::map<std::string, std::vector<double>> series;
     std::string text;
+    /// Look-ups by name; a missing name is an InputError (not a checkpoint of this kind of run).
+    std::int64_t counter(const std::string& name) const;
+    double value(const std::string& name) const;
+    const std::vector<double>& series_of(const std::string& name) const;
     /// The temperature at which the specimen is stress-free (a coupled run's T0; NaN for a
     /// mechanical run): a run that inherits the specimen expands from it.
     double reference_temperature = std::numeric_limits<double>::quiet_NaN();

@@ -13,10 +13,10 @@ constexpr double kMinTemperature = -100, kMaxTemperature = 1500; // °C
 
 /// The [specimen] key that sets its size.
 std::string size_key(const SpecimenSpec& s) {
-    if (s.type == "square_grid") return "specimen.cell_size_m";
-    if (s.type == "mesh_file") return "specimen.path";
-    if (s.shape == "disc") return "specimen.radius_m";
-    if (s.shape == "square_with_hole") return "specimen.side_m";
+    if (s.type == SpecimenType::square_grid) return "specimen.cell_size_m";
+    if (s.type == SpecimenType::mesh_file) return "specimen.path";
+    if (s.shape == SpecimenShape::disc) return "specimen.radius_m";
+    if (s.shape == SpecimenShape::square_with_hole) return "specimen.side_m";
     return "specimen.width_m";
 }
 
@@ -74,7 +74,7 @@ std::vector<std::string> plausibility_warnings(const Scenario& sc, const Vec2& l
         w.add(size_key(sc.specimen),
               fmt::format("the specimen spans {:g} x {:g} m, outside {:g} m to {:g} m{}", size.x(),
                           size.y(), kMinSize, kMaxSize,
-                          sc.specimen.type == "mesh_file" && extent > kMaxSize
+                          sc.specimen.type == SpecimenType::mesh_file && extent > kMaxSize
                               ? " (a mesh drawn in mm? gmsh coordinates are read as metres)"
                               : " (sizes are in metres)"));
     for (const dem::Material& m : sc.materials)
@@ -92,11 +92,11 @@ std::vector<std::string> plausibility_warnings(const Scenario& sc, const Vec2& l
         if (sc.stage_index <= 0)
             w.initial_temperature("thermal.initial_temperature_C", sc.thermal->initial_temperature);
         for (const ThermalConditionSpec& c : sc.thermal->sides)
-            if (c.kind == "fixed_temperature")
+            if (c.kind == ConditionKind::fixed_temperature)
                 w.temperature("thermal.boundary.temperature_C",
                               c.value + c.ramp * sc.thermal->end_time);
         for (const ThermalRegionSpec& r : sc.thermal->regions)
-            if (r.condition.kind == "fixed_temperature")
+            if (r.condition.kind == ConditionKind::fixed_temperature)
                 w.temperature("thermal.boundary.temperature_C",
                               r.condition.value + r.condition.ramp * sc.thermal->end_time);
     }

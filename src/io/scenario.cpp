@@ -63,14 +63,14 @@ std::string relative_to_scenario(const std::string& file, const std::string& pat
 
 void read_specimen(Section s, Scenario& sc) {
     SpecimenSpec& sp = sc.specimen;
-    sp.type = s.choice("type", {"square_grid", "triangle_mesh", "voronoi", "mesh_file"});
-    if (sp.type == "square_grid") {
+    sp.type = s.choice("type", kSpecimenTypes);
+    if (sp.type == SpecimenType::square_grid) {
         sp.nx = static_cast<int>(s.integer("nx", 1, 100000));
         sp.ny = static_cast<int>(s.integer("ny", 1, 100000));
         sp.cell_size = s.number("cell_size_m", Bounds::positive());
-    } else if (sp.type == "triangle_mesh" || sp.type == "voronoi") {
-        sp.shape = s.choice("shape", {"rectangle", "disc", "square_with_hole"});
-        const bool voronoi = sp.type == "voronoi";
+    } else if (sp.type == SpecimenType::triangle_mesh || sp.type == SpecimenType::voronoi) {
+        sp.shape = s.choice("shape", kSpecimenShapes);
+        const bool voronoi = sp.type == SpecimenType::voronoi;
         const char* size_key = voronoi ? "grain_size_m" : "element_size_m";
         sp.element_size = s.number(size_key, Bounds::positive());
         if (voronoi) {
@@ -79,10 +79,10 @@ void read_specimen(Section s, Scenario& sc) {
             sp.lloyd_iterations = static_cast<int>(s.integer("lloyd_iterations", 0, 0, 100));
             sp.voronoi_seed = s.integer("seed", sc.seed, 0, 2'000'000'000);
         }
-        if (sp.shape == "rectangle") {
+        if (sp.shape == SpecimenShape::rectangle) {
             sp.width = s.number("width_m", Bounds::positive());
             sp.height = s.number("height_m", Bounds::positive());
-        } else if (sp.shape == "disc") {
+        } else if (sp.shape == SpecimenShape::disc) {
             sp.radius = s.number("radius_m", Bounds::positive());
         } else {
             sp.side = s.number("side_m", Bounds::positive());
@@ -229,10 +229,11 @@ const std::vector<std::string> kSides = {"left", "right", "bottom", "top", "back
 
 ThermalConditionSpec read_condition(Section& s, bool allow_flux) {
     ThermalConditionSpec c;
-    std::vector<std::string> kinds = {"insulated", "fixed_temperature"};
-    if (allow_flux) kinds.push_back("fixed_flux");
-    c.kind = s.choice("type", kinds);
-    if (c.kind == "fixed_temperature") {
+    if (allow_flux)
+        c.kind = s.choice("type", kConditionKinds);
+    else // a void's wall: no flux condition
+        c.kind = s.choice("type", KeywordTable<ConditionKind, 2>{{kConditionKinds[0], kConditionKinds[1]}});
+    if (c.kind == ConditionKind::fixed_temperature) {
         if (s.has("table_s_C")) {
             c.table = s.pairs("table_s_C");
             if (c.table.empty())
@@ -245,7 +246,7 @@ ThermalConditionSpec read_condition(Section& s, bool allow_flux) {
             c.value = s.number("temperature_C", {-273.15, 1e308, true, false});
             c.ramp = s.number("ramp_C_per_s", 0.0, Bounds::any());
         }
-    } else if (c.kind == "fixed_flux") {
+    } else if (c.kind == ConditionKind::fixed_flux) {
         c.value = s.number("flux_W_m2", Bounds::any());
     }
     s.finish();
@@ -324,23 +325,23 @@ ThermalSpec read_thermal(Section s, bool coupled) {
     for (Section& r : s.tables("region")) {
         ThermalRegionSpec reg;
         reg.where = r.where("");
-        reg.role = r.choice("role", {"material", "void", "heater"});
-        reg.shape = r.choice("shape", {"circle", "box"});
-        if (reg.shape == "circle") {
+        reg.role = r.choice("role", kRegionRoles);
+        reg.shape = r.choice("shape", kRegionShapes);
+        if (reg.shape == RegionShape::circle) {
             reg.center = r.vec2("center_m");
             reg.radius = r.number("radius_m", Bounds::positive());
         } else {
             reg.box_min = r.vec2("min_m");
             reg.box_max = r.vec2("max_m");
         }
-        if (reg.role == "material") {
+        if (reg.role == RegionRole::material) {
             reg.conductivity = r.number("conductivity_W_mK", Bounds::positive());
             reg.density = r.number("density_kg_m3", Bounds::positive());
             reg.heat_capacity = r.number("heat_capacity_J_kgK", Bounds::positive());
         } else {
             Section c = r.table("condition");
-            reg.condition = read_condition(c, reg.role == "void");
-            if (reg.role == "heater" && reg.condition.kind != "fixed_temperature")
+            reg.condition = read_condition(c, reg.role == RegionRole::void_space);
+            if (reg.role == RegionRole::heater && reg.condition.kind != ConditionKind::fixed_temperature)
                 c.fail("type", "a heater must be fixed_temperature");
         }
         r.finish();
@@ -374,7 +375,7 @@ HeatingSpec read_heating(Section s) {
 
 CouplingSpec read_coupling(Section s) {
     CouplingSpec c;
-    c.mode = s.choice("mode", {"quasi_static", "dynamic"}, "quasi_static");
+    c.mode = s.choice("mode", kCouplingModes, CouplingMode::quasi_static);
     c.increments = static_cast<int>(s.integer("increments", 50, 1, 10'000'000));
     c.relax_tolerance = s.number("relax_tolerance", 1e-5, {0.0, 1.0, true, true});
     c.relax_max_steps = s.integer("relax_max_steps", 100000, 1, 2'000'000'000);
@@ -384,13 +385,13 @@ CouplingSpec read_coupling(Section s) {
     c.density_scaling = s.boolean("density_scaling", false);
     c.expansion = coupling::expansion_model(
         s.choice("expansion", {"homothetic", "sweep_radius"}, "homothetic"));
-    if (c.density_scaling && c.mode == "dynamic")
+    if (c.density_scaling && c.mode == CouplingMode::dynamic)
         throw InputError(fmt::format("{}: [coupling] density_scaling: only for mode "
                                      "\"quasi_static\" (it changes the dynamics, not the "
                                      "equilibria); remove it or use the quasi-static mode",
                                      s.file()));
     c.critical_crack_rate = s.number("critical_crack_rate_per_C", 1e-4, {0.0, 1.0, true, false});
-    if (c.mode == "dynamic" && s.has("max_subdivisions"))
+    if (c.mode == CouplingMode::dynamic && s.has("max_subdivisions"))
         throw InputError(fmt::format("{}: [coupling] max_subdivisions: only for mode "
                                      "\"quasi_static\" (a dynamic run has no increments to "
                                      "halve); remove it or use the quasi-static mode",
@@ -429,7 +430,7 @@ void check_thermal_materials(const Scenario& sc) {
 
 /// Quasi-static relaxation would move a moving platen during every relaxation.
 void check_platens_at_rest(const Scenario& sc) {
-    if (!sc.coupling || sc.coupling->mode != "quasi_static") return;
+    if (!sc.coupling || sc.coupling->mode != CouplingMode::quasi_static) return;
     for (const auto& p : sc.platens)
         if (p.speed != 0.0)
             throw InputError(fmt::format(
@@ -465,7 +466,7 @@ dem::GuardSettings read_guard(Section s) {
 
 LabTestSpec read_lab_test(Section s, const Scenario& sc) {
     LabTestSpec t;
-    t.type = s.choice("type", {"uniaxial_compression", "brazilian"});
+    t.type = s.choice("type", kLabTestTypes);
     t.strain_rate = s.number("strain_rate_per_s", 0.5, Bounds::positive());
     t.platen_friction = s.number("platen_friction_coefficient", 0.0, Bounds::non_negative());
     t.platen_normal_stiffness =
@@ -474,11 +475,13 @@ LabTestSpec read_lab_test(Section s, const Scenario& sc) {
     t.max_strain = s.number("max_strain", 0.02, {0.0, 0.5, true, false});
     t.seating_stress = s.number("seating_stress_Pa", 1e6, Bounds::non_negative());
     const SpecimenSpec& sp = sc.specimen;
-    if (t.type == "brazilian" && sp.type != "mesh_file" && sp.shape != "disc")
+    if (t.type == LabTestType::brazilian && sp.type != SpecimenType::mesh_file &&
+        sp.shape != SpecimenShape::disc)
         s.fail("type", fmt::format("a Brazilian test needs a disc specimen ([specimen] shape = "
                                    "\"disc\"), not {}",
-                                   sp.type == "square_grid" ? "a square grid"
-                                                            : "shape \"" + sp.shape + "\""));
+                                   sp.type == SpecimenType::square_grid
+                                       ? "a square grid"
+                                       : fmt::format("shape \"{}\"", to_string(sp.shape))));
     s.finish();
     return t;
 }
@@ -512,13 +515,25 @@ void check_bond_thresholds(const toml::table& root, const Scenario& sc) {
 
 } // namespace
 
+std::uint64_t text_digest(std::string_view bytes) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (const char c : bytes) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
 Scenario load_scenario(const std::string& path) {
-    const toml::table root = parse_toml_file(path);
+    const std::string bytes = read_toml_bytes(path);
+    const toml::table root = parse_toml_text(bytes, path);
     if (root.contains("stage"))
         throw InputError(fmt::format("{}: [[stage]]: a staged scenario runs with `thermodem run`; "
                                      "this reader takes one stage (io::load_stages)",
                                      path));
-    return read_scenario(root, path);
+    Scenario sc = read_scenario(root, path);
+    sc.digest = text_digest(bytes);
+    return sc;
 }
 
 Scenario read_scenario(const toml::table& root, const std::string& path) {
@@ -675,8 +690,9 @@ toml::table stage_table(const toml::table& root, const toml::table& stage, const
 
 } // namespace
 
-std::vector<Scenario> load_stages(const std::string& path) {
-    const toml::table root = parse_toml_file(path);
+namespace {
+
+std::vector<Scenario> read_stages(const toml::table& root, const std::string& path) {
     const toml::array* stages = root["stage"].as_array();
     if (!root.contains("stage")) return {};
     if (!stages || stages->empty() || !stages->is_array_of_tables())
@@ -719,6 +735,28 @@ std::vector<Scenario> load_stages(const std::string& path) {
         if (sc.thermal) uniform_temperature.reset();
         out.push_back(std::move(sc));
     }
+    return out;
+}
+
+} // namespace
+
+std::vector<Scenario> load_stages(const std::string& path) {
+    const std::string bytes = read_toml_bytes(path);
+    std::vector<Scenario> stages = read_stages(parse_toml_text(bytes, path), path);
+    for (Scenario& sc : stages)
+        sc.digest = text_digest(bytes);
+    return stages;
+}
+
+std::vector<Scenario> scenarios_from_toml(const std::string& text, const std::string& origin) {
+    const toml::table root = parse_toml_text(text, origin);
+    std::vector<Scenario> out;
+    if (root.contains("stage"))
+        out = read_stages(root, origin);
+    else
+        out.push_back(read_scenario(root, origin));
+    for (Scenario& sc : out)
+        sc.digest = text_digest(text);
     return out;
 }
 

@@ -3,6 +3,7 @@
 // ranges, unknown keys, references between tables) before anything runs.
 #pragma once
 
+#include "common/keywords.hpp"
 #include "coupling/expansion_model.hpp"
 #include "dem/guard.hpp"
 #include "dem/material.hpp"
@@ -10,15 +11,68 @@
 
 #include <array>
 #include <optional>
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <toml++/toml.h>
 #include <vector>
 
 namespace thermodem::io {
 
+// The keywords of the scenario's choices, each parsed once into its enum (common/keywords.hpp).
+enum class SpecimenType { square_grid, triangle_mesh, voronoi, mesh_file };
+enum class SpecimenShape { rectangle, disc, square_with_hole };
+enum class ConditionKind { insulated, fixed_temperature, fixed_flux };
+enum class RegionRole { material, void_space, heater };
+enum class RegionShape { circle, box };
+enum class CouplingMode { quasi_static, dynamic };
+enum class LabTestType { uniaxial_compression, brazilian };
+
+inline constexpr KeywordTable<SpecimenType, 4> kSpecimenTypes = {{
+    {SpecimenType::square_grid, "square_grid"},
+    {SpecimenType::triangle_mesh, "triangle_mesh"},
+    {SpecimenType::voronoi, "voronoi"},
+    {SpecimenType::mesh_file, "mesh_file"},
+}};
+inline constexpr KeywordTable<SpecimenShape, 3> kSpecimenShapes = {{
+    {SpecimenShape::rectangle, "rectangle"},
+    {SpecimenShape::disc, "disc"},
+    {SpecimenShape::square_with_hole, "square_with_hole"},
+}};
+inline constexpr KeywordTable<ConditionKind, 3> kConditionKinds = {{
+    {ConditionKind::insulated, "insulated"},
+    {ConditionKind::fixed_temperature, "fixed_temperature"},
+    {ConditionKind::fixed_flux, "fixed_flux"},
+}};
+inline constexpr KeywordTable<RegionRole, 3> kRegionRoles = {{
+    {RegionRole::material, "material"},
+    {RegionRole::void_space, "void"},
+    {RegionRole::heater, "heater"},
+}};
+inline constexpr KeywordTable<RegionShape, 2> kRegionShapes = {{
+    {RegionShape::circle, "circle"},
+    {RegionShape::box, "box"},
+}};
+inline constexpr KeywordTable<CouplingMode, 2> kCouplingModes = {{
+    {CouplingMode::quasi_static, "quasi_static"},
+    {CouplingMode::dynamic, "dynamic"},
+}};
+inline constexpr KeywordTable<LabTestType, 2> kLabTestTypes = {{
+    {LabTestType::uniaxial_compression, "uniaxial_compression"},
+    {LabTestType::brazilian, "brazilian"},
+}};
+inline std::string_view to_string(SpecimenType v) { return keyword_of(kSpecimenTypes, v); }
+inline std::string_view to_string(SpecimenShape v) { return keyword_of(kSpecimenShapes, v); }
+inline std::string_view to_string(ConditionKind v) { return keyword_of(kConditionKinds, v); }
+inline std::string_view to_string(RegionRole v) { return keyword_of(kRegionRoles, v); }
+inline std::string_view to_string(RegionShape v) { return keyword_of(kRegionShapes, v); }
+inline std::string_view to_string(CouplingMode v) { return keyword_of(kCouplingModes, v); }
+inline std::string_view to_string(LabTestType v) { return keyword_of(kLabTestTypes, v); }
+
 struct SpecimenSpec {
-    std::string type;  ///< square_grid | triangle_mesh | voronoi | mesh_file
-    std::string shape; ///< triangle_mesh, voronoi: rectangle | disc | square_with_hole
+    SpecimenType type = SpecimenType::square_grid;
+    /// triangle_mesh, voronoi: the outline (square grids and mesh files: rectangle, unused)
+    SpecimenShape shape = SpecimenShape::rectangle;
     double width = 0, height = 0, radius = 0, side = 0, hole_radius = 0, element_size = 0;
     double grain_size = 0;  ///< voronoi: target mean equivalent diameter (m)
     double size_spread = 0; ///< voronoi: relative spread of the seed spacing
@@ -50,15 +104,15 @@ struct PlatenSpec {
 /// A thermal condition on a lattice side or a region: insulated, fixed temperature
 /// (constant, ramp or table) or fixed heat flux.
 struct ThermalConditionSpec {
-    std::string kind = "insulated";               ///< insulated | fixed_temperature | fixed_flux
+    ConditionKind kind = ConditionKind::insulated;
     double value = 0;                             ///< °C or W/m²
     double ramp = 0;                              ///< °C/s (fixed_temperature)
     std::vector<std::pair<double, double>> table; ///< (s, °C), when given
 };
 
 struct ThermalRegionSpec {
-    std::string role;  ///< material | void | heater
-    std::string shape; ///< circle | box
+    RegionRole role = RegionRole::material;
+    RegionShape shape = RegionShape::circle;
     Vec2 center{0, 0};
     double radius = 0;
     Vec2 box_min{0, 0}, box_max{0, 0};
@@ -101,7 +155,7 @@ struct HeatingSpec {
 
 /// [coupling]: how the mechanics follows the temperature.
 struct CouplingSpec {
-    std::string mode = "quasi_static"; ///< quasi_static | dynamic
+    CouplingMode mode = CouplingMode::quasi_static;
     int increments = 50;               ///< quasi-static: thermal increments over the run
     double relax_tolerance = 1e-5;     ///< equilibrium when the force ratio is below this
     long relax_max_steps = 100000;     ///< cap of DEM steps per increment (warning when hit)
@@ -128,7 +182,7 @@ struct ModulusProbeSpec {
 /// [test]: a standard laboratory test at room temperature. Its two platens (bottom and top,
 /// both moving toward the centre) and its stop rules are made from this table.
 struct LabTestSpec {
-    std::string type;             ///< uniaxial_compression | brazilian
+    LabTestType type = LabTestType::uniaxial_compression;
     double strain_rate = 0.5;     ///< closing speed of the platens / specimen height (1/s)
     double platen_friction = 0.0; ///< μ between platens and grains
     std::optional<double> platen_normal_stiffness; ///< (N/m); absent: the material's K_n
@@ -140,7 +194,9 @@ struct LabTestSpec {
 };
 
 struct Scenario {
-    std::string file;
+    std::string file; ///< the scenario file (or, for TOML text, where it stands for one)
+    /// FNV-1a digest of the TOML bytes (file or text): a checkpoint resumes only the same one.
+    std::uint64_t digest = 0;
     /// A stage of a staged scenario ([[stage]]): its name and place; empty / -1 otherwise.
     std::string stage;
     int stage_index = -1;
@@ -196,6 +252,13 @@ Scenario read_scenario(const toml::table& root, const std::string& path);
 /// The stages of a staged scenario file ([[stage]] tables), each a whole scenario: the base
 /// tables with the stage's own in place. Empty when the file has no [[stage]].
 std::vector<Scenario> load_stages(const std::string& path);
+
+/// A scenario given as TOML text: `origin` names it in messages and is the file it stands for
+/// (relative paths resolve against its folder). Staged text gives one Scenario per stage;
+/// otherwise one.
+std::vector<Scenario> scenarios_from_toml(const std::string& text, const std::string& origin);
+/// FNV-1a (64 bit) of a byte string: the digest of a scenario's TOML.
+std::uint64_t text_digest(std::string_view bytes);
 
 /// True when the grains' temperatures are driven ([thermal] or [heating] with [specimen]).
 inline bool is_coupled(const Scenario& sc) {

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <fmt/format.h>
 
 namespace thermodem::io {
@@ -240,16 +242,29 @@ void Section::finish(const std::vector<std::string>& extra_allowed) const {
     }
 }
 
-toml::table parse_toml_file(const std::string& path) {
+std::string read_toml_bytes(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
         throw InputError(fmt::format("{}: scenario file not found (or not a regular file)", path));
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in) throw InputError(fmt::format("{}: cannot read the scenario file", path));
+    return bytes.str();
+}
+
+toml::table parse_toml_text(const std::string& text, const std::string& origin) {
     try {
-        return toml::parse_file(path);
+        return toml::parse(text, origin);
     } catch (const toml::parse_error& e) {
-        throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", path, e.source().begin.line,
-                                     e.source().begin.column, e.description()));
+        throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", origin,
+                                     e.source().begin.line, e.source().begin.column,
+                                     e.description()));
     }
+}
+
+toml::table parse_toml_file(const std::string& path) {
+    return parse_toml_text(read_toml_bytes(path), path);
 }
 
 } // namespace thermodem::io

@@ -3,6 +3,7 @@
 // key, says what was wrong and what is allowed.
 #pragma once
 
+#include "common/keywords.hpp"
 #include "common/vec.hpp"
 
 #include <optional>
@@ -44,6 +45,17 @@ class Section {
     std::string choice(const std::string& key, const std::vector<std::string>& allowed);
     std::string choice(const std::string& key, const std::vector<std::string>& allowed,
                        const std::string& fallback);
+    /// A keyword choice parsed into its enum (common/keywords.hpp); with `fallback` optional.
+    template <class E, std::size_t N> E choice(const std::string& key, const KeywordTable<E, N>& table) {
+        const std::string value = choice(key, keyword_names(table));
+        for (const auto& [e, name] : table)
+            if (name == value) return e;
+        return table.front().first; // not reached: choice() allowed only these
+    }
+    template <class E, std::size_t N>
+    E choice(const std::string& key, const KeywordTable<E, N>& table, E fallback) {
+        return has(key) ? choice(key, table) : (read_.insert(key), fallback);
+    }
     Vec2 vec2(const std::string& key);
     /// Array of numbers; absent: empty.
     std::vector<double> numbers(const std::string& key);
@@ -80,5 +92,9 @@ class Section {
 
 /// Parses a TOML file; a syntax error becomes an InputError with file:line:column.
 toml::table parse_toml_file(const std::string& path);
+/// The bytes of a scenario file (InputError when it is missing or not a regular file).
+std::string read_toml_bytes(const std::string& path);
+/// Parses TOML text; `origin` names it in the syntax error.
+toml::table parse_toml_text(const std::string& text, const std::string& origin);
 
 } // namespace thermodem::io

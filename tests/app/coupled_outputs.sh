@@ -10,11 +10,11 @@ rm -rf "$work" && mkdir -p "$work"
 "$exe" run "$scenario" -o "$work/t1" --threads 1 --quiet
 "$exe" run "$scenario" -o "$work/t2" --threads 2 --quiet --no-figures
 for f in history.csv profiles.csv cracks.csv; do cmp "$work/t1/$f" "$work/t2/$f"; done
-/usr/bin/python3 - "$work/t1" "$(dirname "$0")/../../tools" <<'PY'
+/usr/bin/python3 - "$work/t1" "$(dirname "$exe")/python" <<'PY'
 import csv, json, math, os, sys, xml.etree.ElementTree as ET
 out = sys.argv[1]
 sys.path.insert(0, sys.argv[2])
-from vtk_xml import read_vtk
+from thermodem.vtk_xml import read_vtk
 s = json.load(open(os.path.join(out, "summary.json")))
 assert s["kind"] == "coupled" and s["mode"] == "quasi_static", s
 fractions = {m["name"]: m["area_fraction"] for m in s["materials"]}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A run folder holds the documented files with the documented columns and keys; the VTK
-# files are binary appended, zlib-compressed VTK XML (read back with tools/vtk_xml.py: the
+# files are binary appended, zlib-compressed VTK XML (read back with python/thermodem/vtk_xml.py: the
 # platens as their own part, material names as field data); nothing is left under a
 # temporary name.
 set -euo pipefail
@@ -13,11 +13,11 @@ done
 if ls "$work" | grep -E '\.(partial|tmp)$'; then echo "temporary files left" >&2; exit 1; fi
 head -1 "$work/cracks.csv" | grep -q '^step,time_s,x_m,y_m,mode,grain_a,grain_b' || { echo "cracks.csv header" >&2; exit 1; }
 head -1 "$work/history.csv" | grep -q '^step,time_s,.*stress_yy_Pa.*axial_strain,axial_stress_Pa$' || { echo "history.csv header" >&2; exit 1; }
-/usr/bin/python3 - "$work" "$(dirname "$0")/../../tools" <<'PY'
+/usr/bin/python3 - "$work" "$(dirname "$exe")/python" <<'PY'
 import json, sys, xml.etree.ElementTree as ET, glob, os
 out = sys.argv[1]
 sys.path.insert(0, sys.argv[2])
-from vtk_xml import read_vtk
+from thermodem.vtk_xml import read_vtk
 s = json.load(open(os.path.join(out, "summary.json")))
 for key in ("grains", "bonds", "bonds_broken", "steps", "wall_time_s", "youngs_modulus_Pa", "peak_stress_Pa"):
     assert key in s, key

@@ -6,11 +6,11 @@ set -euo pipefail
 exe=$1 scenario=$2 work=$3
 rm -rf "$work"
 "$exe" run "$scenario" -o "$work" --quiet --no-figures
-/usr/bin/python3 - "$work" "$(dirname "$0")/../../tools" <<'PY'
+/usr/bin/python3 - "$work" "$(dirname "$exe")/python" <<'PY'
 import csv, json, os, sys, xml.etree.ElementTree as ET
 out = sys.argv[1]
 sys.path.insert(0, sys.argv[2])
-from vtk_xml import read_vtk
+from thermodem.vtk_xml import read_vtk
 root = ET.parse(os.path.join(out, "series.pvd")).getroot()
 sets = [(float(d.get("timestep")), d.get("file")) for d in root.iter("DataSet")]
 assert len(sets) == 7, sets

@@ -2,8 +2,8 @@
 // or build its world and heat it through the coupling API.
 #pragma once
 
-#include "app/coupled_run.hpp"
-#include "app/simulation.hpp"
+#include "thermodem/simulation.hpp"
+#include "run/prepared_world.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
 #include "io/scenario.hpp"
@@ -60,7 +60,9 @@ inline RunFolder run_coupled_scenario(const std::string& name, const std::string
     const fs::path file = dir / "scenario.toml";
     std::ofstream(file) << scenario_text;
     const fs::path out = dir / "run";
-    app::run_coupled(io::load_scenario(file.string()), {out.string(), 0, false, false});
+    RunOptions options;
+    options.out_dir = out.string();
+    Simulation(io::load_scenario(file.string()), options).run();
     RunFolder r;
     std::ifstream(out / "summary.json") >> r.summary;
     r.history = read_columns((out / "history.csv").string());
@@ -103,7 +105,7 @@ inline dem::World prepared_world(const std::string& name, const std::string& tex
         (std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()) + ".toml"))
             .string();
     std::ofstream(path) << text;
-    dem::World world = std::move(*app::prepare_world(io::load_scenario(path)).world);
+    dem::World world = std::move(*run::prepare_world(io::load_scenario(path)).world);
     std::filesystem::remove(path);
     return world;
 }

@@ -3,7 +3,7 @@
 // free expansion (Eq. 17), constrained expansion (Eq. 18), thermal stress with heat
 // conduction under fixed temperatures (Eqs. 21, 22) and fixed flux (Eqs. 25, 22), and the
 // breakage threshold of a two-mineral specimen under uniform heating.
-#include "app/simulation.hpp"
+#include "run/prepared_world.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/run_folder.hpp"
 #include "coupling/thermal_expansion.hpp"

@@ -1,6 +1,6 @@
 // Coupling pieces alone: Eq. 8, grain–lattice projection, material draws, the best-fit
 // strain and the equilibrium measure.
-#include "app/simulation.hpp"
+#include "run/prepared_world.hpp"
 #include "common/errors.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
@@ -245,7 +245,7 @@ center_m = [0.03, 0.03]
 radius_m = 0.011
 material = "inclusion"
 )";
-    const app::PreparedWorld p = app::prepare_world(io::load_scenario(path));
+    const run::PreparedWorld p = run::prepare_world(io::load_scenario(path));
     const dem::Grains& g = p.world->grains();
     int inclusion = 0, a = 0;
     for (int i = 0; i < g.size(); ++i) {

@@ -1,6 +1,7 @@
 // Quasi-static compression of a bonded square grid between platens: a linear elastic response
 // whose modulus matches the lattice's closed form and does not depend on the loading rate.
-#include "app/simulation.hpp"
+#include "run/prepared_world.hpp"
+#include "thermodem/simulation.hpp"
 #include "io/scenario.hpp"
 
 #include <filesystem>
@@ -70,7 +71,9 @@ figures = false
     const fs::path file = dir / "scenario.toml";
     std::ofstream(file) << text;
     const io::Scenario sc = io::load_scenario(file.string());
-    EXPECT_EQ(app::run_scenario(sc, {(dir / "out").string(), 0, false, false}), 0);
+    RunOptions options;
+    options.out_dir = (dir / "out").string();
+    EXPECT_EQ(Simulation(sc, options).run(), 0);
     nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
     fs::remove_all(dir);
     return summary;

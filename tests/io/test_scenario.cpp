@@ -113,7 +113,7 @@ moving_group = "top"
     EXPECT_EQ(sc.materials[0].conductivity, 0.0); // not needed without [thermal]
     EXPECT_EQ(sc.heating->final_temperature, 220.0);
     EXPECT_EQ(sc.heating->duration, 1.0);
-    EXPECT_EQ(sc.coupling->mode, "quasi_static");
+    EXPECT_EQ(sc.coupling->mode, io::CouplingMode::quasi_static);
     EXPECT_EQ(sc.coupling->increments, 7);
     EXPECT_EQ(sc.coupling->relax_tolerance, 1e-5);
     EXPECT_EQ(sc.coupling->expansion_ramp_steps, 200);

@@ -1,11 +1,13 @@
-// From a scenario to a run: builds the specimen and the world, applies the boundary
-// conditions, checks the time step, runs the step loop with measurements and outputs.
+// From a scenario to a world: builds the specimen (tessellation, grains, bonds), its
+// materials, groups, boundary conditions, platens and an inherited state, and checks the time
+// step. Every kind of run with grains starts here.
 #pragma once
 
 #include "dem/world.hpp"
 #include "io/output.hpp"
 #include "io/scenario.hpp"
 #include "specimen/voronoi.hpp"
+#include "thermodem/simulation.hpp"
 
 #include <map>
 #include <memory>
@@ -13,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 struct PreparedWorld {
     std::unique_ptr<dem::World> world;
@@ -31,9 +33,9 @@ struct PreparedWorld {
     std::vector<std::string> warnings; ///< plausibility warnings (io/plausibility.hpp)
 };
 
-/// Writes the plausibility warnings to the run log (and stderr when `to_stderr`); adds them to
-/// the summary as "warnings" (when there are any).
-void report_warnings(const PreparedWorld& prepared, io::RunOutput& out, bool to_stderr);
+/// Writes the plausibility warnings to the run log and tells them the observer; add_warnings
+/// puts them in the summary as "warnings" (when there are any).
+void report_warnings(const PreparedWorld& prepared, io::RunOutput& out, RunObserver* observer);
 void add_warnings(nlohmann::json& summary, const PreparedWorld& prepared);
 /// `check`'s description of a specimen: box, grains, bonds, grain sizes, warnings.
 std::string describe_specimen(const PreparedWorld& prepared);
@@ -52,24 +54,8 @@ nlohmann::json grain_size_json(const specimen::GrainSizeStatistics& g);
 /// (bad mesh, empty group, unsafe time step, ...).
 PreparedWorld prepare_world(const io::Scenario& sc);
 
-struct RunOptions {
-    std::string out_dir;
-    int threads = 0;        ///< 0: OpenMP's default
-    bool progress = true;   ///< progress lines on stderr
-    bool figures = true;    ///< run tools/plot_run.py at the end
-    bool resume = false;    ///< continue from OUTDIR/checkpoint.h5
-    long max_steps = 0;     ///< > 0: stop as if interrupted after this step (checkpoint, exit 4)
-    bool overwrite = false; ///< a fresh run may replace the results in a non-empty folder
-};
-
 /// The run folder of a run. With `resume` its checkpoint is checked first (format, the
-/// scenario file's digest), so a refused resume leaves the folder as it was.
+/// scenario's digest), so a refused resume leaves the folder as it was.
 io::RunOutput open_run_output(const io::Scenario& sc, const RunOptions& options);
 
-/// Runs the scenario and writes the run folder. Returns the process exit code.
-int run_scenario(const io::Scenario& sc, const RunOptions& options);
-
-/// Makes the PNG figures of a run folder (tools/plot_run.py). Returns its exit code.
-int make_figures(const std::string& out_dir);
-
-} // namespace thermodem::app
+} // namespace thermodem::run

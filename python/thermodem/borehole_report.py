@@ -32,7 +32,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
-from plot_run import read_vtu_cells  # noqa: E402  (tools/, the script's own folder)
+from thermodem.figures import read_vtu_cells  # noqa: E402
 
 MINERAL_COLOURS = {"quartz": "#f2f2f2", "feldspar": "#e8b4a0", "mica": "#3a3a3a",
                    "granite": "#c8c8c8"}
@@ -455,7 +455,7 @@ def write_csvs(out, runs, time):
 def write_report(out, runs, result):
     lines = ["# Thermal gradient cracking around a heated borehole: homogeneous vs heterogeneous",
              "",
-             "Written by `thermodem study borehole` (tools/borehole_study.py); the paper is",
+             "Written by `thermodem study borehole` (python -m thermodem.borehole_report); the paper is",
              "*A new thermo-mechanical coupled DEM model with non-spherical grains for thermally",
              "induced damage of rocks* (J. Mech. Phys. Solids, 2018), §4.3, Figs. 14-16.",
              "Definitions: docs/validation.md.",

@@ -3,9 +3,9 @@
 // so far and the run exits with kExitInterrupted. A second signal exits at once (code 130).
 #pragma once
 
-namespace thermodem {
+#include "common/errors.hpp"
 
-inline constexpr int kExitInterrupted = 4;
+namespace thermodem {
 
 /// Installs the handlers (idempotent).
 void install_interrupt_handlers();

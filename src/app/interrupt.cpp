@@ -1,4 +1,4 @@
-#include "common/interrupt.hpp"
+#include "app/interrupt.hpp"
 
 #include <atomic>
 #include <csignal>

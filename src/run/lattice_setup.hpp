@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 inline const char* kLatticeSideNames[6] = {"left", "right", "bottom", "top", "back", "front"};
 
@@ -44,4 +44,4 @@ void apply_sides_and_regions(const io::Scenario& sc, lbm::HeatLattice<Desc>& lat
 /// "D2Q5 lattice 84 x 21 cells of 0.1 m, time step ... s, tau ... to ..."
 template <class Desc> std::string describe_lattice(const lbm::HeatLattice<Desc>& lat);
 
-} // namespace thermodem::app
+} // namespace thermodem::run

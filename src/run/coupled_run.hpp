@@ -6,17 +6,19 @@
 // The whole coupled algorithm is CoupledRun::run_quasi_static / run_dynamic in the .cpp.
 #pragma once
 
-#include "app/simulation.hpp"
 #include "io/scenario.hpp"
+#include "run/driver.hpp"
+
+#include <memory>
 
 #include <string>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 /// Runs a coupled scenario and writes its run folder. Returns the process exit code.
-int run_coupled(const io::Scenario& sc, const RunOptions& options);
+std::unique_ptr<Driver> make_coupled_run(io::Scenario sc, RunOptions options);
 
 /// Builds the specimen and the lattice and checks the time steps; returns a one-line summary.
 std::string check_coupled(const io::Scenario& sc);
 
-} // namespace thermodem::app
+} // namespace thermodem::run

@@ -5,22 +5,23 @@
 // interrupted one from its own checkpoint.
 #pragma once
 
-#include "app/simulation.hpp"
 #include "io/scenario.hpp"
+#include "run/driver.hpp"
+
+#include <memory>
 
 #include <string>
 #include <vector>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 /// OUT/N_NAME, the folder of stage `index` (0-based) named `name`.
 std::string stage_folder(const std::string& out_dir, int index, const std::string& name);
 
-/// Runs the stages; returns the process exit code (kExitInterrupted when a stage was
-/// interrupted: --resume continues it). `--max-steps` counts the DEM steps of all stages.
-int run_staged(std::vector<io::Scenario> stages, const RunOptions& options);
+/// The run of a staged scenario: its stages in order, each in OUT/N_NAME.
+std::unique_ptr<Driver> make_staged_run(std::vector<io::Scenario> stages, RunOptions options);
 
 /// Builds each stage's specimen (and lattice) and checks its time steps; one line per stage.
 std::string check_staged(const std::vector<io::Scenario>& stages);
 
-} // namespace thermodem::app
+} // namespace thermodem::run

@@ -1,22 +1,22 @@
-#include "app/lattice_setup.hpp"
+#include "run/lattice_setup.hpp"
 
 #include "common/errors.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 lbm::BoundaryCondition boundary_condition(const io::ThermalConditionSpec& c,
                                           const std::string& name) {
     lbm::BoundaryCondition bc;
     bc.name = name;
-    if (c.kind == "insulated") bc.kind = lbm::BoundaryKind::insulated;
-    if (c.kind == "fixed_flux") {
+    if (c.kind == io::ConditionKind::insulated) bc.kind = lbm::BoundaryKind::insulated;
+    if (c.kind == io::ConditionKind::fixed_flux) {
         bc.kind = lbm::BoundaryKind::fixed_flux;
         bc.value = lbm::TimeFunction::constant(c.value);
     }
-    if (c.kind == "fixed_temperature") {
+    if (c.kind == io::ConditionKind::fixed_temperature) {
         bc.kind = lbm::BoundaryKind::fixed_temperature;
         bc.value = c.table.empty() ? lbm::TimeFunction::ramp(c.value, c.ramp)
                                    : lbm::TimeFunction::table(c.table);
@@ -25,18 +25,18 @@ lbm::BoundaryCondition boundary_condition(const io::ThermalConditionSpec& c,
 }
 
 nlohmann::json thermal_condition_json(const io::ThermalConditionSpec& c) {
-    nlohmann::json j = {{"type", c.kind}};
-    if (c.kind == "fixed_temperature") {
+    nlohmann::json j = {{"type", io::to_string(c.kind)}};
+    if (c.kind == io::ConditionKind::fixed_temperature) {
         j["temperature_C"] = c.value;
         j["ramp_C_per_s"] = c.ramp;
         if (!c.table.empty()) j["table_s_C"] = c.table;
     }
-    if (c.kind == "fixed_flux") j["flux_W_m2"] = c.value;
+    if (c.kind == io::ConditionKind::fixed_flux) j["flux_W_m2"] = c.value;
     return j;
 }
 
 bool region_contains(const io::ThermalRegionSpec& r, const std::array<double, 3>& x) {
-    if (r.shape == "circle")
+    if (r.shape == io::RegionShape::circle)
         return std::hypot(x[0] - r.center.x(), x[1] - r.center.y()) <= r.radius;
     return x[0] >= r.box_min.x() && x[0] <= r.box_max.x() && x[1] >= r.box_min.y() &&
            x[1] <= r.box_max.y();
@@ -76,15 +76,15 @@ void apply_sides_and_regions(const io::Scenario& sc, lbm::HeatLattice<Desc>& lat
                      lat.add_condition(boundary_condition(t.sides[s], kLatticeSideNames[s])));
     for (const auto& r : t.regions) {
         int id = -1;
-        if (r.role != "material") id = lat.add_condition(boundary_condition(r.condition, r.where));
+        if (r.role != io::RegionRole::material) id = lat.add_condition(boundary_condition(r.condition, r.where));
         int selected = 0;
         for (int c = 0; c < lat.cell_count(); ++c) {
             if (!region_contains(r, lat.centre(c))) continue;
             ++selected;
-            if (r.role == "material") {
+            if (r.role == io::RegionRole::material) {
                 const double rc = r.density * r.heat_capacity;
                 lat.set_cell_material(c, r.conductivity / rc, rc);
-            } else if (r.role == "void") {
+            } else if (r.role == io::RegionRole::void_space) {
                 lat.set_void(c, id);
             } else {
                 lat.set_fixed(c, id);
@@ -111,4 +111,4 @@ template void apply_sides_and_regions(const io::Scenario&, lbm::HeatLattice<lbm:
 template std::string describe_lattice(const lbm::HeatLattice<lbm::D2Q5>&);
 template std::string describe_lattice(const lbm::HeatLattice<lbm::D3Q7>&);
 
-} // namespace thermodem::app
+} // namespace thermodem::run

@@ -1,6 +1,6 @@
-#include "app/borehole_monitor.hpp"
+#include "run/borehole_monitor.hpp"
 
-#include "app/lattice_setup.hpp"
+#include "run/lattice_setup.hpp"
 #include "dem/kernels.hpp"
 
 #include <algorithm>
@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 namespace {
 /// The same key for (a, b) and (b, a).
@@ -23,8 +23,9 @@ std::uint64_t grain_pair_key(int a, int b) {
 const io::ThermalRegionSpec* find_borehole_region(const io::Scenario& sc) {
     if (!sc.thermal) return nullptr;
     for (const io::ThermalRegionSpec& r : sc.thermal->regions)
-        if (r.shape == "circle" && (r.role == "void" || r.role == "heater") &&
-            r.condition.kind == "fixed_temperature")
+        if (r.shape == io::RegionShape::circle &&
+            (r.role == io::RegionRole::void_space || r.role == io::RegionRole::heater) &&
+            r.condition.kind == io::ConditionKind::fixed_temperature)
             return &r;
     return nullptr;
 }
@@ -185,4 +186,4 @@ void BoreholeMonitor::add_summary(nlohmann::json& j, const dem::World& world, do
     j["borehole"]["cracks_outside_macro_cracks"] = cracks.size() - in_macro;
 }
 
-} // namespace thermodem::app
+} // namespace thermodem::run

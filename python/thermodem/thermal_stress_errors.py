@@ -1,21 +1,20 @@
 #!/usr/bin/env python3
 """Error of a coupled slab run's thermal stress against the paper's Eq. 22 with Eq. 21 or 25.
 
-    tools/thermal_stress_errors.py RUN [RUN ...]
+    python3 -m thermodem.thermal_stress_errors RUN [RUN ...]
 
 For each run folder of a §3.3 slab (examples/thermal_stress_*.toml) and each output time of
 profiles.csv: the largest |σ_y − E α (T_exact(x, t) − T0)| over the interior bins (the first
 and last column left out, as in tests/coupling/test_coupled_benchmarks.cpp), divided by the
 peak analytic stress; E from the run's modulus probe, T_exact from Eq. 21 (fixed
-temperatures) or Eq. 25 (fixed flux) as tools/plot_run.py draws them.
+temperatures) or Eq. 25 (fixed flux) as thermodem.figures draws them.
 """
 import csv
 import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import plot_run  # noqa: E402  (analytic_temperature: Eqs. 21 and 25)
+from thermodem import figures as plot_run  # noqa: E402  (analytic_temperature: Eqs. 21 and 25)
 
 
 def errors(run):

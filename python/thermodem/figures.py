@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """PNG figures of a thermodem run folder.
 
-Usage: plot_run.py OUTDIR
+Usage: python3 -m thermodem.figures OUTDIR
 
 Writes, next to the data:
   stress_strain.png   axial stress vs axial strain (when the run had two platens)
@@ -42,8 +42,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from vtk_xml import read_vtk  # noqa: E402  (tools/, the script's own folder)
+from thermodem.vtk_xml import read_vtk  # noqa: E402
 
 
 def read_csv(path):
@@ -447,7 +446,7 @@ def plot_radial_profiles(out, summary):
 
 def main():
     if len(sys.argv) != 2:
-        sys.exit("usage: plot_run.py OUTDIR")
+        sys.exit("usage: python3 -m thermodem.figures OUTDIR")
     out = sys.argv[1]
     hist_path = os.path.join(out, "history.csv")
     if not os.path.exists(hist_path):

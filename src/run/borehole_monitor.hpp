@@ -8,7 +8,7 @@
 // thermal time (a ramp or a table).
 #pragma once
 
-#include "app/simulation.hpp"
+#include "run/prepared_world.hpp"
 #include "common/state_io.hpp"
 #include "io/scenario.hpp"
 #include "lbm/time_function.hpp"
@@ -20,7 +20,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 /// The scenario's heated borehole region (the rule above), or nullptr.
 const io::ThermalRegionSpec* find_borehole_region(const io::Scenario& sc);
@@ -65,4 +65,4 @@ class BoreholeMonitor {
     std::unordered_map<std::uint64_t, int> section_pair_; ///< grain pair -> section index
 };
 
-} // namespace thermodem::app
+} // namespace thermodem::run

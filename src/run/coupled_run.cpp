@@ -1,10 +1,6 @@
-#include "app/coupled_run.hpp"
+#include "run/coupled_run.hpp"
 
-#include "app/borehole_monitor.hpp"
-#include "app/lattice_setup.hpp"
-#include "app/progress.hpp"
 #include "common/errors.hpp"
-#include "common/interrupt.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/increment_halving.hpp"
 #include "coupling/relaxation.hpp"
@@ -13,6 +9,10 @@
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
+#include "run/borehole_monitor.hpp"
+#include "run/driver.hpp"
+#include "run/lattice_setup.hpp"
+#include "run/prepared_world.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -23,16 +23,12 @@
 #include <omp.h>
 #include <sstream>
 
-namespace thermodem::app {
+namespace thermodem::run {
 
 namespace {
 
 using coupling::Lattice2D;
-using clock_type = std::chrono::steady_clock;
-
-double seconds_since(clock_type::time_point t) {
-    return std::chrono::duration<double>(clock_type::now() - t).count();
-}
+using clock_type = Clock;
 
 const dem::Material& specimen_material(const io::Scenario& sc) {
     for (const auto& m : sc.materials)
@@ -235,15 +231,19 @@ struct ProbeResult {
     bool converged = true;
 };
 
-class CoupledRun {
+/// A thermo-mechanical run: the temperature field (heat lattice or prescribed heating) drives
+/// the grains' thermal expansion, quasi-statically (increments relaxed to equilibrium) or
+/// dynamically (one clock).
+class CoupledRun final : public Driver {
   public:
-    CoupledRun(const io::Scenario& sc, const RunOptions& options)
-        : sc_(sc), options_(options), start_(clock_type::now()), prepared_(prepare_world(sc)),
+    CoupledRun(io::Scenario scenario, RunOptions options)
+        : Driver(std::move(options)), sc_(std::move(scenario)), prepared_(prepare_world(sc_)),
           world_(*prepared_.world),
-          driver_(sc, prepared_,
+          driver_(sc_, prepared_,
                   dynamic() ? std::optional(world_.config().time_step) : std::nullopt),
-          profiles_(prepared_, sc.coupling->profile_bins),
-          borehole_(BoreholeMonitor::find(sc, prepared_)) {
+          profiles_(prepared_, sc_.coupling->profile_bins),
+          borehole_(BoreholeMonitor::find(sc_, prepared_)) {
+        const io::Scenario& sc = sc_;
         settings_.tolerance = sc.coupling->relax_tolerance;
         settings_.max_steps = sc.coupling->relax_max_steps;
         settings_.check_interval = sc.coupling->relax_check_interval;
@@ -271,19 +271,57 @@ class CoupledRun {
         }
     }
 
-    int run() {
+    RunKind kind() const override { return RunKind::coupled; }
+    const io::Scenario& scenario() const override { return sc_; }
+    std::string_view step_unit() const override { return dynamic() ? "DEM steps" : "increments"; }
+    StopReason stop_reason() const override { return stop_reason_; }
+    dem::World* world() override { return &world_; }
+    const std::map<std::string, std::vector<int>>* groups() const override {
+        return &prepared_.groups;
+    }
+
+    void start() override {
+        if (started_) return;
+        started_ = true;
         out_.emplace(open_run_output(sc_, options_)); // everything was checked: now write
+        logged([&] { begin(); });
+    }
+
+    long advance(long n) override {
+        long done = 0;
+        logged([&] {
+            while (done < n && stop_reason_ == StopReason::running) {
+                if (dynamic())
+                    dynamic_step();
+                else if (!quasi_static_increment())
+                    continue; // an increment done before the checkpoint of a resume
+                ++done;
+            }
+        });
+        return done;
+    }
+
+    int finish() override {
+        if (finished_) return exit_code();
+        finished_ = true;
+        logged([&] { end(); });
+        return exit_code();
+    }
+
+  private:
+    int exit_code() const { return stop_reason_ == StopReason::interrupted ? kExitInterrupted : 0; }
+
+    /// Runs f; a RunError it throws (a guard) is logged in run.log first.
+    template <class F> void logged(F f) {
         try {
-            return run_stages();
+            f();
         } catch (const RunError& e) {
             out_->log(fmt::format("run stopped: {}", e.what()));
             throw;
         }
     }
 
-  private:
-    int run_stages() {
-        if (options_.threads > 0) omp_set_num_threads(options_.threads);
+    void begin() {
         log_setup();
         if (options_.resume) {
             resume_from_checkpoint();
@@ -302,11 +340,18 @@ class CoupledRun {
             save_checkpoint(); // a run stopped in its first increment resumes from here
         }
         if (dynamic())
-            run_dynamic();
+            begin_dynamic();
         else
-            run_quasi_static();
-        finish();
-        return stop_reason_ == "interrupted" ? kExitInterrupted : 0;
+            begin_quasi_static();
+    }
+
+    /// The end of a run stopped by its caller (Simulation::finish while it runs): resumable
+    /// from the last checkpoint (quasi-static: the last increment's end; dynamic: now).
+    void stop_here() {
+        stop_reason_ = StopReason::interrupted;
+        if (!dynamic()) return;
+        save_checkpoint();
+        record(0, {});
     }
 
     // --- checkpoints: the world, the lattice, and this run's counters and outputs so far ---
@@ -317,10 +362,18 @@ class CoupledRun {
         st.vtk_index = out_->vtk_index();
         st.lattice_vtk_index = out_->lattice_vtk_index();
         st.pvd = out_->pvd();
-        st.integers = {increment_,    relax_steps_total_, relax_steps_max_,
-                       capped_,       probe_.steps,       probe_.converged ? 1 : 0,
-                       subdivisions_, relax_steps_undone_};
-        st.reals = {driver_.time(), thermal_wall_, probe_.modulus, probe_.stress};
+        st.counters = {{"increment", increment_},
+                       {"relax_steps_total", relax_steps_total_},
+                       {"relax_steps_max", relax_steps_max_},
+                       {"increments_not_in_equilibrium", capped_},
+                       {"probe_steps", probe_.steps},
+                       {"probe_converged", probe_.converged ? 1 : 0},
+                       {"increments_subdivided", subdivisions_},
+                       {"dem_steps_undone", relax_steps_undone_}};
+        st.values = {{"thermal_time_s", driver_.time()},
+                     {"wall_time_thermal_s", thermal_wall_},
+                     {"probe_modulus_Pa", probe_.modulus},
+                     {"probe_stress_Pa", probe_.stress}};
         st.text = profiles_.text();
         st.reference_temperature = driver_.reference_temperature();
         io::write_checkpoint(checkpoint_path(), world_, st, [&](StateSink& sink) {
@@ -353,24 +406,24 @@ class CoupledRun {
             });
         out_->resume(st.history_bytes, columns().size(), st.vtk_index, st.pvd,
                      st.lattice_vtk_index);
-        increment_ = st.integers.at(0);
-        relax_steps_total_ = st.integers.at(1);
-        relax_steps_max_ = st.integers.at(2);
-        capped_ = static_cast<int>(st.integers.at(3));
-        probe_.steps = st.integers.at(4);
-        probe_.converged = st.integers.at(5) != 0;
-        subdivisions_ = st.integers.at(6);
-        relax_steps_undone_ = st.integers.at(7);
-        driver_.restore_time(st.reals.at(0));
-        thermal_wall_ = st.reals.at(1);
-        probe_.modulus = st.reals.at(2);
-        probe_.stress = st.reals.at(3);
+        increment_ = st.counter("increment");
+        relax_steps_total_ = st.counter("relax_steps_total");
+        relax_steps_max_ = st.counter("relax_steps_max");
+        capped_ = static_cast<int>(st.counter("increments_not_in_equilibrium"));
+        probe_.steps = st.counter("probe_steps");
+        probe_.converged = st.counter("probe_converged") != 0;
+        subdivisions_ = st.counter("increments_subdivided");
+        relax_steps_undone_ = st.counter("dem_steps_undone");
+        driver_.restore_time(st.value("thermal_time_s"));
+        thermal_wall_ = st.value("wall_time_thermal_s");
+        probe_.modulus = st.value("probe_modulus_Pa");
+        probe_.stress = st.value("probe_stress_Pa");
         profiles_.set_text(st.text);
         resumed_at_ = driver_.time();
         steps_at_checkpoint_ = world_.step_count();
         log(fmt::format("resumed from the checkpoint at increment {}, t = {:.6g} s", increment_,
                         driver_.time()),
-            true);
+            MessageLevel::info);
     }
 
     /// An inherited specimen must be at the run's initial temperature (uniformly: the field
@@ -390,13 +443,10 @@ class CoupledRun {
                 sc_.stage.empty() ? "" : ", or omit initial_temperature_C"));
     }
 
-    /// SIGINT/SIGTERM, or the --max-steps budget (DEM steps) spent.
-    bool stop_requested() const {
-        return interrupt_requested() ||
-               (options_.max_steps > 0 && world_.step_count() >= options_.max_steps);
-    }
+    /// The observer's stop request (a signal), or the --max-steps budget (DEM steps) spent.
+    bool stop_requested() const { return Driver::stop_requested(world_.step_count()); }
 
-    bool dynamic() const { return sc_.coupling->mode == "dynamic"; }
+    bool dynamic() const { return sc_.coupling->mode == io::CouplingMode::dynamic; }
     double critical_step() const {
         return scaling_ ? scaling_->critical_after : prepared_.critical_time_step;
     }
@@ -404,20 +454,19 @@ class CoupledRun {
         return length_ > 0 ? t * diffusivity_ / (length_ * length_) : 0;
     }
 
-    void log(const std::string& line, bool also_stderr = false) {
+    /// A line of run.log; `level`: the observer's message too.
+    void log(const std::string& line, std::optional<MessageLevel> level = std::nullopt) {
         out_->log(line);
-        if (!also_stderr || !options_.progress) return;
-        progress_line_.end(); // a message ends the live progress line
-        fmt::print(stderr, "{}\n", line);
+        if (level) tell(line, *level);
     }
 
     void log_setup() {
         log(fmt::format("thermodem {} run {} -> {} (coupled, {})", THERMODEM_VERSION, sc_.file,
-                        options_.out_dir, sc_.coupling->mode));
+                        options_.out_dir, io::to_string(sc_.coupling->mode)));
         log(fmt::format("specimen: {} -> {} grains, {} bonds", prepared_.specimen_source,
                         world_.grains().size(), world_.bonds().size()));
         log(describe(prepared_.grain_sizes));
-        report_warnings(prepared_, *out_, options_.progress);
+        report_warnings(prepared_, *out_, options_.observer);
         for (std::size_t m = 0; m < sc_.materials.size(); ++m)
             log(fmt::format("material {}: area fraction {:.4f}, alpha {:g} 1/K",
                             sc_.materials[m].name, prepared_.material_fractions[m],
@@ -492,7 +541,9 @@ class CoupledRun {
         ProbeResult r;
         // the probe runs whole (it is the reference state): only a signal cuts it short
         coupling::RelaxationSettings settings = settings_;
-        settings.stop_requested = {};
+        settings.stop_requested = [this] {
+            return options_.observer && options_.observer->stop_requested();
+        };
         displace(1.0);
         const coupling::RelaxationResult loaded = coupling::relax(world_, settings);
         const double force = -toward * measure::group_force(world_, moving)[axis];
@@ -508,7 +559,7 @@ class CoupledRun {
                         "{:.6g} Pa, E = {:.6g} Pa ({} DEM steps{})",
                         p.strain, axis == 0 ? "x" : "y", length, p.moving_group, r.stress,
                         r.modulus, r.steps, r.converged ? "" : ", NOT in equilibrium"),
-            true);
+            MessageLevel::info);
         return r;
     }
 
@@ -606,49 +657,54 @@ class CoupledRun {
     //      in which a bond breaks is undone and run as two halves (adaptive increments),
     //   4. record the equilibrium state (history row; profiles and VTK at output times).
     // -------------------------------------------------------------------------------------
-    void run_quasi_static() {
+    /// The increments' end times (the base increments and the output times, on the field's
+    /// step: the lattice advances in whole steps) and the first output still ahead.
+    void begin_quasi_static() {
+        outputs_ = output_times();
+        halving_.emplace(driver_.end_time() / sc_.coupling->increments,
+                         sc_.coupling->max_subdivisions, driver_.time_step());
+        const coupling::IncrementHalving& halving = *halving_;
         const double end = driver_.end_time();
-        const std::vector<double> outputs = output_times();
-        // the base increments and their halving; times snap to the field's step (the lattice
-        // advances in whole steps)
-        const coupling::IncrementHalving halving(
-            end / sc_.coupling->increments, sc_.coupling->max_subdivisions, driver_.time_step());
-        std::vector<double> times;
         for (int k = 1; k <= sc_.coupling->increments; ++k)
-            times.push_back(halving.on_step(end * k / sc_.coupling->increments));
-        for (double t : outputs)
-            if (t > 0.0) times.push_back(halving.on_step(t));
-        std::sort(times.begin(), times.end());
-        times.erase(std::unique(times.begin(), times.end()), times.end());
+            times_.push_back(halving.on_step(end * k / sc_.coupling->increments));
+        for (double t : outputs_)
+            if (t > 0.0) times_.push_back(halving.on_step(t));
+        std::sort(times_.begin(), times_.end());
+        times_.erase(std::unique(times_.begin(), times_.end()), times_.end());
         next_output_ = 0;
-        while (next_output_ < outputs.size() && halving.on_step(outputs[next_output_]) <= 0.0)
+        while (next_output_ < outputs_.size() && halving.on_step(outputs_[next_output_]) <= 0.0)
             ++next_output_; // the state at t = 0 was written already
-        auto last_progress = clock_type::now();
         if (resumed_at_ >= 0.0)
-            while (next_output_ < outputs.size() &&
-                   halving.on_step(outputs[next_output_]) <= resumed_at_)
+            while (next_output_ < outputs_.size() &&
+                   halving.on_step(outputs_[next_output_]) <= resumed_at_)
                 ++next_output_;
-        for (std::size_t k = 0; k < times.size(); ++k) {
-            const double start = k > 0 ? times[k - 1] : 0.0, t = times[k];
-            // done before the checkpoint (the lattice's clock may differ from t by rounding)
-            if (resumed_at_ >= 0.0 && t <= resumed_at_ + 0.5 * driver_.time_step()) continue;
-            if (first_progress_done_ < 0) first_progress_done_ = static_cast<long>(k);
-            if (world_.step_count() >= sc_.steps) {
-                stop_reason_ = "steps";
-                break;
-            }
-            bool interrupted = stop_requested();
-            for (const auto& [a, b] : halving.remaining_parts(start, t, driver_.time()))
-                if (!interrupted) interrupted = !advance_increment(a, b, halving, outputs);
-            if (interrupted) {
-                stop_reason_ = "interrupted";
-                break;
-            }
-            if (options_.progress && seconds_since(last_progress) > 2.0) {
-                progress(static_cast<long>(k + 1), static_cast<long>(times.size()));
-                last_progress = clock_type::now();
-            }
+        restart_progress_clock();
+        if (times_.empty()) stop_reason_ = StopReason::end_time;
+    }
+
+    /// The next increment (times_[next_increment_]), in halves where its bonds break. Returns
+    /// false for an increment a resumed run had done before its checkpoint (skipped).
+    bool quasi_static_increment() {
+        const std::size_t k = next_increment_++;
+        const double start = k > 0 ? times_[k - 1] : 0.0, t = times_[k];
+        if (next_increment_ == times_.size()) stop_reason_ = StopReason::end_time;
+        // done before the checkpoint (the lattice's clock may differ from t by rounding)
+        if (resumed_at_ >= 0.0 && t <= resumed_at_ + 0.5 * driver_.time_step()) return false;
+        if (first_progress_done_ < 0) first_progress_done_ = static_cast<long>(k);
+        if (world_.step_count() >= sc_.steps) {
+            stop_reason_ = StopReason::steps;
+            return true;
         }
+        bool interrupted = stop_requested();
+        for (const auto& [a, b] : halving_->remaining_parts(start, t, driver_.time()))
+            if (!interrupted) interrupted = !advance_increment(a, b, *halving_, outputs_);
+        if (interrupted) {
+            stop_reason_ = StopReason::interrupted;
+            return true;
+        }
+        if (progress_due())
+            progress(static_cast<long>(k + 1), static_cast<long>(times_.size()));
+        return true;
     }
 
     /// Everything an increment changes, to redo it in halves.
@@ -716,19 +772,19 @@ class CoupledRun {
                         "steps: ratio {:.3g} > relax_tolerance {:g}; raise [coupling] "
                         "relax_max_steps or use more increments",
                         increment_, driver_.time(), r.steps, r.ratio, settings_.tolerance),
-            true);
+            MessageLevel::warning);
     }
 
     /// The progress line: `done` of `total` (increments, or DEM steps in dynamic mode), the
     /// time left from this process's rate (a resumed run counts from where it started).
     void progress(long done, long total) {
-        const double rate = (done - std::max(first_progress_done_, 0L)) / seconds_since(start_);
+        const double rate = (done - std::max(first_progress_done_, 0L)) / seconds_since(start_time_);
         const std::string line = fmt::format(
             "{} {}/{}, t = {:.6g} s, {} DEM steps, {} cracks, {} left",
             dynamic() ? "step" : "increment", done, total, driver_.time(), world_.step_count(),
             world_.cracks().size(), format_duration((total - done) / std::max(rate, 1e-300)));
         out_->log(line);
-        progress_line_.show(line, static_cast<double>(done) / total);
+        show_progress(line, static_cast<double>(done) / total);
     }
 
     // -------------------------------------------------------------------------------------
@@ -736,57 +792,65 @@ class CoupledRun {
     // step (n Δt = the lattice step) the lattice advances and the grains take its
     // temperature. Uniform heating updates the temperature every step.
     // -------------------------------------------------------------------------------------
-    void run_dynamic() {
+    void begin_dynamic() {
         const double dt = world_.config().time_step;
-        const long every =
+        dynamic_.every =
             driver_.lattice() ? std::max(1L, std::lround(driver_.time_step() / dt)) : 1L;
-        const long total = std::min(sc_.steps, std::lround(driver_.end_time() / dt));
-        const std::vector<double> outputs = output_times();
-        std::size_t next_output = 0;
-        while (next_output < outputs.size() && outputs[next_output] <= 0.0)
-            ++next_output;
-        auto last_progress = clock_type::now();
+        dynamic_.total = std::min(sc_.steps, std::lround(driver_.end_time() / dt));
+        outputs_ = output_times();
+        next_output_ = 0;
+        while (next_output_ < outputs_.size() && outputs_[next_output_] <= 0.0)
+            ++next_output_;
+        restart_progress_clock();
         first_progress_done_ = world_.step_count();
-        for (long step = world_.step_count() + 1; step <= total; ++step) {
-            const std::size_t cracks_before = world_.cracks().size();
-            world_.step();
-            if (borehole_ && world_.cracks().size() > cracks_before)
-                world_.set_crack_stage(cracks_before, world_.time(),
-                                       borehole_->temperature(world_.time()));
-            if (step % every == 0) {
-                const auto thermal_start = clock_type::now();
-                driver_.advance_to(step * dt, world_.grains());
-                coupling::apply_thermal_expansion(world_, driver_.reference_temperature(),
-                                                  sc_.coupling->expansion);
-                thermal_wall_ += seconds_since(thermal_start);
-            }
-            if (step % sc_.output_interval == 0 || step == total) {
-                ++increment_;
-                coupling::RelaxationResult state; // how far from equilibrium the run is
-                state.ratio =
-                    coupling::equilibrium_ratio(world_, coupling::thermal_reference_force(world_));
-                state.converged = state.ratio < settings_.tolerance;
-                record(0, state);
-            }
-            while (next_output < outputs.size() && outputs[next_output] <= step * dt + 0.5 * dt) {
-                output_snapshot();
-                ++next_output;
-            }
-            if (options_.progress && seconds_since(last_progress) > 2.0) {
-                progress(step, total);
-                last_progress = clock_type::now();
-            }
-            const bool stop = stop_requested();
-            maybe_checkpoint(stop);
-            if (stop) {
-                stop_reason_ = "interrupted";
-                record(0, {});
-                break;
-            }
+        if (world_.step_count() >= dynamic_.total) end_dynamic();
+    }
+
+    /// One DEM step; the lattice (or the uniform heating) advances on its own steps.
+    void dynamic_step() {
+        const double dt = world_.config().time_step;
+        const long step = world_.step_count() + 1, total = dynamic_.total;
+        const std::size_t cracks_before = world_.cracks().size();
+        world_.step();
+        if (borehole_ && world_.cracks().size() > cracks_before)
+            world_.set_crack_stage(cracks_before, world_.time(),
+                                   borehole_->temperature(world_.time()));
+        if (step % dynamic_.every == 0) {
+            const auto thermal_start = clock_type::now();
+            driver_.advance_to(step * dt, world_.grains());
+            coupling::apply_thermal_expansion(world_, driver_.reference_temperature(),
+                                              sc_.coupling->expansion);
+            thermal_wall_ += seconds_since(thermal_start);
         }
-        if (stop_reason_ != "interrupted" && total < std::lround(driver_.end_time() / dt))
-            stop_reason_ = "steps";
-        if (stop_reason_ != "interrupted") save_checkpoint(); // a later run may start from it
+        if (step % sc_.output_interval == 0 || step == total) {
+            ++increment_;
+            coupling::RelaxationResult state; // how far from equilibrium the run is
+            state.ratio =
+                coupling::equilibrium_ratio(world_, coupling::thermal_reference_force(world_));
+            state.converged = state.ratio < settings_.tolerance;
+            record(0, state);
+        }
+        while (next_output_ < outputs_.size() && outputs_[next_output_] <= step * dt + 0.5 * dt) {
+            output_snapshot();
+            ++next_output_;
+        }
+        if (progress_due()) progress(step, total);
+        const bool stop = stop_requested();
+        maybe_checkpoint(stop);
+        if (stop) {
+            stop_reason_ = StopReason::interrupted;
+            record(0, {});
+            return;
+        }
+        if (step >= total) end_dynamic();
+    }
+
+    /// The dynamic run reached its last step: the end time, or the [run] steps cap before it.
+    void end_dynamic() {
+        const double dt = world_.config().time_step;
+        stop_reason_ = dynamic_.total < std::lround(driver_.end_time() / dt) ? StopReason::steps
+                                                                             : StopReason::end_time;
+        save_checkpoint(); // a later run may start from it
     }
 
     nlohmann::json summary(double wall) const {
@@ -805,7 +869,7 @@ class CoupledRun {
             {"scenario", sc_.file},
             {"version", THERMODEM_VERSION},
             {"kind", "coupled"},
-            {"mode", sc_.coupling->mode},
+            {"mode", io::to_string(sc_.coupling->mode)},
             {"grains", world_.grains().size()},
             {"grain_size", grain_size_json(prepared_.grain_sizes)},
             {"bonds", world_.bonds().size()},
@@ -824,7 +888,7 @@ class CoupledRun {
                                      ? static_cast<double>(relax_steps_total_) / increment_
                                      : 0.0},
             {"relax_tolerance", settings_.tolerance},
-            {"stop_reason", stop_reason_},
+            {"stop_reason", to_string(stop_reason_)},
             {"simulated_time_s", driver_.time()},
             {"time_step_s", world_.config().time_step},
             {"critical_time_step_s", critical_step()},
@@ -882,13 +946,15 @@ class CoupledRun {
         return j;
     }
 
-    void finish() {
-        if (stop_reason_ == "steps")
+    /// The results where the run stands: profiles, section forces, VTK, summary.json.
+    void end() {
+        if (stop_reason_ == StopReason::running) stop_here();
+        if (stop_reason_ == StopReason::steps)
             log(fmt::format("warning: stopped at the [run] steps cap ({} DEM steps) at t = {:.6g} "
                             "s, before the end of the thermal run",
                             world_.step_count(), driver_.time()),
-                true);
-        const double wall = seconds_since(start_);
+                MessageLevel::warning);
+        const double wall = seconds_since(start_time_);
         out_->write_text("profiles.csv", profiles_.text());
         if (borehole_ && !dynamic())
             out_->write_text("section_forces.csv", borehole_->section_csv());
@@ -897,22 +963,18 @@ class CoupledRun {
                         "bonds broken",
                         increment_, world_.step_count(), wall, thermal_wall_,
                         world_.bonds().size() - world_.bonds_intact()));
-        progress_line_.end();
-        if (options_.progress)
-            fmt::print(stderr, "done: {} increments, {} DEM steps, results in {}\n", increment_,
-                       world_.step_count(), options_.out_dir);
-        if (stop_reason_ == "interrupted") {
-            fmt::print(stderr, "interrupted at t = {:.6g} s: the outputs so far are in {}\n",
-                       driver_.time(), options_.out_dir);
+        tell(fmt::format("done: {} increments, {} DEM steps, results in {}", increment_,
+                         world_.step_count(), options_.out_dir));
+        if (stop_reason_ == StopReason::interrupted) {
+            tell(fmt::format("interrupted at t = {:.6g} s: the outputs so far are in {}",
+                             driver_.time(), options_.out_dir),
+                 MessageLevel::stop);
             return;
         }
-        if (options_.figures && sc_.figures && make_figures(options_.out_dir) != 0)
-            fmt::print(stderr, "warning: making the figures failed; the results are complete\n");
+        results_written(sc_.figures);
     }
 
-    const io::Scenario& sc_;
-    RunOptions options_;
-    clock_type::time_point start_;
+    io::Scenario sc_;
     PreparedWorld prepared_;
     dem::World& world_;
     TemperatureDriver driver_;
@@ -932,20 +994,27 @@ class CoupledRun {
     long relax_steps_total_ = 0, relax_steps_max_ = 0;
     int capped_ = 0;
     double thermal_wall_ = 0.0;
-    std::string stop_reason_ = "end_time";
-    std::uint64_t digest_ = io::file_digest(sc_.file);
+    StopReason stop_reason_ = StopReason::running;
+    std::uint64_t digest_ = sc_.digest;
     clock_type::time_point last_checkpoint_ = clock_type::now();
     long steps_at_checkpoint_ = 0;
     double resumed_at_ = -1.0; ///< thermal time of the checkpoint a resumed run started from
-    ProgressLine progress_line_;
     long first_progress_done_ = -1; ///< `done` before this process's first progress line
+    // the loop's position: quasi-static increments' end times, dynamic steps
+    std::vector<double> outputs_; ///< output times (s)
+    std::vector<double> times_;   ///< quasi-static: the increments' end times (s)
+    std::size_t next_increment_ = 0;
+    std::optional<coupling::IncrementHalving> halving_;
+    struct {
+        long every = 1; ///< DEM steps per lattice step
+        long total = 0; ///< the run's last DEM step
+    } dynamic_;
 };
 
 } // namespace
 
-int run_coupled(const io::Scenario& sc, const RunOptions& options) {
-    CoupledRun run(sc, options);
-    return run.run();
+std::unique_ptr<Driver> make_coupled_run(io::Scenario sc, RunOptions options) {
+    return std::make_unique<CoupledRun>(std::move(sc), std::move(options));
 }
 
 std::string check_coupled(const io::Scenario& sc) {
@@ -957,9 +1026,9 @@ std::string check_coupled(const io::Scenario& sc) {
     }
     std::string text = fmt::format(
         "{}\n  DEM time step {:.4g} s (critical {:.4g} s{}), coupling {}", describe_specimen(p), dt,
-        critical, sc.coupling->density_scaling ? ", density-scaled" : "", sc.coupling->mode);
+        critical, sc.coupling->density_scaling ? ", density-scaled" : "", io::to_string(sc.coupling->mode));
     if (sc.thermal) {
-        const bool dynamic = sc.coupling->mode == "dynamic";
+        const bool dynamic = sc.coupling->mode == io::CouplingMode::dynamic;
         const auto lat = build_coupled_lattice(
             sc, p, dynamic ? std::optional(p.world->config().time_step) : std::nullopt);
         text += "; " + describe_lattice(*lat);
@@ -967,4 +1036,4 @@ std::string check_coupled(const io::Scenario& sc) {
     return text;
 }
 
-} // namespace thermodem::app
+} // namespace thermodem::run

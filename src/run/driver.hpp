@@ -1,0 +1,82 @@
+// The run driver: every kind of run (mechanical, coupled, heat-only, staged) is a Driver that
+// thermodem::Simulation starts, steps and finishes. The base class holds what all of them share:
+// the options, the observer (messages, progress, stop requests) and the progress cadence.
+#pragma once
+
+#include "thermodem/simulation.hpp"
+
+#include <chrono>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace thermodem::run {
+
+using Clock = std::chrono::steady_clock;
+
+/// Wall seconds since `t`.
+double seconds_since(Clock::time_point t);
+/// "12 s", "3.4 min", "1.2 h".
+std::string format_duration(double seconds);
+
+class Driver {
+  public:
+    /// Sets the OpenMP threads of the run (options.threads > 0) before anything is built.
+    explicit Driver(RunOptions options);
+    virtual ~Driver() = default;
+    Driver(const Driver&) = delete;
+    Driver& operator=(const Driver&) = delete;
+
+    virtual RunKind kind() const = 0;
+    virtual const io::Scenario& scenario() const = 0;
+    /// Opens the outputs (or resumes) and records the initial state; once.
+    virtual void start() = 0;
+    /// Up to n units after start(); returns the units done (fewer when the run ends).
+    virtual long advance(long n) = 0;
+    virtual std::string_view step_unit() const = 0;
+    virtual StopReason stop_reason() const = 0;
+    /// Writes the results where the run stands; returns the exit code. Once.
+    virtual int finish() = 0;
+    virtual dem::World* world() { return nullptr; }
+    virtual const std::map<std::string, std::vector<int>>* groups() const { return nullptr; }
+
+    bool started() const { return started_; }
+    bool finished_writing() const { return finished_; }
+    const RunOptions& options() const { return options_; }
+
+  protected:
+    /// A line for the user (the observer's message).
+    void tell(const std::string& line, MessageLevel level = MessageLevel::info) const {
+        if (options_.observer) options_.observer->message(level, line);
+    }
+    /// True when the last progress line is more than 2 s old (the first: 2 s after start).
+    bool progress_due() {
+        if (seconds_since(last_progress_) <= 2.0) return false;
+        last_progress_ = Clock::now();
+        return true;
+    }
+    void show_progress(const std::string& line, double fraction) const {
+        if (options_.observer) options_.observer->progress(line, fraction);
+    }
+    /// The observer's stop request, or the max_steps budget (DEM steps) spent.
+    bool stop_requested(long dem_steps) const {
+        return (options_.max_steps > 0 && dem_steps >= options_.max_steps) ||
+               (options_.observer && options_.observer->stop_requested());
+    }
+    /// The folder is complete: the observer may make its figures.
+    void results_written(bool figures) const {
+        if (options_.observer) options_.observer->results_written(options_.out_dir, figures);
+    }
+    void restart_progress_clock() { last_progress_ = Clock::now(); }
+
+    RunOptions options_;
+    Clock::time_point start_time_ = Clock::now();
+    bool started_ = false;
+    bool finished_ = false;
+
+  private:
+    Clock::time_point last_progress_ = Clock::now();
+};
+
+} // namespace thermodem::run

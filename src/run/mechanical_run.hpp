@@ -1,0 +1,15 @@
+// A run with grains and no heat (mechanical): loading by platens, prescribed velocities and
+// [test] laboratory tests, with stop rules ([stop], the test's post-peak stop), history rows,
+// VTK snapshots and checkpoints.
+#pragma once
+
+#include "io/scenario.hpp"
+#include "run/driver.hpp"
+
+#include <memory>
+
+namespace thermodem::run {
+
+std::unique_ptr<Driver> make_mechanical_run(io::Scenario sc, RunOptions options);
+
+} // namespace thermodem::run

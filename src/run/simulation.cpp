@@ -1,0 +1,177 @@
+// thermodem::Simulation: picks the driver of the scenario's kind and forwards to it.
+#include "thermodem/simulation.hpp"
+
+#include "io/scenario_reader.hpp"
+#include "io/vtk_writer.hpp"
+#include "run/coupled_run.hpp"
+#include "run/driver.hpp"
+#include "run/mechanical_run.hpp"
+#include "run/prepared_world.hpp"
+#include "run/staged_run.hpp"
+#include "run/thermal_run.hpp"
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <omp.h>
+#include <utility>
+
+namespace thermodem {
+
+namespace {
+
+constexpr std::array<std::pair<StopReason, std::string_view>, 7> kStopReasons = {{
+    {StopReason::running, "running"},
+    {StopReason::steps, "steps"},
+    {StopReason::end_time, "end_time"},
+    {StopReason::after_peak_stress_fraction, "after_peak_stress_fraction"},
+    {StopReason::axial_strain, "axial_strain"},
+    {StopReason::crushed_after_peak, "crushed_after_peak"},
+    {StopReason::interrupted, "interrupted"},
+}};
+
+std::unique_ptr<run::Driver> make_driver(io::Scenario sc, RunOptions options) {
+    if (!sc.has_mechanics) return run::make_thermal_run(std::move(sc), std::move(options));
+    if (io::is_coupled(sc)) return run::make_coupled_run(std::move(sc), std::move(options));
+    return run::make_mechanical_run(std::move(sc), std::move(options));
+}
+
+std::unique_ptr<run::Driver> make_driver(std::vector<io::Scenario> scenarios,
+                                         RunOptions options) {
+    if (scenarios.size() == 1 && scenarios.front().stage_index < 0)
+        return make_driver(std::move(scenarios.front()), std::move(options));
+    return run::make_staged_run(std::move(scenarios), std::move(options));
+}
+
+} // namespace
+
+std::string_view to_string(StopReason reason) {
+    for (const auto& [r, name] : kStopReasons)
+        if (r == reason) return name;
+    return "running";
+}
+
+StopReason parse_stop_reason(std::string_view text) {
+    for (const auto& [r, name] : kStopReasons)
+        if (name == text) return r;
+    throw InputError(fmt::format("unknown stop reason '{}'", text));
+}
+
+std::string_view to_string(RunKind kind) {
+    switch (kind) {
+    case RunKind::mechanical: return "mechanical";
+    case RunKind::coupled: return "coupled";
+    case RunKind::thermal: return "thermal";
+    case RunKind::staged: return "staged";
+    }
+    return "mechanical";
+}
+
+void RunObserver::progress(const std::string&, double) {}
+void RunObserver::message(MessageLevel, const std::string&) {}
+bool RunObserver::stop_requested() { return false; }
+void RunObserver::results_written(const std::string&, bool) {}
+
+Simulation Simulation::from_file(const std::string& path, RunOptions options) {
+    std::vector<io::Scenario> stages = io::load_stages(path);
+    if (!stages.empty()) return Simulation(make_driver(std::move(stages), std::move(options)));
+    return Simulation(make_driver(io::load_scenario(path), std::move(options)));
+}
+
+Simulation Simulation::from_toml(const std::string& text, const std::string& origin,
+                                 RunOptions options) {
+    options.scenario_text = text;
+    return Simulation(make_driver(io::scenarios_from_toml(text, origin), std::move(options)));
+}
+
+Simulation::Simulation(io::Scenario scenario, RunOptions options)
+    : driver_(make_driver(std::move(scenario), std::move(options))) {}
+
+Simulation::Simulation(std::vector<io::Scenario> stages, RunOptions options)
+    : driver_(make_driver(std::move(stages), std::move(options))) {}
+
+Simulation::Simulation(std::unique_ptr<run::Driver> driver) : driver_(std::move(driver)) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+RunKind Simulation::kind() const { return driver_->kind(); }
+const io::Scenario& Simulation::scenario() const { return driver_->scenario(); }
+std::string_view Simulation::step_unit() const { return driver_->step_unit(); }
+StopReason Simulation::stop_reason() const { return driver_->stop_reason(); }
+bool Simulation::finished() const { return driver_->stop_reason() != StopReason::running; }
+const RunOptions& Simulation::options() const { return driver_->options(); }
+
+void Simulation::start() {
+    if (driver_->started()) return;
+    driver_->start();
+    const RunOptions& o = driver_->options();
+    if (!o.scenario_text.empty() && !o.resume) // the run folder says what it ran
+        io::write_file_atomic((std::filesystem::path(o.out_dir) / "scenario.toml").string(),
+                              o.scenario_text);
+}
+
+long Simulation::step(long n) {
+    start();
+    if (driver_->finished_writing() || n <= 0) return 0;
+    return driver_->advance(n);
+}
+
+int Simulation::run() {
+    start();
+    while (!finished() && !driver_->finished_writing())
+        driver_->advance(std::numeric_limits<long>::max());
+    return finish();
+}
+
+int Simulation::finish() {
+    start();
+    return driver_->finish();
+}
+
+dem::World& Simulation::world() {
+    if (dem::World* w = driver_->world()) return *w;
+    throw InputError(fmt::format("{}: a heat-only scenario has no grains", scenario().file));
+}
+
+const dem::World& Simulation::world() const { return const_cast<Simulation*>(this)->world(); }
+
+const std::vector<int>& Simulation::group(const std::string& name) const {
+    const auto* groups = driver_->groups();
+    if (groups)
+        if (auto it = groups->find(name); it != groups->end()) return it->second;
+    throw InputError(fmt::format("{}: no [[group]] is named '{}'", scenario().file, name));
+}
+
+std::string check_scenario_file(const std::string& path) {
+    if (std::vector<io::Scenario> stages = io::load_stages(path); !stages.empty())
+        return run::check_staged(stages);
+    const io::Scenario sc = io::load_scenario(path);
+    if (!sc.has_mechanics) return run::check_thermal(sc);
+    if (io::is_coupled(sc)) return run::check_coupled(sc);
+    const run::PreparedWorld p = run::prepare_world(sc);
+    return fmt::format("{}\n  time step {:.4g} s (critical {:.4g} s), {} steps",
+                       run::describe_specimen(p), p.world->config().time_step,
+                       p.critical_time_step, sc.steps);
+}
+
+namespace run {
+
+Driver::Driver(RunOptions options) : options_(std::move(options)) {
+    if (options_.threads > 0) omp_set_num_threads(options_.threads);
+}
+
+double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string format_duration(double seconds) {
+    if (seconds < 120) return fmt::format("{:.0f} s", seconds);
+    if (seconds < 7200) return fmt::format("{:.1f} min", seconds / 60);
+    return fmt::format("{:.1f} h", seconds / 3600);
+}
+
+} // namespace run
+
+} // namespace thermodem

@@ -1,0 +1,7 @@
+# A program of a thermodem user, built against the installed package (tests/install).
+cmake_minimum_required(VERSION 3.25)
+project(thermodem_consumer CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(thermodem REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE thermodem::thermodem_core)

@@ -1,0 +1,133 @@
+"""The Python package against the command line: same scenario, same bytes; views alias the
+engine; callbacks change boundary conditions; Ctrl-C leaves a resumable run."""
+import json
+import os
+import signal
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import thermodem
+from conftest import ROOT
+
+APP = os.path.join(ROOT, "tests", "app")
+TIMING = {"wall_time_s", "us_per_grain_step", "wall_time_thermal_s", "mlups", "scenario"}
+
+
+def cli_run(scenario, out):
+    subprocess.run([thermodem.program_path(), "run", scenario, "-o", str(out), "--quiet",
+                    "--no-figures", "--threads", "1"], check=True)
+
+
+def same_results(a, b):
+    for name in ("history.csv", "cracks.csv"):
+        assert open(os.path.join(a, name), "rb").read() == open(os.path.join(b, name), "rb").read(), name
+    sa, sb = (json.load(open(os.path.join(d, "summary.json"))) for d in (a, b))
+    for k in TIMING:
+        sa.pop(k, None), sb.pop(k, None)
+    assert sa == sb
+
+
+def test_scenario_round_trip():
+    sc = thermodem.Scenario.from_file(os.path.join(APP, "small_borehole.toml"))
+    again = thermodem.Scenario.from_toml(sc.to_toml())
+    assert again.data == sc.data
+    sc["coupling.increments"] = 7
+    assert sc.data["coupling"]["increments"] == 7 and "coupling.increments" in sc
+
+
+def test_python_scenario_matches_cli(tmp_path):
+    """A scenario built as a dict in Python runs bitwise like its TOML file through the CLI."""
+    path = os.path.join(APP, "toy_ucs.toml")
+    cli_run(path, tmp_path / "cli")
+    import tomllib
+    data = tomllib.load(open(path, "rb"))
+    sim = thermodem.Simulation(data, tmp_path / "py", threads=1, origin=path)
+    assert sim.kind == "mechanical"
+    while not sim.finished:  # in chunks, as a researcher would
+        sim.step(100)
+    assert sim.finish() == 0
+    same_results(str(tmp_path / "cli"), str(tmp_path / "py"))
+    assert thermodem.Scenario.from_file(tmp_path / "py" / "scenario.toml").data == data
+
+
+def test_coupled_from_file_matches_cli(tmp_path):
+    path = os.path.join(APP, "small_coupled.toml")
+    cli_run(path, tmp_path / "cli")
+    sim = thermodem.Simulation(path, tmp_path / "py", threads=1)
+    assert sim.kind == "coupled" and sim.step_unit == "increments"
+    assert sim.run() == 0 and sim.stop_reason == "end_time"
+    same_results(str(tmp_path / "cli"), str(tmp_path / "py"))
+    run = thermodem.read_run(tmp_path / "py")
+    assert run.finished and len(run.history) == run.summary["increments"] + 1
+    assert run.history["temperature_max_C"][-1] > 100
+
+
+def test_views_alias_the_engine(tmp_path):
+    sim = thermodem.Simulation(os.path.join(APP, "toy_ucs.toml"), tmp_path / "run", threads=1)
+    sim.step(10)
+    x = sim.positions
+    assert x.shape == (sim.grain_count, 2) and x.dtype == np.float64
+    before = x.copy()
+    sim.step(50)
+    assert x.ctypes.data == sim.positions.ctypes.data  # the same memory, not a copy
+    assert not np.array_equal(x, before)  # it moved with the engine
+    x[0, 0] += 1e-9  # writing changes the engine's state
+    assert sim.positions[0, 0] == x[0, 0]
+    assert sim.bond_broken.shape == (sim.bond_count,) and not sim.bond_broken.flags.writeable
+    assert sim.bond_forces.shape == (sim.bond_count, 2, 2)
+    assert sim.grain_stresses().shape == (sim.grain_count, 2, 2)
+    sim.finish()
+
+
+def test_callback_changes_a_boundary_between_increments(tmp_path):
+    """After the first increment the callback holds the left column and pulls the right one
+    at 1 mm/s: from then on those grains move exactly at the prescribed velocity."""
+    sc = thermodem.Scenario.from_file(os.path.join(APP, "small_coupled.toml"))
+    sc["group"] = [{"name": side, "select": "band", "side": side, "width_m": 0.005}
+                   for side in ("left", "right")]
+    sim = thermodem.Simulation(sc, tmp_path / "run", threads=1)
+    left, right = sim.group("left"), sim.group("right")
+    assert len(left) == len(right) == 6
+    seen = {}
+
+    def pull(s):
+        if not seen:
+            s.prescribe_velocity(left, vx=0.0, vy=0.0)
+            s.prescribe_velocity(right, vx=1e-3)
+            seen.update(x0=s.positions[right, 0].copy(), t0=s.time)
+
+    assert sim.run(callback=pull) == 0
+    moved = sim.positions[right, 0] - seen["x0"]
+    expected = 1e-3 * (sim.time - seen["t0"])
+    assert expected > 0
+    # x += v dt each DEM step: round-off of ~1e5 additions to x ~ 0.1 m, far below 1e-6 of it
+    np.testing.assert_allclose(moved, expected, rtol=1e-6)
+    assert np.allclose(sim.velocities[left], 0.0)
+
+
+def test_ctrl_c_raises_and_the_run_resumes_bitwise(tmp_path):
+    path = os.path.join(APP, "small_ucs.toml")
+    cli_run(path, tmp_path / "whole")
+    sim = thermodem.Simulation(path, tmp_path / "cut", threads=1)
+    sim.step(1)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(10**9)
+    timer.join()
+    assert sim.stop_reason == "interrupted" and 1 < sim.step_count
+    assert sim.finish() == 4
+    again = thermodem.Simulation(path, tmp_path / "cut", threads=1, resume=True)
+    assert again.run() == 0
+    same_results(str(tmp_path / "whole"), str(tmp_path / "cut"))
+
+
+def test_bad_input_is_an_input_error(tmp_path):
+    sc = thermodem.Scenario.from_file(os.path.join(APP, "toy_ucs.toml"))
+    sc["specimen.type"] = "hexagons"
+    with pytest.raises(thermodem.InputError, match="specimen"):
+        thermodem.Simulation(sc, tmp_path / "bad")
+    assert not (tmp_path / "bad").exists()
