@@ -31,6 +31,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 option(THERMODEM_NATIVE "compile the release build with -march=native" ON)
 if(THERMODEM_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "RelWithAssert")
   add_compile_options(-march=native)
+  # programs built against the library use the same vector units (Eigen's alignment of its
+  # fixed-size types depends on them): thermodem_core passes the flag on (src/CMakeLists.txt)
+  set(THERMODEM_INTERFACE_FLAGS -march=native)
 endif()
 
 # Before any find_package: CGAL's configuration defines BUILD_TESTING (OFF) otherwise, and a

@@ -48,6 +48,7 @@ target_link_libraries(thermodem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplus
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX HDF5::HDF5 ${GMSH_LIBRARY} CGAL::CGAL
   ZLIB::ZLIB)
 target_compile_definitions(thermodem_core PUBLIC THERMODEM_VERSION="${PROJECT_VERSION}")
+target_compile_options(thermodem_core INTERFACE ${THERMODEM_INTERFACE_FLAGS})
 
 # thermodem_app: the command line's orchestration (calibration, studies, child processes,
 # signals, the figure scripts), shared by the program and the Python module.

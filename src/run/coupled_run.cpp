@@ -11,6 +11,7 @@
 #include "measure/measurements.hpp"
 #include "run/borehole_monitor.hpp"
 #include "run/driver.hpp"
+#include "run/history_schema.hpp"
 #include "run/lattice_setup.hpp"
 #include "run/prepared_world.hpp"
 
@@ -323,6 +324,7 @@ class CoupledRun final : public Driver {
 
     void begin() {
         log_setup();
+        history_ = history_schema();
         if (options_.resume) {
             resume_from_checkpoint();
         } else {
@@ -331,7 +333,7 @@ class CoupledRun final : public Driver {
                                               sc_.coupling->expansion);
             world_.step(); // fills the contact lists and the forces of the reference state
             if (sc_.modulus_probe) probe_ = probe_modulus();
-            out_->history_header(columns());
+            out_->history_header(history_.names());
             coupling::RelaxationResult reference_state;
             reference_state.converged = true; // built stress-free (after the probe: relaxed)
             if (borehole_) borehole_->after_increment(world_, 0, driver_.time());
@@ -404,7 +406,7 @@ class CoupledRun final : public Driver {
                 if (driver_.lattice()) driver_.lattice()->restore(source, "lattice");
                 if (borehole_) borehole_->restore(source);
             });
-        out_->resume(st.history_bytes, columns().size(), st.vtk_index, st.pvd,
+        out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd,
                      st.lattice_vtk_index);
         increment_ = st.counter("increment");
         relax_steps_total_ = st.counter("relax_steps_total");
@@ -563,27 +565,79 @@ class CoupledRun final : public Driver {
         return r;
     }
 
-    std::vector<std::string> columns() const {
-        std::vector<std::string> c = {"increment",         "time_s",
-                                      "fourier_number",    "dem_steps",
-                                      "relax_steps",       "equilibrium_ratio",
-                                      "in_equilibrium",    "temperature_mean_C",
-                                      "temperature_min_C", "temperature_max_C",
-                                      "kinetic_energy_J",  "contacts_touching",
-                                      "bonds_intact",      "cracks_tensile",
-                                      "cracks_shear",      "stress_xx_Pa",
-                                      "stress_yy_Pa",      "stress_xy_Pa",
-                                      "strain_xx",         "strain_yy",
-                                      "strain_xy",         "grain_stress_max_Pa"};
-        if (borehole_) c.push_back("borehole_temperature_C");
+    /// What a history row of a coupled run is made from (record()).
+    struct CoupledSample {
+        long relax_steps;
+        const coupling::RelaxationResult& relax;
+        const measure::Snapshot& snapshot;
+        double t_mean, t_min, t_max; ///< grain temperatures (area-weighted mean) (°C)
+        const Mat2& strain;          ///< affine fit of the grain centres since the start
+    };
+
+    /// history.csv of a coupled run: one row per increment (quasi-static) or output step
+    /// (dynamic), then the borehole wall, each boundary group's reaction and each probe.
+    HistorySchema<CoupledSample> history_schema() const {
+        using S = const CoupledSample&;
+        HistorySchema<CoupledSample> h;
+        h.add("increment", "1", "thermal increment (dynamic: output step) count",
+              [this](S) { return static_cast<double>(increment_); });
+        h.add("time_s", "s", "thermal time", [this](S) { return driver_.time(); });
+        h.add("fourier_number", "1", "t κ / L² (L the lattice's x extent; 0 without a lattice)",
+              [this](S) { return fourier(driver_.time()); });
+        h.add("dem_steps", "1", "DEM steps so far",
+              [this](S) { return static_cast<double>(world_.step_count()); });
+        h.add("relax_steps", "1", "DEM steps of this increment's ramp and relaxation",
+              [](S x) { return static_cast<double>(x.relax_steps); });
+        h.add("equilibrium_ratio", "1", "unbalanced over reference force at the record",
+              [](S x) { return x.relax.ratio; });
+        h.add("in_equilibrium", "1", "1 when the ratio is below relax_tolerance",
+              [](S x) { return x.relax.converged ? 1.0 : 0.0; });
+        h.add("temperature_mean_C", "°C", "area-weighted mean grain temperature",
+              [](S x) { return x.t_mean; });
+        h.add("temperature_min_C", "°C", "lowest grain temperature", [](S x) { return x.t_min; });
+        h.add("temperature_max_C", "°C", "highest grain temperature", [](S x) { return x.t_max; });
+        h.add("kinetic_energy_J", "J", "kinetic energy of the grains",
+              [](S x) { return x.snapshot.kinetic_energy; });
+        h.add("contacts_touching", "1", "contacts in touch",
+              [](S x) { return static_cast<double>(x.snapshot.contacts_touching); });
+        h.add("bonds_intact", "1", "intact bonds",
+              [](S x) { return static_cast<double>(x.snapshot.bonds_intact); });
+        h.add("cracks_tensile", "1", "bonds broken in tension (mode I) so far",
+              [](S x) { return static_cast<double>(x.snapshot.cracks_tensile); });
+        h.add("cracks_shear", "1", "bonds broken in shear (mode II) so far",
+              [](S x) { return static_cast<double>(x.snapshot.cracks_shear); });
+        h.add("stress_xx_Pa", "Pa", "σ_xx: volume mean of the free grains' Love–Weber stresses",
+              [](S x) { return x.snapshot.mean_stress(0, 0); });
+        h.add("stress_yy_Pa", "Pa", "σ_yy (the same mean)",
+              [](S x) { return x.snapshot.mean_stress(1, 1); });
+        h.add("stress_xy_Pa", "Pa", "σ_xy (the same mean)",
+              [](S x) { return x.snapshot.mean_stress(0, 1); });
+        h.add("strain_xx", "1", "ε_xx of the affine fit of the grain centres",
+              [](S x) { return x.strain(0, 0); });
+        h.add("strain_yy", "1", "ε_yy (the same fit)", [](S x) { return x.strain(1, 1); });
+        h.add("strain_xy", "1", "ε_xy (the same fit)", [](S x) { return x.strain(0, 1); });
+        h.add("grain_stress_max_Pa", "Pa", "largest |principal stress| of a free grain",
+              [](S x) { return x.snapshot.largest_grain_stress; });
+        if (borehole_)
+            h.add("borehole_temperature_C", "°C", "prescribed borehole wall temperature",
+                  [this](S) { return borehole_->temperature(driver_.time()); });
         for (const std::string& g : boundary_groups_) {
-            c.push_back(fmt::format("boundary_{}_force_x_N", g));
-            c.push_back(fmt::format("boundary_{}_force_y_N", g));
+            const std::vector<int>* grains = &prepared_.groups.at(g);
+            for (int axis = 0; axis < 2; ++axis)
+                h.add(fmt::format("boundary_{}_force_{}_N", g, axis == 0 ? "x" : "y"), "N",
+                      fmt::format("{} component of the force the grains of group '{}' receive",
+                                  axis == 0 ? "x" : "y", g),
+                      [this, grains, axis](S) {
+                          return measure::group_force(world_, *grains)[axis];
+                      });
         }
         if (driver_.lattice())
-            for (const auto& p : sc_.thermal->probes)
-                c.push_back(fmt::format("probe_{}_C", p.name));
-        return c;
+            for (const auto& p : sc_.thermal->probes) {
+                const std::array<double, 3> at = p.position;
+                h.add(fmt::format("probe_{}_C", p.name), "°C", "lattice temperature at the probe",
+                      [this, at](S) { return driver_.lattice()->temperature_at(at); });
+            }
+        return h;
     }
 
     void record(long relax_steps, const coupling::RelaxationResult& relax) {
@@ -597,38 +651,7 @@ class CoupledRun final : public Driver {
             t_max = std::max(t_max, g.temperature[i]);
         }
         const Mat2 strain = measure::affine_strain(reference_positions_, g.position);
-        std::vector<double> v = {static_cast<double>(increment_),
-                                 driver_.time(),
-                                 fourier(driver_.time()),
-                                 static_cast<double>(world_.step_count()),
-                                 static_cast<double>(relax_steps),
-                                 relax.ratio,
-                                 relax.converged ? 1.0 : 0.0,
-                                 t_mean / area,
-                                 t_min,
-                                 t_max,
-                                 s.kinetic_energy,
-                                 static_cast<double>(s.contacts_touching),
-                                 static_cast<double>(s.bonds_intact),
-                                 static_cast<double>(s.cracks_tensile),
-                                 static_cast<double>(s.cracks_shear),
-                                 s.mean_stress(0, 0),
-                                 s.mean_stress(1, 1),
-                                 s.mean_stress(0, 1),
-                                 strain(0, 0),
-                                 strain(1, 1),
-                                 strain(0, 1),
-                                 s.largest_grain_stress};
-        if (borehole_) v.push_back(borehole_->temperature(driver_.time()));
-        for (const std::string& name : boundary_groups_) {
-            const Vec2 f = measure::group_force(world_, prepared_.groups.at(name));
-            v.push_back(f.x());
-            v.push_back(f.y());
-        }
-        if (const Lattice2D* lat = driver_.lattice())
-            for (const auto& p : sc_.thermal->probes)
-                v.push_back(lat->temperature_at(p.position));
-        out_->history_row(v);
+        out_->history_row(history_.row({relax_steps, relax, s, t_mean / area, t_min, t_max, strain}));
     }
 
     /// Profiles, grains and lattice VTK at an output time.
@@ -904,6 +927,7 @@ class CoupledRun final : public Driver {
             {"wall_time_s", wall},
             {"wall_time_thermal_s", thermal_wall_},
             {"youngs_modulus_Pa", nlohmann::json()},
+            {"history_columns", history_.description()},
         };
         if (sc_.modulus_probe) {
             j["youngs_modulus_Pa"] =
@@ -979,6 +1003,7 @@ class CoupledRun final : public Driver {
     dem::World& world_;
     TemperatureDriver driver_;
     ProfileTable profiles_;
+    HistorySchema<CoupledSample> history_; ///< set by begin()
     std::optional<BoreholeMonitor> borehole_;    ///< when the scenario heats a borehole
     std::optional<io::RunOutput> out_;           ///< opened by run(), once all is checked
     std::optional<dem::DensityScaling> scaling_; ///< [coupling] density_scaling

@@ -4,6 +4,7 @@
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
+#include "run/history_schema.hpp"
 #include "run/prepared_world.hpp"
 
 #include <fmt/format.h>
@@ -69,66 +70,74 @@ nlohmann::json number_or_null(double x) {
     return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
 }
 
-std::vector<std::string> history_columns(const dem::World& w, bool specimen_strains) {
-    std::vector<std::string> c = {"step",
-                                  "time_s",
-                                  "kinetic_energy_J",
-                                  "unbalanced_force_ratio",
-                                  "contacts_touching",
-                                  "bonds_intact",
-                                  "cracks_tensile",
-                                  "cracks_shear",
-                                  "stress_xx_Pa",
-                                  "stress_yy_Pa",
-                                  "stress_xy_Pa"};
-    for (const dem::Platen& p : w.platens()) {
-        c.push_back(fmt::format("platen_{}_force_N", p.name));
-        c.push_back(fmt::format("platen_{}_stress_Pa", p.name));
-        c.push_back(fmt::format("platen_{}_displacement_m", p.name));
-    }
-    if (w.platens().size() >= 2) {
-        c.push_back("axial_strain");
-        c.push_back("axial_stress_Pa");
-    }
-    if (specimen_strains) {
-        c.push_back("specimen_axial_strain");
-        c.push_back("lateral_strain");
-    }
-    return c;
-}
-
 /// Axial (compression > 0) and lateral (extension > 0) strain of the specimen.
 struct SpecimenStrain {
     double axial, lateral;
 };
 
-std::vector<double> history_values(const measure::Snapshot& s,
-                                   std::optional<SpecimenStrain> specimen) {
-    std::vector<double> v = {static_cast<double>(s.step),
-                             s.time,
-                             s.kinetic_energy,
-                             s.unbalanced_force_ratio,
-                             static_cast<double>(s.contacts_touching),
-                             static_cast<double>(s.bonds_intact),
-                             static_cast<double>(s.cracks_tensile),
-                             static_cast<double>(s.cracks_shear),
-                             s.mean_stress(0, 0),
-                             s.mean_stress(1, 1),
-                             s.mean_stress(0, 1)};
-    for (const auto& p : s.platens) {
-        v.push_back(p.normal_force);
-        v.push_back(p.stress);
-        v.push_back(p.displacement);
+/// What a history row of a mechanical run is made from.
+struct MechanicalSample {
+    const measure::Snapshot& snapshot;
+    std::optional<SpecimenStrain> specimen;
+};
+
+/// history.csv of a mechanical run: the state, each platen, the compression between the first
+/// two platens, and (a compression test) the specimen's own strains.
+HistorySchema<MechanicalSample> history_schema(const dem::World& w, bool specimen_strains) {
+    using S = const MechanicalSample&;
+    HistorySchema<MechanicalSample> h;
+    h.add("step", "1", "DEM step", [](S x) { return static_cast<double>(x.snapshot.step); });
+    h.add("time_s", "s", "simulated time", [](S x) { return x.snapshot.time; });
+    h.add("kinetic_energy_J", "J", "kinetic energy of the grains (translation and rotation)",
+          [](S x) { return x.snapshot.kinetic_energy; });
+    h.add("unbalanced_force_ratio", "1",
+          "mean unbalanced force over mean interaction force (0 in equilibrium)",
+          [](S x) { return x.snapshot.unbalanced_force_ratio; });
+    h.add("contacts_touching", "1", "contacts in touch",
+          [](S x) { return static_cast<double>(x.snapshot.contacts_touching); });
+    h.add("bonds_intact", "1", "intact bonds",
+          [](S x) { return static_cast<double>(x.snapshot.bonds_intact); });
+    h.add("cracks_tensile", "1", "bonds broken in tension (mode I) so far",
+          [](S x) { return static_cast<double>(x.snapshot.cracks_tensile); });
+    h.add("cracks_shear", "1", "bonds broken in shear (mode II) so far",
+          [](S x) { return static_cast<double>(x.snapshot.cracks_shear); });
+    const char* axes[3][2] = {{"xx", "σ_xx"}, {"yy", "σ_yy"}, {"xy", "σ_xy"}};
+    for (int k = 0; k < 3; ++k) {
+        const int i = k == 1 ? 1 : 0, j = k == 0 ? 0 : 1;
+        h.add(fmt::format("stress_{}_Pa", axes[k][0]), "Pa",
+              fmt::format("{}: volume mean of the grains' Love–Weber stresses (free grains)",
+                          axes[k][1]),
+              [i, j](S x) { return x.snapshot.mean_stress(i, j); });
     }
-    if (s.platens.size() >= 2) {
-        v.push_back(s.axial_strain);
-        v.push_back(0.5 * (s.platens[0].stress + s.platens[1].stress));
+    for (std::size_t p = 0; p < w.platens().size(); ++p) {
+        const std::string& name = w.platens()[p].name;
+        h.add(fmt::format("platen_{}_force_N", name), "N",
+              "normal force of the grains on the platen",
+              [p](S x) { return x.snapshot.platens[p].normal_force; });
+        h.add(fmt::format("platen_{}_stress_Pa", name), "Pa",
+              "that force over the loaded length × thickness",
+              [p](S x) { return x.snapshot.platens[p].stress; });
+        h.add(fmt::format("platen_{}_displacement_m", name), "m",
+              "distance moved toward the specimen",
+              [p](S x) { return x.snapshot.platens[p].displacement; });
     }
-    if (specimen) {
-        v.push_back(specimen->axial);
-        v.push_back(specimen->lateral);
+    if (w.platens().size() >= 2) {
+        h.add("axial_strain", "1", "platen strain: closing of the first two platens / height",
+              [](S x) { return x.snapshot.axial_strain; });
+        h.add("axial_stress_Pa", "Pa", "mean stress of the first two platens",
+              [](S x) {
+                  return 0.5 * (x.snapshot.platens[0].stress + x.snapshot.platens[1].stress);
+              });
     }
-    return v;
+    if (specimen_strains) {
+        h.add("specimen_axial_strain", "1",
+              "axial strain of the specimen (affine fit of the grain centres; compression > 0)",
+              [](S x) { return x.specimen->axial; });
+        h.add("lateral_strain", "1",
+              "lateral strain of the specimen (same fit; extension > 0)",
+              [](S x) { return x.specimen->lateral; });
+    }
+    return h;
 }
 
 /// E, peak stress and strain at peak of a compression; for a Brazilian test the peak force and
@@ -278,10 +287,11 @@ class MechanicalRun final : public Driver {
         // centres' displacements (loading along y).
         uniaxial_ = sc_.lab_test && sc_.lab_test->type == io::LabTestType::uniaxial_compression;
         reference_positions_ = world.grains().position;
+        history_ = history_schema(world, uniaxial_);
         if (options_.resume) {
             resume();
         } else {
-            out_->history_header(history_columns(world, uniaxial_));
+            out_->history_header(history_.names());
             world.step(); // the first step fills the contact lists; record the state it starts from
             record(measure::snapshot(world));
             if (sc_.vtk_interval > 0) out_->vtk(world);
@@ -299,7 +309,7 @@ class MechanicalRun final : public Driver {
             const Mat2 e = measure::affine_strain(reference_positions_, world.grains().position);
             specimen = SpecimenStrain{-e(1, 1), e(0, 0)};
         }
-        out_->history_row(history_values(s, specimen));
+        out_->history_row(history_.row({s, specimen}));
         recorded_step_ = world.step_count();
         if (s.platens.size() >= 2)
             curve_.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
@@ -333,7 +343,7 @@ class MechanicalRun final : public Driver {
     void resume() {
         dem::World& world = world_();
         const io::RunLoopState st = io::read_checkpoint(checkpoint_path(), world, sc_.digest);
-        out_->resume(st.history_bytes, history_columns(world, uniaxial_).size(), st.vtk_index,
+        out_->resume(st.history_bytes, history_.size(), st.vtk_index,
                      st.pvd);
         curve_.strain = st.curve_strain;
         curve_.stress = st.curve_stress;
@@ -453,6 +463,7 @@ class MechanicalRun final : public Driver {
              1e6 * wall / (static_cast<double>(world.step_count()) * world.grains().size())},
         };
         if (world.platens().size() >= 2) add_curve_summary(summary, curve_, sc_, prepared_);
+        summary["history_columns"] = history_.description();
         add_inherited_summary(summary, sc_, prepared_);
         add_warnings(summary, prepared_);
         return summary;
@@ -461,6 +472,7 @@ class MechanicalRun final : public Driver {
     io::Scenario sc_;
     PreparedWorld prepared_;
     std::optional<io::RunOutput> out_; ///< opened by start(), once all is checked
+    HistorySchema<MechanicalSample> history_;
     CompressionCurve curve_;
     StopReason stop_reason_ = StopReason::running;
     std::string stop_detail_;

@@ -2,6 +2,7 @@
 
 #include "common/errors.hpp"
 #include "run/driver.hpp"
+#include "run/history_schema.hpp"
 #include "run/lattice_setup.hpp"
 #include "io/output.hpp"
 #include "io/vti_writer.hpp"
@@ -85,13 +86,8 @@ template <class Desc> class ThermalRun final : public Driver {
         out_->log(fmt::format("thermodem {} run {} -> {} (heat solver only)", THERMODEM_VERSION,
                               sc_.file, options_.out_dir));
         out_->log(describe_lattice(*lat_));
-        const io::ThermalSpec& t = *sc_.thermal;
-        std::vector<std::string> columns = {"step", "time_s", "fourier_number", "heat_content_J"};
-        for (const auto& p : t.probes)
-            columns.push_back(fmt::format("probe_{}_C", p.name));
-        for (const std::string& side : t.report_flux)
-            columns.push_back(fmt::format("flux_{}_W_m2", side));
-        out_->history_header(columns);
+        history_ = history_schema();
+        out_->history_header(history_.names());
         record();
         if (vtk_steps_.count(0)) snapshot();
         restart_progress_clock();
@@ -130,17 +126,33 @@ template <class Desc> class ThermalRun final : public Driver {
     }
 
   private:
-    void record() {
+    /// history.csv of a heat-only run: the lattice's clock and heat, each probe, each side's
+    /// mean flux (a row is read from the lattice itself: the sample is empty).
+    HistorySchema<int> history_schema() const {
         const io::ThermalSpec& t = *sc_.thermal;
-        std::vector<double> v = {static_cast<double>(lat_->steps()), lat_->time(),
-                                 lat_->time() * diffusivity_ / (t.size[0] * t.size[0]),
-                                 lat_->heat_content()};
-        for (const auto& p : t.probes)
-            v.push_back(lat_->temperature_at(p.position));
-        for (int id : flux_ids_)
-            v.push_back(lat_->mean_flux(id));
-        out_->history_row(v);
+        HistorySchema<int> h;
+        h.add("step", "1", "lattice step", [this](int) { return static_cast<double>(lat_->steps()); });
+        h.add("time_s", "s", "time", [this](int) { return lat_->time(); });
+        const double length = t.size[0];
+        h.add("fourier_number", "1", "t κ / L² (L the lattice's x extent)",
+              [this, length](int) { return lat_->time() * diffusivity_ / (length * length); });
+        h.add("heat_content_J", "J", "Σ ρ c T V over the cells (per metre of thickness in 2D)",
+              [this](int) { return lat_->heat_content(); });
+        for (const auto& p : t.probes) {
+            const std::array<double, 3> at = p.position;
+            h.add(fmt::format("probe_{}_C", p.name), "°C", "temperature at the probe",
+                  [this, at](int) { return lat_->temperature_at(at); });
+        }
+        for (std::size_t k = 0; k < t.report_flux.size(); ++k) {
+            const int id = flux_ids_[k];
+            h.add(fmt::format("flux_{}_W_m2", t.report_flux[k]), "W/m²",
+                  "heat entering through the side per unit time and wall area, over the last step",
+                  [this, id](int) { return lat_->mean_flux(id); });
+        }
+        return h;
     }
+
+    void record() { out_->history_row(history_.row(0)); }
 
     void snapshot() {
         const std::string name = fmt::format("temperature_{:06d}.vti", vtk_index_++);
@@ -171,6 +183,7 @@ template <class Desc> class ThermalRun final : public Driver {
             {"wall_time_s", wall},
             {"threads", omp_get_max_threads()},
             {"mlups", lat_->cell_count() * static_cast<double>(lat_->steps()) / wall / 1e6},
+            {"history_columns", history_.description()},
             {"thermal",
              {{"size_m", std::vector<double>(t.size.begin(), t.size.begin() + Desc::D)},
               {"origin_m", std::vector<double>(t.origin.begin(), t.origin.begin() + Desc::D)},
@@ -191,6 +204,7 @@ template <class Desc> class ThermalRun final : public Driver {
     std::vector<int> flux_ids_;
     std::vector<io::PvdEntry> pvd_;
     int vtk_index_ = 0;
+    HistorySchema<int> history_;
 };
 
 } // namespace

@@ -131,3 +131,15 @@ def test_bad_input_is_an_input_error(tmp_path):
     with pytest.raises(thermodem.InputError, match="specimen"):
         thermodem.Simulation(sc, tmp_path / "bad")
     assert not (tmp_path / "bad").exists()
+
+
+def test_history_columns_describe_the_file(tmp_path):
+    """summary.json's history_columns name every column of history.csv, in order, with units."""
+    sim = thermodem.Simulation(os.path.join(APP, "small_coupled.toml"), tmp_path / "run", threads=1)
+    sim.run()
+    run = sim.results()
+    described = run.summary["history_columns"]
+    assert [c["name"] for c in described] == list(run.history.dtype.names)
+    assert all(c["unit"] and c["meaning"] for c in described)
+    units = {c["name"]: c["unit"] for c in described}
+    assert units["time_s"] == "s" and units["stress_xx_Pa"] == "Pa" and units["probe_middle_C"] == "°C"

@@ -1,0 +1,57 @@
+// The columns of a run's history.csv, each once: its name, unit, meaning and how to get its
+// value from the run's state at a record (`Sample`). The schema writes the header, each row,
+// and the column description of summary.json ("history_columns"), so the three cannot drift
+// apart.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace thermodem::run {
+
+template <class Sample> class HistorySchema {
+  public:
+    struct Column {
+        std::string name;
+        std::string unit; ///< SI unit ("1" for a pure number or a count)
+        std::string meaning;
+        std::function<double(const Sample&)> value;
+    };
+
+    void add(std::string name, std::string unit, std::string meaning,
+             std::function<double(const Sample&)> value) {
+        columns_.push_back({std::move(name), std::move(unit), std::move(meaning), std::move(value)});
+    }
+
+    std::vector<std::string> names() const {
+        std::vector<std::string> n;
+        for (const Column& c : columns_)
+            n.push_back(c.name);
+        return n;
+    }
+    std::size_t size() const { return columns_.size(); }
+
+    std::vector<double> row(const Sample& s) const {
+        std::vector<double> v;
+        v.reserve(columns_.size());
+        for (const Column& c : columns_)
+            v.push_back(c.value(s));
+        return v;
+    }
+
+    /// summary.json's "history_columns": [{name, unit, meaning}, ...] in the file's order.
+    nlohmann::json description() const {
+        nlohmann::json j = nlohmann::json::array();
+        for (const Column& c : columns_)
+            j.push_back({{"name", c.name}, {"unit", c.unit}, {"meaning", c.meaning}});
+        return j;
+    }
+
+  private:
+    std::vector<Column> columns_;
+};
+
+} // namespace thermodem::run
