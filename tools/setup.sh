@@ -10,6 +10,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
     libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev \
     libgmsh-dev gmsh libomp-dev libhdf5-dev libcgal-dev libnlopt-cxx-dev zlib1g-dev \
     libgtest-dev libgmock-dev libbenchmark-dev \
-    python3 python3-numpy python3-matplotlib \
+    python3 python3-dev python3-numpy python3-matplotlib python3-pytest python3-pandas pybind11-dev \
     clang clang-format >/dev/null
 echo "setup: packages installed"

@@ -117,6 +117,8 @@ class Simulation {
     /// The DEM world (of the current stage); heat-only runs have none (InputError).
     dem::World& world();
     const dem::World& world() const;
+    /// A coupled run's thermal time (s); NaN for other runs.
+    double thermal_time() const;
     /// The grain groups of the scenario by name ([[group]] tables).
     const std::vector<int>& group(const std::string& name) const;
     const RunOptions& options() const;

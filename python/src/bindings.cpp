@@ -269,7 +269,11 @@ PYBIND11_MODULE(_core, m) {
         // --- the world ---
         .def_property_readonly("step_count",
                                [](PySimulation& s) { return s.get().world().step_count(); })
-        .def_property_readonly("time", [](PySimulation& s) { return s.get().world().time(); })
+        .def_property_readonly("time", [](PySimulation& s) { return s.get().world().time(); },
+                               "the DEM world's simulated time (s)")
+        .def_property_readonly("thermal_time",
+                               [](PySimulation& s) { return s.get().thermal_time(); },
+                               "a coupled run's thermal time (s); NaN otherwise")
         .def_property_readonly("time_step", [](PySimulation& s) {
             return s.get().world().config().time_step;
         })
@@ -358,8 +362,8 @@ PYBIND11_MODULE(_core, m) {
                 for (int g : grains) {
                     if (g < 0 || g >= w.grains().size())
                         throw InputError(fmt::format("prescribe_velocity: no grain {}", g));
-                    w.prescribe(g, mask, Vec2(vx.value_or(0.0), vy.value_or(0.0)),
-                                omega.value_or(0.0));
+                    w.set_prescription(g, mask, Vec2(vx.value_or(0.0), vy.value_or(0.0)),
+                                       omega.value_or(0.0));
                 }
             },
             py::arg("grains"), py::arg("vx") = py::none(), py::arg("vy") = py::none(),

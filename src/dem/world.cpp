@@ -132,6 +132,12 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
     broad_phase_ = BroadPhase(skin);
 }
 
+void World::set_prescription(int g, std::uint8_t mask, const Vec2& velocity,
+                             double angular_velocity) {
+    grains_.dof_mask[g] = kFree;
+    prescribe(g, mask, velocity, angular_velocity);
+}
+
 void World::prescribe(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity) {
     grains_.dof_mask[g] |= mask;
     for (int d = 0; d < 2; ++d)

@@ -60,6 +60,9 @@ class World {
     // --- set-up ---------------------------------------------------------------------------
     /// Makes the masked degrees of freedom of grain g follow the given velocities.
     void prescribe(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
+    /// Replaces grain g's prescription: the degrees of freedom in `mask` follow the given
+    /// velocities, the others become free (mask 0: a free grain).
+    void set_prescription(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
     /// Adds a platen; its contact parameters default to those of the first material.
     int add_platen(Platen platen);
     void set_time_step(double dt) { config_.time_step = dt; }

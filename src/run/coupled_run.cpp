@@ -277,6 +277,7 @@ class CoupledRun final : public Driver {
     std::string_view step_unit() const override { return dynamic() ? "DEM steps" : "increments"; }
     StopReason stop_reason() const override { return stop_reason_; }
     dem::World* world() override { return &world_; }
+    double thermal_time() const override { return driver_.time(); }
     const std::map<std::string, std::vector<int>>* groups() const override {
         return &prepared_.groups;
     }

@@ -6,6 +6,7 @@
 #include "thermodem/simulation.hpp"
 
 #include <chrono>
+#include <limits>
 #include <map>
 #include <string>
 #include <string_view>
@@ -39,6 +40,8 @@ class Driver {
     /// Writes the results where the run stands; returns the exit code. Once.
     virtual int finish() = 0;
     virtual dem::World* world() { return nullptr; }
+    /// A coupled run's thermal time (s); NaN otherwise.
+    virtual double thermal_time() const { return std::numeric_limits<double>::quiet_NaN(); }
     virtual const std::map<std::string, std::vector<int>>* groups() const { return nullptr; }
 
     bool started() const { return started_; }

@@ -137,6 +137,8 @@ dem::World& Simulation::world() {
 
 const dem::World& Simulation::world() const { return const_cast<Simulation*>(this)->world(); }
 
+double Simulation::thermal_time() const { return driver_->thermal_time(); }
+
 const std::vector<int>& Simulation::group(const std::string& name) const {
     const auto* groups = driver_->groups();
     if (groups)

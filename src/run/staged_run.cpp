@@ -125,6 +125,9 @@ class StagedRun final : public Driver {
     }
     StopReason stop_reason() const override { return stop_reason_; }
     dem::World* world() override { return stage_ ? stage_->world() : nullptr; }
+    double thermal_time() const override {
+        return stage_ ? stage_->thermal_time() : Driver::thermal_time();
+    }
     const std::map<std::string, std::vector<int>>* groups() const override {
         return stage_ ? stage_->groups() : nullptr;
     }

@@ -143,3 +143,15 @@ def test_history_columns_describe_the_file(tmp_path):
     assert all(c["unit"] and c["meaning"] for c in described)
     units = {c["name"]: c["unit"] for c in described}
     assert units["time_s"] == "s" and units["stress_xx_Pa"] == "Pa" and units["probe_middle_C"] == "°C"
+
+
+def test_history_as_a_dataframe(tmp_path):
+    pandas = pytest.importorskip("pandas")
+    sim = thermodem.Simulation(os.path.join(APP, "toy_ucs.toml"), tmp_path / "run", threads=1)
+    sim.run()
+    run = sim.results()
+    frame = run.history_frame()
+    assert isinstance(frame, pandas.DataFrame) and len(frame) == len(run.history)
+    assert frame["step"].iloc[-1] == run.summary["steps"]
+    cracks = run.cracks_frame()
+    assert len(cracks) == run.summary["bonds_broken"] and set(cracks["mode"]) <= {"tensile", "shear"}
