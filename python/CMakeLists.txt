@@ -10,6 +10,7 @@ if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
+set(THERMODEM_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE) # for tests/python
 
 pybind11_add_module(thermodem_python MODULE NO_EXTRAS src/bindings.cpp)
 target_link_libraries(thermodem_python PRIVATE thermodem_app)

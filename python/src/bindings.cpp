@@ -5,8 +5,8 @@
 // them changes the state. They stay valid while the Simulation lives and its arrays keep
 // their size: a quasi-static coupled increment that is redone in halves puts back a copy of
 // the world, so take the views again after each `step` of a coupled run.
-#include "app/calibration.hpp"
 #include "app/borehole_study.hpp"
+#include "app/calibration.hpp"
 #include "app/child_runs.hpp"
 #include "app/installation.hpp"
 #include "app/interrupt.hpp"
@@ -124,17 +124,19 @@ template <class Row>
 py::array_t<double> matrix_view(std::vector<Row>& v, py::ssize_t cols, py::handle owner) {
     static_assert(sizeof(Row) % sizeof(double) == 0);
     const auto rows = static_cast<py::ssize_t>(v.size());
-    return py::array_t<double>({rows, cols},
-                               {static_cast<py::ssize_t>(sizeof(Row)),
-                                static_cast<py::ssize_t>(sizeof(double))},
-                               reinterpret_cast<double*>(v.data()), owner);
+    return py::array_t<double>(
+        {rows, cols},
+        {static_cast<py::ssize_t>(sizeof(Row)), static_cast<py::ssize_t>(sizeof(double))},
+        reinterpret_cast<double*>(v.data()), owner);
 }
 
 template <class T> py::array_t<T> vector_view(std::vector<T>& v, py::handle owner) {
     return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {sizeof(T)}, v.data(), owner);
 }
 
-dem::World& world_of(py::handle self) { return self.cast<PySimulation&>().get().world(); }
+dem::World& world_of(py::handle self) {
+    return self.cast<PySimulation&>().get().world();
+}
 
 /// The world's bonds; the views of them are read-only (a bond breaks by its law only).
 dem::Bonds& bonds_of(py::handle self) {
@@ -161,7 +163,8 @@ template <class Put> void put_value(const py::handle& v, const std::string& key,
     else
         throw InputError(fmt::format("{}: a {} cannot be a TOML value (bool, int, float, str, "
                                      "list or dict)",
-                                     key, py::str(v.get_type().attr("__name__")).cast<std::string>()));
+                                     key,
+                                     py::str(v.get_type().attr("__name__")).cast<std::string>()));
 }
 
 toml::table to_toml_table(const py::dict& d, const std::string& where) {
@@ -216,9 +219,9 @@ PYBIND11_MODULE(_core, m) {
                bool overwrite, long max_steps, bool verbose, bool figures) {
                 auto p = std::make_unique<PySimulation>();
                 p->observer = std::make_unique<PythonObserver>(verbose, figures);
-                p->sim.emplace(Simulation::from_file(
-                    path, make_options(out, threads, resume, overwrite, max_steps,
-                                       p->observer.get())));
+                p->sim.emplace(
+                    Simulation::from_file(path, make_options(out, threads, resume, overwrite,
+                                                             max_steps, p->observer.get())));
                 return p;
             },
             py::arg("path"), py::arg("out"), py::arg("threads") = 0, py::arg("resume") = false,
@@ -233,112 +236,122 @@ PYBIND11_MODULE(_core, m) {
                 p->observer = std::make_unique<PythonObserver>(verbose, figures);
                 p->sim.emplace(Simulation::from_toml(
                     text, origin,
-                    make_options(out, threads, resume, overwrite, max_steps,
-                                 p->observer.get())));
+                    make_options(out, threads, resume, overwrite, max_steps, p->observer.get())));
                 return p;
             },
             py::arg("text"), py::arg("origin"), py::arg("out"), py::arg("threads") = 0,
             py::arg("resume") = false, py::arg("overwrite") = false, py::arg("max_steps") = 0,
             py::arg("verbose") = false, py::arg("figures") = false)
-        .def("start", [](PySimulation& s) { stepping([&] { s.get().start(); return 0; }); })
+        .def("start",
+             [](PySimulation& s) {
+                 stepping([&] {
+                     s.get().start();
+                     return 0;
+                 });
+             })
         .def(
-            "step", [](PySimulation& s, long n) { return stepping([&] { return s.get().step(n); }); },
+            "step",
+            [](PySimulation& s, long n) { return stepping([&] { return s.get().step(n); }); },
             py::arg("n") = 1,
             "advances by up to n units (DEM steps, or increments of a quasi-static coupled run); "
             "returns the units done")
-        .def("run", [](PySimulation& s) { return stepping([&] { return s.get().run(); }); },
-             "steps to the end and writes the results; returns the exit code (0, or 4 when "
-             "interrupted)")
-        .def("finish", [](PySimulation& s) { return stepping([&] { return s.get().finish(); }); },
-             "writes the results where the run stands (a run not at its end: as interrupted, "
-             "resumable)")
+        .def(
+            "run", [](PySimulation& s) { return stepping([&] { return s.get().run(); }); },
+            "steps to the end and writes the results; returns the exit code (0, or 4 when "
+            "interrupted)")
+        .def(
+            "finish", [](PySimulation& s) { return stepping([&] { return s.get().finish(); }); },
+            "writes the results where the run stands (a run not at its end: as interrupted, "
+            "resumable)")
         .def_property_readonly("finished", [](PySimulation& s) { return s.get().finished(); })
-        .def_property_readonly("stop_reason",
-                               [](PySimulation& s) {
-                                   return std::string(to_string(s.get().stop_reason()));
-                               })
-        .def_property_readonly("kind",
-                               [](PySimulation& s) { return std::string(to_string(s.get().kind())); })
+        .def_property_readonly(
+            "stop_reason",
+            [](PySimulation& s) { return std::string(to_string(s.get().stop_reason())); })
+        .def_property_readonly(
+            "kind", [](PySimulation& s) { return std::string(to_string(s.get().kind())); })
         .def_property_readonly("step_unit",
                                [](PySimulation& s) { return std::string(s.get().step_unit()); })
-        .def_property_readonly("out_dir",
-                               [](PySimulation& s) { return s.get().options().out_dir; })
+        .def_property_readonly("out_dir", [](PySimulation& s) { return s.get().options().out_dir; })
         .def_property_readonly("scenario_file",
                                [](PySimulation& s) { return s.get().scenario().file; })
         .def_property_readonly("messages", [](PySimulation& s) { return s.observer->messages; })
         // --- the world ---
         .def_property_readonly("step_count",
                                [](PySimulation& s) { return s.get().world().step_count(); })
-        .def_property_readonly("time", [](PySimulation& s) { return s.get().world().time(); },
-                               "the DEM world's simulated time (s)")
-        .def_property_readonly("thermal_time",
-                               [](PySimulation& s) { return s.get().thermal_time(); },
-                               "a coupled run's thermal time (s); NaN otherwise")
-        .def_property_readonly("time_step", [](PySimulation& s) {
-            return s.get().world().config().time_step;
-        })
+        .def_property_readonly(
+            "time", [](PySimulation& s) { return s.get().world().time(); },
+            "the DEM world's simulated time (s)")
+        .def_property_readonly(
+            "thermal_time", [](PySimulation& s) { return s.get().thermal_time(); },
+            "a coupled run's thermal time (s); NaN otherwise")
+        .def_property_readonly("time_step",
+                               [](PySimulation& s) { return s.get().world().config().time_step; })
         .def_property_readonly("grain_count",
                                [](PySimulation& s) { return s.get().world().grains().size(); })
         .def_property_readonly("bond_count",
                                [](PySimulation& s) { return s.get().world().bonds().size(); })
         .def_property_readonly("bonds_intact",
                                [](PySimulation& s) { return s.get().world().bonds_intact(); })
-        .def_property_readonly("positions", [](py::handle self) {
-            return matrix_view(world_of(self).grains().position, 2, self);
-        })
-        .def_property_readonly("velocities", [](py::handle self) {
-            return matrix_view(world_of(self).grains().velocity, 2, self);
-        })
-        .def_property_readonly("forces", [](py::handle self) {
-            return matrix_view(world_of(self).grains().force, 2, self);
-        })
-        .def_property_readonly("angles", [](py::handle self) {
-            return vector_view(world_of(self).grains().angle, self);
-        })
-        .def_property_readonly("angular_velocities", [](py::handle self) {
-            return vector_view(world_of(self).grains().angular_velocity, self);
-        })
-        .def_property_readonly("torques", [](py::handle self) {
-            return vector_view(world_of(self).grains().torque, self);
-        })
-        .def_property_readonly("temperatures", [](py::handle self) {
-            return vector_view(world_of(self).grains().temperature, self);
-        })
-        .def_property_readonly("masses", [](py::handle self) {
-            return vector_view(world_of(self).grains().mass, self);
-        })
-        .def_property_readonly("materials", [](py::handle self) {
-            return vector_view(world_of(self).grains().material, self);
-        })
-        .def_property_readonly("bond_grains", [](py::handle self) {
-            const dem::Bonds& b = bonds_of(self);
-            py::array_t<int> out({static_cast<py::ssize_t>(b.size()), py::ssize_t{2}});
-            auto o = out.mutable_unchecked<2>();
-            for (int i = 0; i < b.size(); ++i)
-                o(i, 0) = b.grain_a[i], o(i, 1) = b.grain_b[i];
-            return out;
-        })
-        .def_property_readonly("bond_broken", [](py::handle self) {
-            return read_only(vector_view(bonds_of(self).broken, self));
-        })
+        .def_property_readonly(
+            "positions",
+            [](py::handle self) { return matrix_view(world_of(self).grains().position, 2, self); })
+        .def_property_readonly(
+            "velocities",
+            [](py::handle self) { return matrix_view(world_of(self).grains().velocity, 2, self); })
+        .def_property_readonly(
+            "forces",
+            [](py::handle self) { return matrix_view(world_of(self).grains().force, 2, self); })
+        .def_property_readonly(
+            "angles",
+            [](py::handle self) { return vector_view(world_of(self).grains().angle, self); })
+        .def_property_readonly("angular_velocities",
+                               [](py::handle self) {
+                                   return vector_view(world_of(self).grains().angular_velocity,
+                                                      self);
+                               })
+        .def_property_readonly(
+            "torques",
+            [](py::handle self) { return vector_view(world_of(self).grains().torque, self); })
+        .def_property_readonly(
+            "temperatures",
+            [](py::handle self) { return vector_view(world_of(self).grains().temperature, self); })
+        .def_property_readonly(
+            "masses",
+            [](py::handle self) { return vector_view(world_of(self).grains().mass, self); })
+        .def_property_readonly(
+            "materials",
+            [](py::handle self) { return vector_view(world_of(self).grains().material, self); })
+        .def_property_readonly(
+            "bond_grains",
+            [](py::handle self) {
+                const dem::Bonds& b = bonds_of(self);
+                py::array_t<int> out({static_cast<py::ssize_t>(b.size()), py::ssize_t{2}});
+                auto o = out.mutable_unchecked<2>();
+                for (int i = 0; i < b.size(); ++i)
+                    o(i, 0) = b.grain_a[i], o(i, 1) = b.grain_b[i];
+                return out;
+            })
+        .def_property_readonly(
+            "bond_broken",
+            [](py::handle self) { return read_only(vector_view(bonds_of(self).broken, self)); })
         .def_property_readonly(
             "bond_forces",
             [](py::handle self) {
                 auto& f = bonds_of(self).force; // per bond: 2 Gauss points × (fx, fy)
                 const auto rows = static_cast<py::ssize_t>(f.size());
-                return read_only(py::array_t<double>(
-                    {rows, py::ssize_t{2}, py::ssize_t{2}},
-                    {static_cast<py::ssize_t>(sizeof(f[0])), static_cast<py::ssize_t>(sizeof(Vec2)),
-                     static_cast<py::ssize_t>(sizeof(double))},
-                    reinterpret_cast<double*>(f.data()), self));
+                return read_only(py::array_t<double>({rows, py::ssize_t{2}, py::ssize_t{2}},
+                                                     {static_cast<py::ssize_t>(sizeof(f[0])),
+                                                      static_cast<py::ssize_t>(sizeof(Vec2)),
+                                                      static_cast<py::ssize_t>(sizeof(double))},
+                                                     reinterpret_cast<double*>(f.data()), self));
             },
             "force on grain b at each of the two Gauss points of each bond (N), (bonds, 2, 2)")
         .def(
             "grain_stresses",
             [](PySimulation& s) {
                 const std::vector<Mat2> st = measure::grain_stresses(s.get().world());
-                py::array_t<double> out({static_cast<py::ssize_t>(st.size()), py::ssize_t{2},
-                                         py::ssize_t{2}});
+                py::array_t<double> out(
+                    {static_cast<py::ssize_t>(st.size()), py::ssize_t{2}, py::ssize_t{2}});
                 auto o = out.mutable_unchecked<3>();
                 for (std::size_t g = 0; g < st.size(); ++g)
                     for (int i = 0; i < 2; ++i)
@@ -391,8 +404,7 @@ PYBIND11_MODULE(_core, m) {
 
     m.def(
         "calibrate",
-        [](const std::string& path, const std::string& out, int jobs, bool verbose,
-           bool figures) {
+        [](const std::string& path, const std::string& out, int jobs, bool verbose, bool figures) {
             const app::CalibrationSpec spec = app::load_calibration(path);
             return stepping([&] {
                 return app::run_calibration(spec, {out, jobs, verbose, figures});
@@ -402,8 +414,8 @@ PYBIND11_MODULE(_core, m) {
         py::arg("figures") = true);
     m.def(
         "study_borehole",
-        [](const std::string& homogeneous, const std::string& heterogeneous,
-           const std::string& out, std::vector<long> seeds, int jobs, bool verbose) {
+        [](const std::string& homogeneous, const std::string& heterogeneous, const std::string& out,
+           std::vector<long> seeds, int jobs, bool verbose) {
             app::BoreholeStudyOptions o;
             o.homogeneous = homogeneous;
             o.heterogeneous = heterogeneous;

@@ -1,11 +1,11 @@
 #include "app/borehole_study.hpp"
 
-#include "run/borehole_monitor.hpp"
 #include "app/child_runs.hpp"
-#include "common/errors.hpp"
 #include "app/interrupt.hpp"
+#include "common/errors.hpp"
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
+#include "run/borehole_monitor.hpp"
 
 #include <cerrno>
 #include <chrono>
@@ -23,7 +23,8 @@ namespace {
 /// Refuses a scenario the study cannot compare: not coupled, or without a heated borehole.
 void check_study_scenario(const std::string& file) {
     const io::Scenario sc = io::load_scenario(file);
-    const bool borehole = io::is_coupled(sc) && sc.coupling->mode == io::CouplingMode::quasi_static &&
+    const bool borehole = io::is_coupled(sc) &&
+                          sc.coupling->mode == io::CouplingMode::quasi_static &&
                           run::find_borehole_region(sc) != nullptr;
     if (!borehole)
         throw InputError(fmt::format(

@@ -1,11 +1,11 @@
 #include "app/calibration.hpp"
 
 #include "app/child_runs.hpp"
-#include "run/prepared_world.hpp"
-#include "common/errors.hpp"
 #include "app/interrupt.hpp"
+#include "common/errors.hpp"
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
+#include "run/prepared_world.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -102,6 +102,8 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
     return status < 0 ? 1 : status;
 }
 
-int make_figures(const std::string& out_dir) { return run_python_module("figures", {out_dir}); }
+int make_figures(const std::string& out_dir) {
+    return run_python_module("figures", {out_dir});
+}
 
 } // namespace thermodem::app

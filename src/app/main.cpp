@@ -30,11 +30,13 @@ int main(int argc, char** argv) {
     run_command->add_flag("--no-figures", no_figures, "do not make the PNG figures");
     bool resume = false, overwrite = false;
     run_command->add_flag("--overwrite", overwrite,
-                  "replace the results in a non-empty output folder (default: refuse)");
+                          "replace the results in a non-empty output folder (default: refuse)");
     long max_steps = 0;
-    run_command->add_flag("--resume", resume, "continue from OUTPUT/checkpoint.h5 (same scenario file)");
-    run_command->add_option("--max-steps", max_steps,
-                    "stop after this step as if interrupted (checkpoint written, exit code 4)")
+    run_command->add_flag("--resume", resume,
+                          "continue from OUTPUT/checkpoint.h5 (same scenario file)");
+    run_command
+        ->add_option("--max-steps", max_steps,
+                     "stop after this step as if interrupted (checkpoint written, exit code 4)")
         ->check(CLI::Range(1L, 2'000'000'000L));
 
     CLI::App* check =

@@ -11,7 +11,8 @@
 
 namespace thermodem {
 
-template <class E, std::size_t N> using KeywordTable = std::array<std::pair<E, std::string_view>, N>;
+template <class E, std::size_t N>
+using KeywordTable = std::array<std::pair<E, std::string_view>, N>;
 
 /// The keyword of `value` (every enumerator has one).
 template <class E, std::size_t N>

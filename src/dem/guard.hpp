@@ -33,7 +33,7 @@ struct GuardSettings {
 
 /// The guard's finding that a vertex entered another grain's core (too deep an overlap). In a
 /// laboratory test after its peak this is the crushing of the failed specimen, which ends the
-/// test (app::run_scenario); elsewhere it stops the run like any RunError.
+/// test (run::MechanicalRun); elsewhere it stops the run like any RunError.
 class PenetrationError : public RunError {
   public:
     using RunError::RunError;

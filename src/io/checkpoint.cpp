@@ -150,7 +150,8 @@ void put_named(StateSink& sink, const std::string& kind, const std::map<std::str
     sink.put("run/" + kind + "s", numbers);
 }
 
-template <class T> std::map<std::string, T> get_named(StateSource& source, const std::string& kind) {
+template <class T>
+std::map<std::string, T> get_named(StateSource& source, const std::string& kind) {
     const std::vector<std::string> names = split_lines(get_text(source, "run/" + kind + "_names"));
     std::vector<T> numbers;
     if constexpr (std::is_same_v<T, double>)
@@ -166,9 +167,10 @@ template <class T> std::map<std::string, T> get_named(StateSource& source, const
 template <class Map> const auto& named(const Map& map, const std::string& name, const char* what) {
     const auto it = map.find(name);
     if (it == map.end())
-        throw InputError(fmt::format("the checkpoint has no {} '{}' (it was written by another kind "
-                                     "of run)",
-                                     what, name));
+        throw InputError(
+            fmt::format("the checkpoint has no {} '{}' (it was written by another kind "
+                        "of run)",
+                        what, name));
     return it->second;
 }
 
@@ -177,7 +179,9 @@ template <class Map> const auto& named(const Map& map, const std::string& name, 
 std::int64_t RunLoopState::counter(const std::string& name) const {
     return named(counters, name, "counter");
 }
-double RunLoopState::value(const std::string& name) const { return named(values, name, "value"); }
+double RunLoopState::value(const std::string& name) const {
+    return named(values, name, "value");
+}
 const std::vector<double>& RunLoopState::series_of(const std::string& name) const {
     return named(series, name, "series");
 }

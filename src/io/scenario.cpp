@@ -232,7 +232,8 @@ ThermalConditionSpec read_condition(Section& s, bool allow_flux) {
     if (allow_flux)
         c.kind = s.choice("type", kConditionKinds);
     else // a void's wall: no flux condition
-        c.kind = s.choice("type", KeywordTable<ConditionKind, 2>{{kConditionKinds[0], kConditionKinds[1]}});
+        c.kind = s.choice("type",
+                          KeywordTable<ConditionKind, 2>{{kConditionKinds[0], kConditionKinds[1]}});
     if (c.kind == ConditionKind::fixed_temperature) {
         if (s.has("table_s_C")) {
             c.table = s.pairs("table_s_C");
@@ -341,7 +342,8 @@ ThermalSpec read_thermal(Section s, bool coupled) {
         } else {
             Section c = r.table("condition");
             reg.condition = read_condition(c, reg.role == RegionRole::void_space);
-            if (reg.role == RegionRole::heater && reg.condition.kind != ConditionKind::fixed_temperature)
+            if (reg.role == RegionRole::heater &&
+                reg.condition.kind != ConditionKind::fixed_temperature)
                 c.fail("type", "a heater must be fixed_temperature");
         }
         r.finish();

@@ -10,8 +10,8 @@
 #include "specimen/grain_groups.hpp"
 
 #include <array>
-#include <optional>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <toml++/toml.h>
@@ -61,13 +61,27 @@ inline constexpr KeywordTable<LabTestType, 2> kLabTestTypes = {{
     {LabTestType::uniaxial_compression, "uniaxial_compression"},
     {LabTestType::brazilian, "brazilian"},
 }};
-inline std::string_view to_string(SpecimenType v) { return keyword_of(kSpecimenTypes, v); }
-inline std::string_view to_string(SpecimenShape v) { return keyword_of(kSpecimenShapes, v); }
-inline std::string_view to_string(ConditionKind v) { return keyword_of(kConditionKinds, v); }
-inline std::string_view to_string(RegionRole v) { return keyword_of(kRegionRoles, v); }
-inline std::string_view to_string(RegionShape v) { return keyword_of(kRegionShapes, v); }
-inline std::string_view to_string(CouplingMode v) { return keyword_of(kCouplingModes, v); }
-inline std::string_view to_string(LabTestType v) { return keyword_of(kLabTestTypes, v); }
+inline std::string_view to_string(SpecimenType v) {
+    return keyword_of(kSpecimenTypes, v);
+}
+inline std::string_view to_string(SpecimenShape v) {
+    return keyword_of(kSpecimenShapes, v);
+}
+inline std::string_view to_string(ConditionKind v) {
+    return keyword_of(kConditionKinds, v);
+}
+inline std::string_view to_string(RegionRole v) {
+    return keyword_of(kRegionRoles, v);
+}
+inline std::string_view to_string(RegionShape v) {
+    return keyword_of(kRegionShapes, v);
+}
+inline std::string_view to_string(CouplingMode v) {
+    return keyword_of(kCouplingModes, v);
+}
+inline std::string_view to_string(LabTestType v) {
+    return keyword_of(kLabTestTypes, v);
+}
 
 struct SpecimenSpec {
     SpecimenType type = SpecimenType::square_grid;

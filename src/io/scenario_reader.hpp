@@ -46,7 +46,8 @@ class Section {
     std::string choice(const std::string& key, const std::vector<std::string>& allowed,
                        const std::string& fallback);
     /// A keyword choice parsed into its enum (common/keywords.hpp); with `fallback` optional.
-    template <class E, std::size_t N> E choice(const std::string& key, const KeywordTable<E, N>& table) {
+    template <class E, std::size_t N>
+    E choice(const std::string& key, const KeywordTable<E, N>& table) {
         const std::string value = choice(key, keyword_names(table));
         for (const auto& [e, name] : table)
             if (name == value) return e;

@@ -1,7 +1,7 @@
 #include "run/borehole_monitor.hpp"
 
-#include "run/lattice_setup.hpp"
 #include "dem/kernels.hpp"
+#include "run/lattice_setup.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,11 +8,11 @@
 // thermal time (a ramp or a table).
 #pragma once
 
-#include "run/prepared_world.hpp"
 #include "common/state_io.hpp"
 #include "io/scenario.hpp"
 #include "lbm/time_function.hpp"
 #include "measure/crack_analysis.hpp"
+#include "run/prepared_world.hpp"
 
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -407,8 +407,7 @@ class CoupledRun final : public Driver {
                 if (driver_.lattice()) driver_.lattice()->restore(source, "lattice");
                 if (borehole_) borehole_->restore(source);
             });
-        out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd,
-                     st.lattice_vtk_index);
+        out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd, st.lattice_vtk_index);
         increment_ = st.counter("increment");
         relax_steps_total_ = st.counter("relax_steps_total");
         relax_steps_max_ = st.counter("relax_steps_max");
@@ -652,7 +651,8 @@ class CoupledRun final : public Driver {
             t_max = std::max(t_max, g.temperature[i]);
         }
         const Mat2 strain = measure::affine_strain(reference_positions_, g.position);
-        out_->history_row(history_.row({relax_steps, relax, s, t_mean / area, t_min, t_max, strain}));
+        out_->history_row(
+            history_.row({relax_steps, relax, s, t_mean / area, t_min, t_max, strain}));
     }
 
     /// Profiles, grains and lattice VTK at an output time.
@@ -726,8 +726,7 @@ class CoupledRun final : public Driver {
             stop_reason_ = StopReason::interrupted;
             return true;
         }
-        if (progress_due())
-            progress(static_cast<long>(k + 1), static_cast<long>(times_.size()));
+        if (progress_due()) progress(static_cast<long>(k + 1), static_cast<long>(times_.size()));
         return true;
     }
 
@@ -802,7 +801,8 @@ class CoupledRun final : public Driver {
     /// The progress line: `done` of `total` (increments, or DEM steps in dynamic mode), the
     /// time left from this process's rate (a resumed run counts from where it started).
     void progress(long done, long total) {
-        const double rate = (done - std::max(first_progress_done_, 0L)) / seconds_since(start_time_);
+        const double rate =
+            (done - std::max(first_progress_done_, 0L)) / seconds_since(start_time_);
         const std::string line = fmt::format(
             "{} {}/{}, t = {:.6g} s, {} DEM steps, {} cracks, {} left",
             dynamic() ? "step" : "increment", done, total, driver_.time(), world_.step_count(),
@@ -1004,7 +1004,7 @@ class CoupledRun final : public Driver {
     dem::World& world_;
     TemperatureDriver driver_;
     ProfileTable profiles_;
-    HistorySchema<CoupledSample> history_; ///< set by begin()
+    HistorySchema<CoupledSample> history_;       ///< set by begin()
     std::optional<BoreholeMonitor> borehole_;    ///< when the scenario heats a borehole
     std::optional<io::RunOutput> out_;           ///< opened by run(), once all is checked
     std::optional<dem::DensityScaling> scaling_; ///< [coupling] density_scaling
@@ -1024,7 +1024,7 @@ class CoupledRun final : public Driver {
     std::uint64_t digest_ = sc_.digest;
     clock_type::time_point last_checkpoint_ = clock_type::now();
     long steps_at_checkpoint_ = 0;
-    double resumed_at_ = -1.0; ///< thermal time of the checkpoint a resumed run started from
+    double resumed_at_ = -1.0;      ///< thermal time of the checkpoint a resumed run started from
     long first_progress_done_ = -1; ///< `done` before this process's first progress line
     // the loop's position: quasi-static increments' end times, dynamic steps
     std::vector<double> outputs_; ///< output times (s)
@@ -1052,7 +1052,8 @@ std::string check_coupled(const io::Scenario& sc) {
     }
     std::string text = fmt::format(
         "{}\n  DEM time step {:.4g} s (critical {:.4g} s{}), coupling {}", describe_specimen(p), dt,
-        critical, sc.coupling->density_scaling ? ", density-scaled" : "", io::to_string(sc.coupling->mode));
+        critical, sc.coupling->density_scaling ? ", density-scaled" : "",
+        io::to_string(sc.coupling->mode));
     if (sc.thermal) {
         const bool dynamic = sc.coupling->mode == io::CouplingMode::dynamic;
         const auto lat = build_coupled_lattice(

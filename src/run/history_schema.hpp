@@ -23,7 +23,8 @@ template <class Sample> class HistorySchema {
 
     void add(std::string name, std::string unit, std::string meaning,
              std::function<double(const Sample&)> value) {
-        columns_.push_back({std::move(name), std::move(unit), std::move(meaning), std::move(value)});
+        columns_.push_back(
+            {std::move(name), std::move(unit), std::move(meaning), std::move(value)});
     }
 
     std::vector<std::string> names() const {

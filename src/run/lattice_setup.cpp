@@ -76,7 +76,8 @@ void apply_sides_and_regions(const io::Scenario& sc, lbm::HeatLattice<Desc>& lat
                      lat.add_condition(boundary_condition(t.sides[s], kLatticeSideNames[s])));
     for (const auto& r : t.regions) {
         int id = -1;
-        if (r.role != io::RegionRole::material) id = lat.add_condition(boundary_condition(r.condition, r.where));
+        if (r.role != io::RegionRole::material)
+            id = lat.add_condition(boundary_condition(r.condition, r.where));
         int selected = 0;
         for (int c = 0; c < lat.cell_count(); ++c) {
             if (!region_contains(r, lat.centre(c))) continue;

@@ -124,17 +124,15 @@ HistorySchema<MechanicalSample> history_schema(const dem::World& w, bool specime
     if (w.platens().size() >= 2) {
         h.add("axial_strain", "1", "platen strain: closing of the first two platens / height",
               [](S x) { return x.snapshot.axial_strain; });
-        h.add("axial_stress_Pa", "Pa", "mean stress of the first two platens",
-              [](S x) {
-                  return 0.5 * (x.snapshot.platens[0].stress + x.snapshot.platens[1].stress);
-              });
+        h.add("axial_stress_Pa", "Pa", "mean stress of the first two platens", [](S x) {
+            return 0.5 * (x.snapshot.platens[0].stress + x.snapshot.platens[1].stress);
+        });
     }
     if (specimen_strains) {
         h.add("specimen_axial_strain", "1",
               "axial strain of the specimen (affine fit of the grain centres; compression > 0)",
               [](S x) { return x.specimen->axial; });
-        h.add("lateral_strain", "1",
-              "lateral strain of the specimen (same fit; extension > 0)",
+        h.add("lateral_strain", "1", "lateral strain of the specimen (same fit; extension > 0)",
               [](S x) { return x.specimen->lateral; });
     }
     return h;
@@ -217,7 +215,8 @@ namespace {
 /// outputs ([stop], [test] laboratory tests, [[platen]] and [[boundary]] loading).
 class MechanicalRun final : public Driver {
   public:
-    MechanicalRun(io::Scenario sc, RunOptions options) : Driver(std::move(options)), sc_(std::move(sc)) {
+    MechanicalRun(io::Scenario sc, RunOptions options)
+        : Driver(std::move(options)), sc_(std::move(sc)) {
         if (options_.resume) // before building: a refused resume is quick and writes nothing
             io::check_checkpoint(io::checkpoint_path(options_.out_dir), sc_.digest);
         prepared_ = prepare_world(sc_); // bad input fails here, before any output
@@ -280,9 +279,10 @@ class MechanicalRun final : public Driver {
                               world.grains().size(), world.bonds().size()));
         out_->log(describe(prepared_.grain_sizes));
         report_warnings(prepared_, *out_, options_.observer);
-        out_->log(fmt::format("time step {:.4g} s (critical estimate {:.4g} s, grain {}); {} threads",
-                              world.config().time_step, prepared_.critical_time_step,
-                              prepared_.critical_grain, omp_get_max_threads()));
+        out_->log(
+            fmt::format("time step {:.4g} s (critical estimate {:.4g} s, grain {}); {} threads",
+                        world.config().time_step, prepared_.critical_time_step,
+                        prepared_.critical_grain, omp_get_max_threads()));
         // A compression test also measures the specimen's strains: the affine fit of the grain
         // centres' displacements (loading along y).
         uniaxial_ = sc_.lab_test && sc_.lab_test->type == io::LabTestType::uniaxial_compression;
@@ -298,7 +298,8 @@ class MechanicalRun final : public Driver {
         }
         done_ = world.step_count();
         first_step_ = done_ + 1; // of this process (a resumed run counts from here)
-        if (stop_reason_ == StopReason::running && done_ >= sc_.steps) stop_reason_ = StopReason::steps;
+        if (stop_reason_ == StopReason::running && done_ >= sc_.steps)
+            stop_reason_ = StopReason::steps;
         restart_progress_clock();
     }
 
@@ -332,7 +333,8 @@ class MechanicalRun final : public Driver {
         st.series["specimen_lateral_strain"] = curve_.lateral;
         st.reference_temperature =
             prepared_.reference_temperature.value_or(std::numeric_limits<double>::quiet_NaN());
-        if (final) st.stop_reason = std::string(to_string(stop_reason_)), st.stop_detail = stop_detail_;
+        if (final)
+            st.stop_reason = std::string(to_string(stop_reason_)), st.stop_detail = stop_detail_;
         io::write_checkpoint(checkpoint_path(), world_(), st);
         out_->log(fmt::format("checkpoint at step {}", world_().step_count()));
         last_checkpoint_ = Clock::now();
@@ -343,8 +345,7 @@ class MechanicalRun final : public Driver {
     void resume() {
         dem::World& world = world_();
         const io::RunLoopState st = io::read_checkpoint(checkpoint_path(), world, sc_.digest);
-        out_->resume(st.history_bytes, history_.size(), st.vtk_index,
-                     st.pvd);
+        out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd);
         curve_.strain = st.curve_strain;
         curve_.stress = st.curve_stress;
         curve_.axial = st.series_of("specimen_axial_strain");
@@ -420,7 +421,8 @@ class MechanicalRun final : public Driver {
         if (!finished_before_ && ((sc_.vtk_interval > 0 && done_ % sc_.vtk_interval != 0) ||
                                   (sc_.lab_test && sc_.vtk_interval == 0)))
             out_->vtk(world);
-        if (!interrupted && !finished_before_) save_checkpoint(true); // a later run may start from it
+        if (!interrupted && !finished_before_)
+            save_checkpoint(true); // a later run may start from it
 
         const double wall = seconds_since(start_time_);
         out_->finish(world, summary(wall));
@@ -479,8 +481,8 @@ class MechanicalRun final : public Driver {
     bool finished_before_ = false; ///< resumed from the checkpoint a finished run wrote last
     bool uniaxial_ = false;
     std::vector<Vec2> reference_positions_;
-    long done_ = 0;          ///< the last DEM step done
-    long first_step_ = 1;    ///< the first DEM step of this process
+    long done_ = 0;           ///< the last DEM step done
+    long first_step_ = 1;     ///< the first DEM step of this process
     long recorded_step_ = -1; ///< the step of the last history row
     Clock::time_point last_checkpoint_ = Clock::now();
 };

@@ -21,7 +21,8 @@ namespace thermodem::run {
 namespace {
 
 specimen::Tessellation make_tessellation(const io::SpecimenSpec& s) {
-    if (s.type == io::SpecimenType::square_grid) return specimen::square_grid(s.nx, s.ny, s.cell_size);
+    if (s.type == io::SpecimenType::square_grid)
+        return specimen::square_grid(s.nx, s.ny, s.cell_size);
     if (s.type == io::SpecimenType::mesh_file) return specimen::read_msh(s.mesh_path);
     if (s.type == io::SpecimenType::voronoi) {
         const specimen::VoronoiSettings v{s.grain_size, s.size_spread, s.lloyd_iterations,
@@ -35,7 +36,8 @@ specimen::Tessellation make_tessellation(const io::SpecimenSpec& s) {
         return specimen::voronoi_tessellation(
             specimen::square_with_hole_outline(s.side, s.hole_radius), v);
     }
-    if (s.shape == io::SpecimenShape::rectangle) return specimen::mesh_rectangle(s.width, s.height, s.element_size);
+    if (s.shape == io::SpecimenShape::rectangle)
+        return specimen::mesh_rectangle(s.width, s.height, s.element_size);
     if (s.shape == io::SpecimenShape::disc) return specimen::mesh_disc(s.radius, s.element_size);
     return specimen::mesh_square_with_hole(s.side, s.hole_radius, s.element_size);
 }

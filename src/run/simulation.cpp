@@ -37,8 +37,7 @@ std::unique_ptr<run::Driver> make_driver(io::Scenario sc, RunOptions options) {
     return run::make_mechanical_run(std::move(sc), std::move(options));
 }
 
-std::unique_ptr<run::Driver> make_driver(std::vector<io::Scenario> scenarios,
-                                         RunOptions options) {
+std::unique_ptr<run::Driver> make_driver(std::vector<io::Scenario> scenarios, RunOptions options) {
     if (scenarios.size() == 1 && scenarios.front().stage_index < 0)
         return make_driver(std::move(scenarios.front()), std::move(options));
     return run::make_staged_run(std::move(scenarios), std::move(options));
@@ -60,17 +59,23 @@ StopReason parse_stop_reason(std::string_view text) {
 
 std::string_view to_string(RunKind kind) {
     switch (kind) {
-    case RunKind::mechanical: return "mechanical";
-    case RunKind::coupled: return "coupled";
-    case RunKind::thermal: return "thermal";
-    case RunKind::staged: return "staged";
+    case RunKind::mechanical:
+        return "mechanical";
+    case RunKind::coupled:
+        return "coupled";
+    case RunKind::thermal:
+        return "thermal";
+    case RunKind::staged:
+        return "staged";
     }
     return "mechanical";
 }
 
 void RunObserver::progress(const std::string&, double) {}
 void RunObserver::message(MessageLevel, const std::string&) {}
-bool RunObserver::stop_requested() { return false; }
+bool RunObserver::stop_requested() {
+    return false;
+}
 void RunObserver::results_written(const std::string&, bool) {}
 
 Simulation Simulation::from_file(const std::string& path, RunOptions options) {
@@ -96,12 +101,24 @@ Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
-RunKind Simulation::kind() const { return driver_->kind(); }
-const io::Scenario& Simulation::scenario() const { return driver_->scenario(); }
-std::string_view Simulation::step_unit() const { return driver_->step_unit(); }
-StopReason Simulation::stop_reason() const { return driver_->stop_reason(); }
-bool Simulation::finished() const { return driver_->stop_reason() != StopReason::running; }
-const RunOptions& Simulation::options() const { return driver_->options(); }
+RunKind Simulation::kind() const {
+    return driver_->kind();
+}
+const io::Scenario& Simulation::scenario() const {
+    return driver_->scenario();
+}
+std::string_view Simulation::step_unit() const {
+    return driver_->step_unit();
+}
+StopReason Simulation::stop_reason() const {
+    return driver_->stop_reason();
+}
+bool Simulation::finished() const {
+    return driver_->stop_reason() != StopReason::running;
+}
+const RunOptions& Simulation::options() const {
+    return driver_->options();
+}
 
 void Simulation::start() {
     if (driver_->started()) return;
@@ -135,9 +152,13 @@ dem::World& Simulation::world() {
     throw InputError(fmt::format("{}: a heat-only scenario has no grains", scenario().file));
 }
 
-const dem::World& Simulation::world() const { return const_cast<Simulation*>(this)->world(); }
+const dem::World& Simulation::world() const {
+    return const_cast<Simulation*>(this)->world();
+}
 
-double Simulation::thermal_time() const { return driver_->thermal_time(); }
+double Simulation::thermal_time() const {
+    return driver_->thermal_time();
+}
 
 const std::vector<int>& Simulation::group(const std::string& name) const {
     const auto* groups = driver_->groups();
@@ -154,8 +175,8 @@ std::string check_scenario_file(const std::string& path) {
     if (io::is_coupled(sc)) return run::check_coupled(sc);
     const run::PreparedWorld p = run::prepare_world(sc);
     return fmt::format("{}\n  time step {:.4g} s (critical {:.4g} s), {} steps",
-                       run::describe_specimen(p), p.world->config().time_step,
-                       p.critical_time_step, sc.steps);
+                       run::describe_specimen(p), p.world->config().time_step, p.critical_time_step,
+                       sc.steps);
 }
 
 namespace run {

@@ -104,8 +104,8 @@ class StagedRun final : public Driver {
             // the folder must hold a staged run of this very file (as a single run's checkpoint)
             const nlohmann::json before = read_summary(options_.out_dir);
             if (!before.is_object() || before.value("kind", "") != "staged")
-                throw InputError(fmt::format(
-                    "{}: nothing to resume (no staged run's summary.json)", options_.out_dir));
+                throw InputError(fmt::format("{}: nothing to resume (no staged run's summary.json)",
+                                             options_.out_dir));
             if (before.value("scenario_digest", std::uint64_t{0}) != digest_)
                 throw InputError(fmt::format("{}: the staged run was started from another "
                                              "version of the scenario file; resume needs the "
@@ -139,8 +139,7 @@ class StagedRun final : public Driver {
         std::error_code ec;
         fs::create_directories(options_.out_dir, ec);
         if (ec || !fs::is_directory(options_.out_dir))
-            throw InputError(
-                fmt::format("{}: cannot create the output folder", options_.out_dir));
+            throw InputError(fmt::format("{}: cannot create the output folder", options_.out_dir));
         write_summary("running");
     }
 
@@ -254,9 +253,9 @@ class StagedRun final : public Driver {
     std::vector<io::Scenario> stages_;
     std::vector<nlohmann::json> summaries_;
     std::uint64_t digest_ = 0;
-    std::size_t next_ = 0;             ///< the stage running (or next to run)
-    std::unique_ptr<Driver> stage_;    ///< its run
-    long steps_before_ = 0;            ///< DEM steps of the stages before (for --max-steps)
+    std::size_t next_ = 0;          ///< the stage running (or next to run)
+    std::unique_ptr<Driver> stage_; ///< its run
+    long steps_before_ = 0;         ///< DEM steps of the stages before (for --max-steps)
     StopReason stop_reason_ = StopReason::running;
     StopReason last_stage_reason_ = StopReason::end_time;
 };

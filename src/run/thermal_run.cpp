@@ -1,12 +1,12 @@
 #include "run/thermal_run.hpp"
 
 #include "common/errors.hpp"
-#include "run/driver.hpp"
-#include "run/history_schema.hpp"
-#include "run/lattice_setup.hpp"
 #include "io/output.hpp"
 #include "io/vti_writer.hpp"
 #include "lbm/heat_lattice.hpp"
+#include "run/driver.hpp"
+#include "run/history_schema.hpp"
+#include "run/lattice_setup.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -131,7 +131,8 @@ template <class Desc> class ThermalRun final : public Driver {
     HistorySchema<int> history_schema() const {
         const io::ThermalSpec& t = *sc_.thermal;
         HistorySchema<int> h;
-        h.add("step", "1", "lattice step", [this](int) { return static_cast<double>(lat_->steps()); });
+        h.add("step", "1", "lattice step",
+              [this](int) { return static_cast<double>(lat_->steps()); });
         h.add("time_s", "s", "time", [this](int) { return lat_->time(); });
         const double length = t.size[0];
         h.add("fourier_number", "1", "t κ / L² (L the lattice's x extent)",

@@ -2,11 +2,11 @@
 // or build its world and heat it through the coupling API.
 #pragma once
 
-#include "thermodem/simulation.hpp"
-#include "run/prepared_world.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
 #include "io/scenario.hpp"
+#include "run/prepared_world.hpp"
+#include "thermodem/simulation.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>

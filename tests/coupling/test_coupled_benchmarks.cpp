@@ -3,12 +3,12 @@
 // free expansion (Eq. 17), constrained expansion (Eq. 18), thermal stress with heat
 // conduction under fixed temperatures (Eqs. 21, 22) and fixed flux (Eqs. 25, 22), and the
 // breakage threshold of a two-mineral specimen under uniform heating.
-#include "run/prepared_world.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/run_folder.hpp"
 #include "coupling/thermal_expansion.hpp"
 #include "lbm/heat_analytic.hpp"
 #include "measure/measurements.hpp"
+#include "run/prepared_world.hpp"
 #include "specimen/gmsh_mesher.hpp"
 #include "specimen/material_assignment.hpp"
 #include "specimen/square_grid.hpp"

@@ -1,6 +1,5 @@
 // Coupling pieces alone: Eq. 8, grain–lattice projection, material draws, the best-fit
 // strain and the equilibrium measure.
-#include "run/prepared_world.hpp"
 #include "common/errors.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
@@ -9,6 +8,7 @@
 #include "dem/world_builder.hpp"
 #include "io/scenario.hpp"
 #include "measure/measurements.hpp"
+#include "run/prepared_world.hpp"
 #include "specimen/material_assignment.hpp"
 #include "specimen/square_grid.hpp"
 

@@ -1,8 +1,8 @@
 // Quasi-static compression of a bonded square grid between platens: a linear elastic response
 // whose modulus matches the lattice's closed form and does not depend on the loading rate.
+#include "io/scenario.hpp"
 #include "run/prepared_world.hpp"
 #include "thermodem/simulation.hpp"
-#include "io/scenario.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>
