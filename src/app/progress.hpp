@@ -11,13 +11,6 @@
 
 namespace thermodem::app {
 
-/// "12 s", "3.4 min", "1.2 h".
-inline std::string format_duration(double seconds) {
-    if (seconds < 120) return fmt::format("{:.0f} s", seconds);
-    if (seconds < 7200) return fmt::format("{:.1f} min", seconds / 60);
-    return fmt::format("{:.1f} h", seconds / 3600);
-}
-
 class ProgressLine {
   public:
     ProgressLine() : live_(isatty(fileno(stderr)) != 0) {}

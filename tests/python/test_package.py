@@ -155,3 +155,13 @@ def test_history_as_a_dataframe(tmp_path):
     assert frame["step"].iloc[-1] == run.summary["steps"]
     cracks = run.cracks_frame()
     assert len(cracks) == run.summary["bonds_broken"] and set(cracks["mode"]) <= {"tensile", "shear"}
+
+
+def test_values_that_toml_cannot_hold_are_input_errors(tmp_path):
+    sc = thermodem.Scenario.from_file(os.path.join(APP, "toy_ucs.toml"))
+    sc["run.seed"] = None
+    with pytest.raises(thermodem.InputError, match="seed: a NoneType cannot be a TOML value"):
+        thermodem.Simulation(sc, tmp_path / "bad")
+    with pytest.raises(thermodem.InputError, match="scenario file not found"):
+        thermodem.Simulation(tmp_path / "missing.toml", tmp_path / "bad")
+    assert not (tmp_path / "bad").exists()
