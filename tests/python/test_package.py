@@ -165,3 +165,15 @@ def test_values_that_toml_cannot_hold_are_input_errors(tmp_path):
     with pytest.raises(thermodem.InputError, match="scenario file not found"):
         thermodem.Simulation(tmp_path / "missing.toml", tmp_path / "bad")
     assert not (tmp_path / "bad").exists()
+
+
+def test_calibrate_and_study_check_their_inputs(tmp_path):
+    """The orchestration runs through the same code as the CLI (child runs of the program found
+    next to the package); a bad calibration file is an InputError before any run starts."""
+    assert os.path.basename(thermodem.program_path()) == "thermodem"
+    bad = os.path.join(ROOT, "tests", "bad_inputs", "calibration_unknown_parameter.toml")
+    with pytest.raises(thermodem.InputError, match="calibration_unknown_parameter.toml"):
+        thermodem.calibrate(bad, tmp_path / "cal")
+    with pytest.raises(thermodem.InputError):
+        thermodem.study.borehole(tmp_path / "none.toml", tmp_path / "none.toml", tmp_path / "st")
+    assert not (tmp_path / "cal").exists()
