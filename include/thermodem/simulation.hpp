@@ -125,7 +125,12 @@ class Simulation {
 
   private:
     explicit Simulation(std::unique_ptr<run::Driver> driver);
+    /// Runs f on the driver; an exception it throws (a guard, a bad inherited state, an
+    /// output folder that cannot be written) ends this Simulation: later calls throw RunError
+    /// (a new Simulation with resume continues from the last checkpoint).
+    template <class F> auto guarded(F f);
     std::unique_ptr<run::Driver> driver_;
+    std::string failure_; ///< what stopped the run, when an exception did
 };
 
 /// One scenario's check (`thermodem check`): builds it and describes the specimen, the time

@@ -2,9 +2,9 @@
 // (python/thermodem/__init__.py) wraps it; docs/python.md documents the interface.
 //
 // Arrays of the world are numpy views of the engine's own arrays (no copy): writing into
-// them changes the state. They stay valid while the Simulation lives and its arrays keep
-// their size: a quasi-static coupled increment that is redone in halves puts back a copy of
-// the world, so take the views again after each `step` of a coupled run.
+// them changes the state. They stay valid while the Simulation lives: the grain and bond
+// arrays never change their storage (a quasi-static increment redone in halves copy-assigns
+// the world back). A staged run's arrays are copies: each stage has its own world.
 #include "app/borehole_study.hpp"
 #include "app/calibration.hpp"
 #include "app/child_runs.hpp"
@@ -119,9 +119,16 @@ template <class F> auto stepping(F f) {
     return result;
 }
 
+/// What a view keeps alive: the Simulation, whose arrays it shows; none for a staged run,
+/// whose views are copies (each stage has its own world, freed when the next one starts).
+py::handle view_base(py::handle self) {
+    return self.cast<PySimulation&>().get().kind() == RunKind::staged ? py::handle() : self;
+}
+
 /// A (rows × cols) float64 view of a vector of fixed-size rows (Vec2, std::array<…>).
 template <class Row>
-py::array_t<double> matrix_view(std::vector<Row>& v, py::ssize_t cols, py::handle owner) {
+py::array_t<double> matrix_view(std::vector<Row>& v, py::ssize_t cols, py::handle self) {
+    const py::handle owner = view_base(self);
     static_assert(sizeof(Row) % sizeof(double) == 0);
     const auto rows = static_cast<py::ssize_t>(v.size());
     return py::array_t<double>(
@@ -130,12 +137,19 @@ py::array_t<double> matrix_view(std::vector<Row>& v, py::ssize_t cols, py::handl
         reinterpret_cast<double*>(v.data()), owner);
 }
 
-template <class T> py::array_t<T> vector_view(std::vector<T>& v, py::handle owner) {
+template <class T> py::array_t<T> vector_view(std::vector<T>& v, py::handle self) {
+    const py::handle owner = view_base(self);
     return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {sizeof(T)}, v.data(), owner);
 }
 
+/// The world of a started run (a resume restores its arrays at the start: views come after).
 dem::World& world_of(py::handle self) {
-    return self.cast<PySimulation&>().get().world();
+    Simulation& sim = self.cast<PySimulation&>().get();
+    stepping([&] {
+        sim.start();
+        return 0;
+    });
+    return sim.world();
 }
 
 /// The world's bonds; the views of them are read-only (a bond breaks by its law only).
@@ -339,11 +353,11 @@ PYBIND11_MODULE(_core, m) {
             [](py::handle self) {
                 auto& f = bonds_of(self).force; // per bond: 2 Gauss points × (fx, fy)
                 const auto rows = static_cast<py::ssize_t>(f.size());
-                return read_only(py::array_t<double>({rows, py::ssize_t{2}, py::ssize_t{2}},
-                                                     {static_cast<py::ssize_t>(sizeof(f[0])),
-                                                      static_cast<py::ssize_t>(sizeof(Vec2)),
-                                                      static_cast<py::ssize_t>(sizeof(double))},
-                                                     reinterpret_cast<double*>(f.data()), self));
+                return read_only(py::array_t<double>(
+                    {rows, py::ssize_t{2}, py::ssize_t{2}},
+                    {static_cast<py::ssize_t>(sizeof(f[0])), static_cast<py::ssize_t>(sizeof(Vec2)),
+                     static_cast<py::ssize_t>(sizeof(double))},
+                    reinterpret_cast<double*>(f.data()), view_base(self)));
             },
             "force on grain b at each of the two Gauss points of each bond (N), (bonds, 2, 2)")
         .def(

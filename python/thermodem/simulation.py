@@ -1,8 +1,7 @@
 """One run of a scenario: step it, look at its grains, change its boundary conditions.
 
 Arrays such as `positions` are numpy views of the engine's own arrays (no copy; writing into
-them changes the state). Take them again after each `step` of a quasi-static coupled run: an
-increment redone in halves puts back a copy of the world.
+them changes the state); a staged run's are copies (each stage has its own world).
 """
 import os
 

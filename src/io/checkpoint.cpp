@@ -140,12 +140,20 @@ std::vector<std::string> split_lines(const std::string& text) {
 
 /// A name → number map as two datasets: run/KIND_names (the names, one per line) and
 /// run/KINDs (the numbers in the same order).
+/// A name of the loop state: one line, no dataset separator, not the list's own name.
+void check_name(const std::string& name) {
+    if (name.empty() || name == "names" || name.find_first_of("/\n") != std::string::npos)
+        throw RunError(fmt::format("checkpoint: '{}' cannot name a piece of loop state", name));
+}
+
 template <class T>
 void put_named(StateSink& sink, const std::string& kind, const std::map<std::string, T>& map) {
     std::vector<std::string> names;
     std::vector<T> numbers;
-    for (const auto& [name, x] : map)
+    for (const auto& [name, x] : map) {
+        check_name(name);
         names.push_back(name), numbers.push_back(x);
+    }
     put_text(sink, "run/" + kind + "_names", join_lines(names));
     sink.put("run/" + kind + "s", numbers);
 }
@@ -216,6 +224,7 @@ void write_checkpoint(const std::string& path, const dem::World& world, const Ru
         put_named(sink, "value", run.values);
         std::vector<std::string> series_names;
         for (const auto& [name, v] : run.series) {
+            check_name(name);
             series_names.push_back(name);
             sink.put("run/series_" + name, v);
         }

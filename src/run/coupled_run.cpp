@@ -324,6 +324,7 @@ class CoupledRun final : public Driver {
     }
 
     void begin() {
+        restart_checkpoint_clock();
         log_setup();
         history_ = history_schema();
         if (options_.resume) {
@@ -383,20 +384,14 @@ class CoupledRun final : public Driver {
             if (driver_.lattice()) driver_.lattice()->save(sink, "lattice");
             if (borehole_) borehole_->save(sink);
         });
-        last_checkpoint_ = clock_type::now();
-        steps_at_checkpoint_ = world_.step_count();
+        checkpoint_written(world_.step_count());
         log(fmt::format("checkpoint at increment {}, t = {:.6g} s", increment_, driver_.time()));
     }
 
     /// After an increment (quasi-static) or a step (dynamic): by the [checkpoint] intervals;
     /// quasi-static runs checkpoint after every increment (a few ms against seconds).
     void maybe_checkpoint(bool increment_done) {
-        const bool by_steps =
-            sc_.checkpoint_interval_steps > 0 &&
-            world_.step_count() - steps_at_checkpoint_ >= sc_.checkpoint_interval_steps;
-        const bool by_wall = sc_.checkpoint_interval_wall > 0 &&
-                             seconds_since(last_checkpoint_) >= sc_.checkpoint_interval_wall;
-        if (increment_done || by_steps || by_wall) save_checkpoint();
+        if (increment_done || checkpoint_due(sc_, world_.step_count())) save_checkpoint();
     }
 
     std::string checkpoint_path() const { return io::checkpoint_path(options_.out_dir); }
@@ -422,7 +417,7 @@ class CoupledRun final : public Driver {
         probe_.stress = st.value("probe_stress_Pa");
         profiles_.set_text(st.text);
         resumed_at_ = driver_.time();
-        steps_at_checkpoint_ = world_.step_count();
+        checkpoint_written(world_.step_count());
         log(fmt::format("resumed from the checkpoint at increment {}, t = {:.6g} s", increment_,
                         driver_.time()),
             MessageLevel::info);
@@ -765,7 +760,9 @@ class CoupledRun final : public Driver {
         if (stop_requested()) return false;
         if (splittable && world_.cracks().size() > cracks) {
             relax_steps_undone_ += ramp + r.steps;
-            world_ = std::move(before->world);
+            // copy-assigned, not moved: the grain and bond arrays keep their storage, so views
+            // of them (the Python package's numpy arrays) stay valid
+            world_ = before->world;
             driver_.restore(before->temperature);
             before.reset(); // each half keeps its own copy
             ++subdivisions_;
@@ -1022,8 +1019,6 @@ class CoupledRun final : public Driver {
     double thermal_wall_ = 0.0;
     StopReason stop_reason_ = StopReason::running;
     std::uint64_t digest_ = sc_.digest;
-    clock_type::time_point last_checkpoint_ = clock_type::now();
-    long steps_at_checkpoint_ = 0;
     double resumed_at_ = -1.0;      ///< thermal time of the checkpoint a resumed run started from
     long first_progress_done_ = -1; ///< `done` before this process's first progress line
     // the loop's position: quasi-static increments' end times, dynamic steps

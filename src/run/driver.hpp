@@ -72,6 +72,22 @@ class Driver {
         if (options_.observer) options_.observer->results_written(options_.out_dir, figures);
     }
     void restart_progress_clock() { last_progress_ = Clock::now(); }
+    /// The wall-time checkpoint interval counts from the start of the stepping.
+    void restart_checkpoint_clock() { last_checkpoint_ = Clock::now(); }
+
+    /// The [checkpoint] cadence of every run: due when `interval_steps` DEM steps or
+    /// `interval_wall_s` seconds of wall time have passed since the last checkpoint.
+    bool checkpoint_due(const io::Scenario& sc, long dem_steps) const {
+        return (sc.checkpoint_interval_steps > 0 &&
+                dem_steps - steps_at_checkpoint_ >= sc.checkpoint_interval_steps) ||
+               (sc.checkpoint_interval_wall > 0 &&
+                seconds_since(last_checkpoint_) >= sc.checkpoint_interval_wall);
+    }
+    /// A checkpoint of the state after `dem_steps` was written (or resumed from).
+    void checkpoint_written(long dem_steps) {
+        steps_at_checkpoint_ = dem_steps;
+        last_checkpoint_ = Clock::now();
+    }
 
     RunOptions options_;
     Clock::time_point start_time_ = Clock::now();
@@ -80,6 +96,8 @@ class Driver {
 
   private:
     Clock::time_point last_progress_ = Clock::now();
+    Clock::time_point last_checkpoint_ = Clock::now();
+    long steps_at_checkpoint_ = 0;
 };
 
 } // namespace thermodem::run

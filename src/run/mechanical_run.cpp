@@ -301,6 +301,7 @@ class MechanicalRun final : public Driver {
         if (stop_reason_ == StopReason::running && done_ >= sc_.steps)
             stop_reason_ = StopReason::steps;
         restart_progress_clock();
+        restart_checkpoint_clock();
     }
 
     void record(const measure::Snapshot& s) {
@@ -337,7 +338,7 @@ class MechanicalRun final : public Driver {
             st.stop_reason = std::string(to_string(stop_reason_)), st.stop_detail = stop_detail_;
         io::write_checkpoint(checkpoint_path(), world_(), st);
         out_->log(fmt::format("checkpoint at step {}", world_().step_count()));
-        last_checkpoint_ = Clock::now();
+        checkpoint_written(world_().step_count());
     }
 
     std::string checkpoint_path() const { return io::checkpoint_path(options_.out_dir); }
@@ -352,6 +353,7 @@ class MechanicalRun final : public Driver {
         curve_.lateral = st.series_of("specimen_lateral_strain");
         curve_.peak = static_cast<std::size_t>(st.curve_peak);
         out_->log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
+        checkpoint_written(world.step_count());
         if (!st.stop_reason.empty()) { // the run had ended: write its results again
             stop_reason_ = parse_stop_reason(st.stop_reason);
             stop_detail_ = st.stop_detail;
@@ -389,11 +391,7 @@ class MechanicalRun final : public Driver {
         // a stop rule met on this very step ends the run as finished, not interrupted
         if (stop_reason_ == StopReason::running && stop_requested(step))
             stop_reason_ = StopReason::interrupted;
-        const bool by_steps =
-            sc_.checkpoint_interval_steps > 0 && step % sc_.checkpoint_interval_steps == 0;
-        const bool by_wall = sc_.checkpoint_interval_wall > 0 &&
-                             seconds_since(last_checkpoint_) > sc_.checkpoint_interval_wall;
-        if (by_steps || by_wall || stop_reason_ == StopReason::interrupted)
+        if (checkpoint_due(sc_, step) || stop_reason_ == StopReason::interrupted)
             save_checkpoint(); // before the rows an interrupted run adds, so a resume matches
         if (stop_reason_ != StopReason::running) {
             if (!output) record(measure::snapshot(world));
@@ -484,7 +482,6 @@ class MechanicalRun final : public Driver {
     long done_ = 0;           ///< the last DEM step done
     long first_step_ = 1;     ///< the first DEM step of this process
     long recorded_step_ = -1; ///< the step of the last history row
-    Clock::time_point last_checkpoint_ = Clock::now();
 };
 
 } // namespace

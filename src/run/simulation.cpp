@@ -120,9 +120,25 @@ const RunOptions& Simulation::options() const {
     return driver_->options();
 }
 
+template <class F> auto Simulation::guarded(F f) {
+    if (!failure_.empty())
+        throw RunError(fmt::format("{}: this run stopped with an error ({}); a new Simulation "
+                                   "with resume continues from its last checkpoint",
+                                   scenario().file, failure_));
+    try {
+        return f();
+    } catch (const std::exception& e) {
+        failure_ = e.what();
+        throw;
+    }
+}
+
 void Simulation::start() {
     if (driver_->started()) return;
-    driver_->start();
+    guarded([&] {
+        driver_->start();
+        return 0;
+    });
     const RunOptions& o = driver_->options();
     if (!o.scenario_text.empty() && !o.resume) // the run folder says what it ran
         io::write_file_atomic((std::filesystem::path(o.out_dir) / "scenario.toml").string(),
@@ -131,20 +147,20 @@ void Simulation::start() {
 
 long Simulation::step(long n) {
     start();
-    if (driver_->finished_writing() || n <= 0) return 0;
-    return driver_->advance(n);
+    if (driver_->finished_writing() || n <= 0) return 0L;
+    return guarded([&] { return driver_->advance(n); });
 }
 
 int Simulation::run() {
     start();
     while (!finished() && !driver_->finished_writing())
-        driver_->advance(std::numeric_limits<long>::max());
+        guarded([&] { return driver_->advance(std::numeric_limits<long>::max()); });
     return finish();
 }
 
 int Simulation::finish() {
     start();
-    return driver_->finish();
+    return guarded([&] { return driver_->finish(); });
 }
 
 dem::World& Simulation::world() {

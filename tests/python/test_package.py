@@ -177,3 +177,25 @@ def test_calibrate_and_study_check_their_inputs(tmp_path):
     with pytest.raises(thermodem.InputError):
         thermodem.study.borehole(tmp_path / "none.toml", tmp_path / "none.toml", tmp_path / "st")
     assert not (tmp_path / "cal").exists()
+
+
+def test_views_survive_increments_redone_in_halves(tmp_path):
+    """small_coupled breaks bonds, so increments are undone and redone in halves: a view taken
+    at the start still shows the engine's arrays at the end."""
+    sim = thermodem.Simulation(os.path.join(APP, "small_coupled.toml"), tmp_path / "run", threads=1)
+    x, t = sim.positions, sim.temperatures
+    sim.run()
+    assert sim.results().summary["increments_subdivided"] > 0
+    assert x.ctypes.data == sim.positions.ctypes.data and np.array_equal(x, sim.positions)
+    assert np.array_equal(t, sim.temperatures) and t.max() > 100
+
+
+def test_a_failed_run_refuses_to_go_on(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "something.txt").write_text("not a run")
+    sim = thermodem.Simulation(os.path.join(APP, "toy_ucs.toml"), out, threads=1)
+    with pytest.raises(thermodem.InputError, match="not empty"):
+        sim.step(10)
+    with pytest.raises(thermodem.RunError, match="stopped with an error"):
+        sim.step(10)
