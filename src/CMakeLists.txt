@@ -31,6 +31,7 @@ add_library(thermodem_core
   coupling/increment_halving.cpp
   run/simulation.cpp
   run/prepared_world.cpp
+  run/grain_run.cpp
   run/mechanical_run.cpp
   run/thermal_run.cpp
   run/lattice_setup.cpp

@@ -11,6 +11,7 @@
 #include "measure/measurements.hpp"
 #include "run/borehole_monitor.hpp"
 #include "run/driver.hpp"
+#include "run/grain_run.hpp"
 #include "run/history_schema.hpp"
 #include "run/lattice_setup.hpp"
 #include "run/prepared_world.hpp"
@@ -235,11 +236,10 @@ struct ProbeResult {
 /// A thermo-mechanical run: the temperature field (heat lattice or prescribed heating) drives
 /// the grains' thermal expansion, quasi-statically (increments relaxed to equilibrium) or
 /// dynamically (one clock).
-class CoupledRun final : public Driver {
+class CoupledRun final : public GrainRun {
   public:
     CoupledRun(io::Scenario scenario, RunOptions options)
-        : Driver(std::move(options)), sc_(std::move(scenario)), prepared_(prepare_world(sc_)),
-          world_(*prepared_.world),
+        : GrainRun(std::move(scenario), std::move(options)), world_(*prepared_.world),
           driver_(sc_, prepared_,
                   dynamic() ? std::optional(world_.config().time_step) : std::nullopt),
           profiles_(prepared_, sc_.coupling->profile_bins),
@@ -273,57 +273,19 @@ class CoupledRun final : public Driver {
     }
 
     RunKind kind() const override { return RunKind::coupled; }
-    const io::Scenario& scenario() const override { return sc_; }
     std::string_view step_unit() const override { return dynamic() ? "DEM steps" : "increments"; }
-    StopReason stop_reason() const override { return stop_reason_; }
-    dem::World* world() override { return &world_; }
     double thermal_time() const override { return driver_.time(); }
-    const std::map<std::string, std::vector<int>>* groups() const override {
-        return &prepared_.groups;
-    }
-
-    void start() override {
-        if (started_) return;
-        started_ = true;
-        out_.emplace(open_run_output(sc_, options_)); // everything was checked: now write
-        logged([&] { begin(); });
-    }
-
-    long advance(long n) override {
-        long done = 0;
-        logged([&] {
-            while (done < n && stop_reason_ == StopReason::running) {
-                if (dynamic())
-                    dynamic_step();
-                else if (!quasi_static_increment())
-                    continue; // an increment done before the checkpoint of a resume
-                ++done;
-            }
-        });
-        return done;
-    }
-
-    int finish() override {
-        if (finished_) return exit_code();
-        finished_ = true;
-        logged([&] { end(); });
-        return exit_code();
-    }
 
   private:
-    int exit_code() const { return stop_reason_ == StopReason::interrupted ? kExitInterrupted : 0; }
-
-    /// Runs f; a RunError it throws (a guard) is logged in run.log first.
-    template <class F> void logged(F f) {
-        try {
-            f();
-        } catch (const RunError& e) {
-            out_->log(fmt::format("run stopped: {}", e.what()));
-            throw;
+    bool unit() override {
+        if (dynamic()) {
+            dynamic_step();
+            return true;
         }
+        return quasi_static_increment(); // false: done before the checkpoint of a resume
     }
 
-    void begin() {
+    void begin() override {
         restart_checkpoint_clock();
         log_setup();
         history_ = history_schema();
@@ -969,7 +931,7 @@ class CoupledRun final : public Driver {
     }
 
     /// The results where the run stands: profiles, section forces, VTK, summary.json.
-    void end() {
+    void end() override {
         if (stop_reason_ == StopReason::running) stop_here();
         if (stop_reason_ == StopReason::steps)
             log(fmt::format("warning: stopped at the [run] steps cap ({} DEM steps) at t = {:.6g} "
@@ -996,14 +958,11 @@ class CoupledRun final : public Driver {
         results_written(sc_.figures);
     }
 
-    io::Scenario sc_;
-    PreparedWorld prepared_;
     dem::World& world_;
     TemperatureDriver driver_;
     ProfileTable profiles_;
     HistorySchema<CoupledSample> history_;       ///< set by begin()
     std::optional<BoreholeMonitor> borehole_;    ///< when the scenario heats a borehole
-    std::optional<io::RunOutput> out_;           ///< opened by run(), once all is checked
     std::optional<dem::DensityScaling> scaling_; ///< [coupling] density_scaling
     coupling::RelaxationSettings settings_;
     std::vector<std::string> boundary_groups_;
@@ -1017,7 +976,6 @@ class CoupledRun final : public Driver {
     long relax_steps_total_ = 0, relax_steps_max_ = 0;
     int capped_ = 0;
     double thermal_wall_ = 0.0;
-    StopReason stop_reason_ = StopReason::running;
     std::uint64_t digest_ = sc_.digest;
     double resumed_at_ = -1.0;      ///< thermal time of the checkpoint a resumed run started from
     long first_progress_done_ = -1; ///< `done` before this process's first progress line

@@ -4,6 +4,7 @@
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
+#include "run/grain_run.hpp"
 #include "run/history_schema.hpp"
 #include "run/prepared_world.hpp"
 
@@ -213,65 +214,23 @@ namespace {
 
 /// A run with grains and no heat: the step loop with its measurements, stop rules and
 /// outputs ([stop], [test] laboratory tests, [[platen]] and [[boundary]] loading).
-class MechanicalRun final : public Driver {
+class MechanicalRun final : public GrainRun {
   public:
     MechanicalRun(io::Scenario sc, RunOptions options)
-        : Driver(std::move(options)), sc_(std::move(sc)) {
-        if (options_.resume) // before building: a refused resume is quick and writes nothing
-            io::check_checkpoint(io::checkpoint_path(options_.out_dir), sc_.digest);
-        prepared_ = prepare_world(sc_); // bad input fails here, before any output
-    }
+        : GrainRun(std::move(sc), std::move(options)) {}
 
     RunKind kind() const override { return RunKind::mechanical; }
-    const io::Scenario& scenario() const override { return sc_; }
     std::string_view step_unit() const override { return "DEM steps"; }
-    StopReason stop_reason() const override { return stop_reason_; }
-    dem::World* world() override { return prepared_.world.get(); }
-    const std::map<std::string, std::vector<int>>* groups() const override {
-        return &prepared_.groups;
-    }
-
-    void start() override {
-        if (started_) return;
-        started_ = true;
-        out_.emplace(open_run_output(sc_, options_));
-        logged([&] { begin(); });
-    }
-
-    long advance(long n) override {
-        long done = 0;
-        logged([&] {
-            while (done < n && stop_reason_ == StopReason::running) {
-                one_step(world_().step_count() + 1);
-                ++done;
-            }
-        });
-        return done;
-    }
-
-    int finish() override {
-        if (finished_) return exit_code();
-        finished_ = true;
-        logged([&] { end(); });
-        return exit_code();
-    }
 
   private:
     dem::World& world_() { return *prepared_.world; }
 
-    /// Runs f; a RunError it throws (a guard) is logged in run.log first.
-    template <class F> void logged(F f) {
-        try {
-            f();
-        } catch (const RunError& e) {
-            out_->log(fmt::format("run stopped: {}", e.what()));
-            throw;
-        }
+    bool unit() override {
+        one_step(world_().step_count() + 1);
+        return true;
     }
 
-    int exit_code() const { return stop_reason_ == StopReason::interrupted ? kExitInterrupted : 0; }
-
-    void begin() {
+    void begin() override {
         dem::World& world = world_();
         out_->log(fmt::format("thermodem {} run {} -> {}", THERMODEM_VERSION, sc_.file,
                               options_.out_dir));
@@ -407,7 +366,7 @@ class MechanicalRun final : public Driver {
     }
 
     /// The last outputs, the final checkpoint and summary.json.
-    void end() {
+    void end() override {
         dem::World& world = world_();
         if (stop_reason_ == StopReason::running) { // ended by its caller: resumable
             stop_reason_ = StopReason::interrupted;
@@ -469,12 +428,8 @@ class MechanicalRun final : public Driver {
         return summary;
     }
 
-    io::Scenario sc_;
-    PreparedWorld prepared_;
-    std::optional<io::RunOutput> out_; ///< opened by start(), once all is checked
     HistorySchema<MechanicalSample> history_;
     CompressionCurve curve_;
-    StopReason stop_reason_ = StopReason::running;
     std::string stop_detail_;
     bool finished_before_ = false; ///< resumed from the checkpoint a finished run wrote last
     bool uniaxial_ = false;
