@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <hdf5.h>
 
 namespace thermodem::io {
@@ -100,16 +99,6 @@ class Hdf5Source : public StateSource {
 
 std::string checkpoint_path(const std::string& out_dir) {
     return (std::filesystem::path(out_dir) / "checkpoint.h5").string();
-}
-
-std::uint64_t file_digest(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::uint64_t h = 1469598103934665603ULL;
-    for (char c; in.get(c);) {
-        h ^= static_cast<unsigned char>(c);
-        h *= 1099511628211ULL;
-    }
-    return h;
 }
 
 namespace {

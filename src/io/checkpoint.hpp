@@ -55,8 +55,6 @@ using ExtraRestore = std::function<void(StateSource&)>;
 /// OUTDIR/checkpoint.h5, the one checkpoint of a run folder.
 std::string checkpoint_path(const std::string& out_dir);
 
-/// FNV-1a 64-bit digest of a file's bytes (stable across platforms and compilers).
-std::uint64_t file_digest(const std::string& path);
 
 void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
                       const ExtraSave& extra = {});
