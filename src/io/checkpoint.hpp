@@ -55,7 +55,6 @@ using ExtraRestore = std::function<void(StateSource&)>;
 /// OUTDIR/checkpoint.h5, the one checkpoint of a run folder.
 std::string checkpoint_path(const std::string& out_dir);
 
-
 void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
                       const ExtraSave& extra = {});
 /// Throws InputError unless `path` is a checkpoint of this format written for this scenario

@@ -555,20 +555,8 @@ class CoupledRun final : public GrainRun {
         h.add("temperature_max_C", "°C", "highest grain temperature", [](S x) { return x.t_max; });
         h.add("kinetic_energy_J", "J", "kinetic energy of the grains",
               [](S x) { return x.snapshot.kinetic_energy; });
-        h.add("contacts_touching", "1", "contacts in touch",
-              [](S x) { return static_cast<double>(x.snapshot.contacts_touching); });
-        h.add("bonds_intact", "1", "intact bonds",
-              [](S x) { return static_cast<double>(x.snapshot.bonds_intact); });
-        h.add("cracks_tensile", "1", "bonds broken in tension (mode I) so far",
-              [](S x) { return static_cast<double>(x.snapshot.cracks_tensile); });
-        h.add("cracks_shear", "1", "bonds broken in shear (mode II) so far",
-              [](S x) { return static_cast<double>(x.snapshot.cracks_shear); });
-        h.add("stress_xx_Pa", "Pa", "σ_xx: volume mean of the free grains' Love–Weber stresses",
-              [](S x) { return x.snapshot.mean_stress(0, 0); });
-        h.add("stress_yy_Pa", "Pa", "σ_yy (the same mean)",
-              [](S x) { return x.snapshot.mean_stress(1, 1); });
-        h.add("stress_xy_Pa", "Pa", "σ_xy (the same mean)",
-              [](S x) { return x.snapshot.mean_stress(0, 1); });
+        add_contact_and_crack_columns(h);
+        add_mean_stress_columns(h);
         h.add("strain_xx", "1", "ε_xx of the affine fit of the grain centres",
               [](S x) { return x.strain(0, 0); });
         h.add("strain_yy", "1", "ε_yy (the same fit)", [](S x) { return x.strain(1, 1); });

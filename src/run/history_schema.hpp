@@ -4,6 +4,8 @@
 // apart.
 #pragma once
 
+#include "measure/measurements.hpp"
+
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -54,5 +56,29 @@ template <class Sample> class HistorySchema {
   private:
     std::vector<Column> columns_;
 };
+
+/// The columns every run with grains records from its measure::Snapshot (a Sample with a
+/// `snapshot` member): contacts, intact bonds and cracks by mode, then the mean stress.
+template <class Sample> void add_contact_and_crack_columns(HistorySchema<Sample>& h) {
+    using S = const Sample&;
+    h.add("contacts_touching", "1", "contacts in touch",
+          [](S x) { return static_cast<double>(x.snapshot.contacts_touching); });
+    h.add("bonds_intact", "1", "intact bonds",
+          [](S x) { return static_cast<double>(x.snapshot.bonds_intact); });
+    h.add("cracks_tensile", "1", "bonds broken in tension (mode I) so far",
+          [](S x) { return static_cast<double>(x.snapshot.cracks_tensile); });
+    h.add("cracks_shear", "1", "bonds broken in shear (mode II) so far",
+          [](S x) { return static_cast<double>(x.snapshot.cracks_shear); });
+}
+
+template <class Sample> void add_mean_stress_columns(HistorySchema<Sample>& h) {
+    using S = const Sample&;
+    h.add("stress_xx_Pa", "Pa", "σ_xx: volume mean of the free grains' Love–Weber stresses",
+          [](S x) { return x.snapshot.mean_stress(0, 0); });
+    h.add("stress_yy_Pa", "Pa", "σ_yy (the same mean)",
+          [](S x) { return x.snapshot.mean_stress(1, 1); });
+    h.add("stress_xy_Pa", "Pa", "σ_xy (the same mean)",
+          [](S x) { return x.snapshot.mean_stress(0, 1); });
+}
 
 } // namespace thermodem::run

@@ -94,22 +94,8 @@ HistorySchema<MechanicalSample> history_schema(const dem::World& w, bool specime
     h.add("unbalanced_force_ratio", "1",
           "mean unbalanced force over mean interaction force (0 in equilibrium)",
           [](S x) { return x.snapshot.unbalanced_force_ratio; });
-    h.add("contacts_touching", "1", "contacts in touch",
-          [](S x) { return static_cast<double>(x.snapshot.contacts_touching); });
-    h.add("bonds_intact", "1", "intact bonds",
-          [](S x) { return static_cast<double>(x.snapshot.bonds_intact); });
-    h.add("cracks_tensile", "1", "bonds broken in tension (mode I) so far",
-          [](S x) { return static_cast<double>(x.snapshot.cracks_tensile); });
-    h.add("cracks_shear", "1", "bonds broken in shear (mode II) so far",
-          [](S x) { return static_cast<double>(x.snapshot.cracks_shear); });
-    const char* axes[3][2] = {{"xx", "σ_xx"}, {"yy", "σ_yy"}, {"xy", "σ_xy"}};
-    for (int k = 0; k < 3; ++k) {
-        const int i = k == 1 ? 1 : 0, j = k == 0 ? 0 : 1;
-        h.add(fmt::format("stress_{}_Pa", axes[k][0]), "Pa",
-              fmt::format("{}: volume mean of the grains' Love–Weber stresses (free grains)",
-                          axes[k][1]),
-              [i, j](S x) { return x.snapshot.mean_stress(i, j); });
-    }
+    add_contact_and_crack_columns(h);
+    add_mean_stress_columns(h);
     for (std::size_t p = 0; p < w.platens().size(); ++p) {
         const std::string& name = w.platens()[p].name;
         h.add(fmt::format("platen_{}_force_N", name), "N",
