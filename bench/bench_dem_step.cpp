@@ -60,7 +60,7 @@ dem::World make_disc(double element_size, bool guard = true, DiscKind kind = Dis
         p.normal = side ? Vec2(0, -1) : Vec2(0, 1);
         p.point = side ? s.upper : s.lower;
         p.velocity = loading == Loading::squeeze ? Vec2(0.5 * p.normal) : Vec2::Zero();
-        p.params = {m.contact_normal_stiffness, m.contact_tangential_stiffness, 0.5, 0.0};
+        p.surface.friction = 0.5; // the material's stiffnesses and damping (none)
         p.loaded_length = 2 * radius;
         w.add_platen(p);
     }

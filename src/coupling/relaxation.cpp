@@ -33,8 +33,7 @@ double thermal_reference_force(const dem::World& world) {
         if (b.broken[k]) continue;
         const int a = b.grain_a[k], c = b.grain_b[k];
         const double growth = thermal_face_growth(g, a) + thermal_face_growth(g, c);
-        const double stiffness =
-            world.bond_params()[b.pair_params[k]].normal_modulus * b.area[k] / b.length0[k];
+        const double stiffness = world.bond_normal_modulus(k) * b.area[k] / b.length0[k];
         sum += stiffness * std::abs(growth);
         floor += stiffness * kRoundOffGrowth * (g.char_length[a] + g.char_length[c]);
         ++count;

@@ -9,7 +9,6 @@
 #include "dem/broad_phase.hpp"
 #include "dem/contacts.hpp"
 #include "dem/grains.hpp"
-#include "dem/laws/contact_params.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/laws/mechsys_bond.hpp"
 #include "dem/laws/strain_bond.hpp"
@@ -99,7 +98,8 @@ inline bool still_apart(double travel, double ri, double rj, double apart_until)
 /// or the pair count when none does (a min reduction: the same at any thread count).
 template <class Law>
 int contact_kernel(const Grains& grain_arrays, ContactList& c,
-                   const std::vector<ContactParams>& params, double dt, double overlap_limit) {
+                   const std::vector<typename Law::Params>& params, double dt,
+                   double overlap_limit) {
     const GrainView grains(grain_arrays);
     // Raw pointers for the same reason as GrainView (the touching flags are bytes).
     const int* vertex_grain = c.vertex_grain.data();
@@ -149,10 +149,10 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
         }
         const Vec2 point = 0.5 * (p + q.point) + 0.5 * (rj - ri) * q.normal;
         const Vec2 vrel = grains.point_velocity(i, point) - grains.point_velocity(j, point);
-        const ContactParams& law_params = params[pair_params[k]];
-        // The reduced mass only enters viscous damping; skip its division when there is none.
+        const typename Law::Params& law_params = params[pair_params[k]];
+        // Skip the reduced mass's division when the law does not read it.
         double reduced_mass = 0.0;
-        if (law_params.damping_ratio > 0.0) {
+        if (Law::uses_effective_mass(law_params)) {
             const double mi = grains.mass[i], mj = grains.mass[j];
             reduced_mass = mi * mj / (mi + mj);
         }
@@ -168,7 +168,7 @@ int contact_kernel(const Grains& grain_arrays, ContactList& c,
 
 template <class Law>
 void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector<Platen>& platens,
-                   double dt) {
+                   const std::vector<typename Law::Params>& platen_params, double dt) {
     const GrainView view(grains);
     const int n = c.size();
 #pragma omp parallel for schedule(static)
@@ -187,7 +187,7 @@ void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector
         const Vec2 point = p - (grains.radius[g] - 0.5 * overlap) * pl.normal;
         const Vec2 vrel = view.point_velocity(g, point) - pl.velocity;
         const ContactKinematics<2> kin{pl.normal, overlap, vrel, grains.mass[g], dt};
-        const auto out = Law::evaluate(kin, pl.params, c.spring[k]);
+        const auto out = Law::evaluate(kin, platen_params[c.platen[k]], c.spring[k]);
         c.touching[k] = 1;
         c.force[k] = out.force;
         c.point[k] = point;
@@ -198,7 +198,8 @@ void platen_kernel(const Grains& grains, PlatenContactList& c, const std::vector
 /// Bond kernel: strains at the two Gauss points, tractions from the law, breakage flag.
 /// `just_broken[b]` is set to 1 for bonds that break in this step (their force is zero).
 template <class Law>
-void bond_kernel(const Grains& grain_arrays, Bonds& b, const std::vector<BondParams>& params,
+void bond_kernel(const Grains& grain_arrays, Bonds& b,
+                 const std::vector<typename Law::Params>& params,
                  std::vector<std::uint8_t>& just_broken_flags) {
     const GrainView grains(grain_arrays);
     // Raw pointers for the same reason as GrainView (the flags are bytes).
@@ -233,7 +234,7 @@ void bond_kernel(const Grains& grain_arrays, Bonds& b, const std::vector<BondPar
         const double rest_gap = grains.radius[ia] + grains.radius[ib];
         const double inv_length0 = inverse_length0[k];
         const double face_area = area[k];
-        const BondParams& p = params[pair_params[k]];
+        const typename Law::Params& p = params[pair_params[k]];
         double criterion = 0.0;
         double torque_a = 0.0, torque_b = 0.0;
         // Two branches rather than one loop of strains then one of tractions: the per-point
@@ -302,7 +303,8 @@ inline Vec2 bond_normal(const Grains& g, const Bonds& b, int k) {
 
 /// The Gauss point at which bond k failed and whether its crack is tensile, by the law's own
 /// criterion on the strains it saw in its last step (World::record_breakage).
-template <class Law> BondFailure bond_failure(const Bonds& b, int k, const BondParams& params) {
+template <class Law>
+BondFailure bond_failure(const Bonds& b, int k, const typename Law::Params& params) {
     std::array<double, 2> en = b.normal_strain[k], et = b.tangential_strain[k];
     if constexpr (evaluated_at_face_centre<Law>)
         en[0] = en[1] = 0.5 * (en[0] + en[1]), et[0] = et[1] = 0.5 * (et[0] + et[1]);

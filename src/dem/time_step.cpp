@@ -13,19 +13,19 @@ std::vector<double> grain_stiffness_bound(const World& world) {
     for (int i = 0; i < b.size(); ++i) {
         const Material& ma = world.materials()[g.material[b.grain_a[i]]];
         const Material& mb = world.materials()[g.material[b.grain_b[i]]];
-        const double modulus = std::max({ma.bond_normal_modulus, ma.bond_tangential_modulus,
-                                         mb.bond_normal_modulus, mb.bond_tangential_modulus});
+        const double modulus = std::max(world.bond_law().modulus_bound(ma.bond),
+                                        world.bond_law().modulus_bound(mb.bond));
         const double kb = modulus * b.area[i] / b.length0[i];
         k[b.grain_a[i]] += kb;
         k[b.grain_b[i]] += kb;
     }
     double platen_k = 0.0;
     for (const Platen& p : world.platens())
-        platen_k = std::max({platen_k, p.params.normal_stiffness, p.params.tangential_stiffness});
+        platen_k = std::max(platen_k, world.contact_law().stiffness_bound(p.contact));
     for (int i = 0; i < g.size(); ++i) {
         const Material& m = world.materials()[g.material[i]];
         k[i] += 2.0 * g.vertex_count(i) *
-                std::max({m.contact_normal_stiffness, m.contact_tangential_stiffness, platen_k});
+                std::max(world.contact_law().stiffness_bound(m.contact), platen_k);
     }
     return k;
 }

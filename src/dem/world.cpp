@@ -10,36 +10,16 @@
 
 namespace thermodem::dem {
 
-namespace {
-
-ContactParams mixed_contact(const Material& a, const Material& b) {
-    return {0.5 * (a.contact_normal_stiffness + b.contact_normal_stiffness),
-            0.5 * (a.contact_tangential_stiffness + b.contact_tangential_stiffness),
-            0.5 * (a.friction_coefficient + b.friction_coefficient),
-            0.5 * (a.contact_damping_ratio + b.contact_damping_ratio)};
-}
-
-BondParams mixed_bond(const Material& a, const Material& b) {
-    return {0.5 * (a.bond_normal_modulus + b.bond_normal_modulus),
-            0.5 * (a.bond_tangential_modulus + b.bond_tangential_modulus),
-            0.5 * (a.bond_strain_threshold + b.bond_strain_threshold),
-            0.5 * (a.bond_shear_strain_threshold + b.bond_shear_strain_threshold)};
-}
-
-} // namespace
-
 World::World(const specimen::Specimen& spec, const std::vector<int>& grain_material,
              std::vector<Material> materials, const WorldConfig& config)
     : config_(config), materials_(std::move(materials)),
-      contact_law_(&contact_law(config.contact_law)), bond_law_(&bond_law(config.bond_law)),
-      broad_phase_(0.0), guard_(config.guard) {
+      contact_law_(&dem::contact_law(config.contact_law)),
+      bond_law_(&dem::bond_law(config.bond_law)), broad_phase_(0.0), guard_(config.guard) {
     if (materials_.empty()) throw InputError("no material defined");
     const int nm = static_cast<int>(materials_.size());
-    for (int a = 0; a < nm; ++a)
-        for (int b = 0; b < nm; ++b) {
-            contact_params_.push_back(mixed_contact(materials_[a], materials_[b]));
-            bond_params_.push_back(mixed_bond(materials_[a], materials_[b]));
-        }
+    contact_pairs_ = contact_law_->pair_table(materials_);
+    bond_pairs_ = bond_law_->pair_table(materials_);
+    platen_params_ = contact_law_->platen_table(platens_);
 
     const int n = static_cast<int>(spec.grains.size());
     const double t = config_.thickness;
@@ -156,10 +136,12 @@ void World::displace(const std::vector<int>& grains, const Vec2& displacement) {
         grains_.position[g] += displacement;
 }
 
-int World::add_platen(Platen platen) {
+int World::add_platen(Platen platen, int material) {
     platen.normal.normalize();
     platen.start_point = platen.point;
+    platen.contact = contact_law_->platen(materials_.at(material).contact, platen.surface);
     platens_.push_back(std::move(platen));
+    platen_params_ = contact_law_->platen_table(platens_);
     contacts_dirty_ = true;
     return static_cast<int>(platens_.size()) - 1;
 }
@@ -186,10 +168,10 @@ void World::step() {
     const GuardSettings& guard = guard_.settings();
     const bool guarded = guard.enabled && (step_ + 1) % guard.check_interval == 0;
     first_overlapping_contact_ = contact_law_->contacts(
-        grains_, contacts_, contact_params_, config_.time_step,
+        grains_, contacts_, contact_pairs_, config_.time_step,
         guarded ? guard.max_overlap : std::numeric_limits<double>::infinity());
-    bond_law_->bonds(grains_, bonds_, bond_params_, just_broken_);
-    contact_law_->platens(grains_, platen_contacts_, platens_, config_.time_step);
+    bond_law_->bonds(grains_, bonds_, bond_pairs_, just_broken_);
+    contact_law_->platens(grains_, platen_contacts_, platens_, platen_params_, config_.time_step);
     gather_and_integrate();
     move_platens();
     record_breakage();
@@ -315,8 +297,7 @@ void World::record_breakage() {
         bonds_.broken[b] = 1;
         --bonds_intact_;
         // tensile when opening makes at least half of the active law's criterion
-        const BondFailure failure =
-            bond_law_->failure(bonds_, b, bond_params_[bonds_.pair_params[b]]);
+        const BondFailure failure = bond_law_->failure(bonds_, b, bond_pairs_);
         Crack crack;
         crack.step = step_;
         crack.time = time_;

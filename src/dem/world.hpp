@@ -63,8 +63,9 @@ class World {
     /// Replaces grain g's prescription: the degrees of freedom in `mask` follow the given
     /// velocities, the others become free (mask 0: a free grain).
     void set_prescription(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
-    /// Adds a platen; its contact parameters default to those of the first material.
-    int add_platen(Platen platen);
+    /// Adds a platen: the contact law makes its Params from the platen's surface and the
+    /// given material (its index), stored in Platen::contact.
+    int add_platen(Platen platen, int material = 0);
     void set_time_step(double dt) { config_.time_step = dt; }
     /// Moves the given grains rigidly (a quasi-static boundary displacement); the broad phase
     /// notices the motion by itself.
@@ -109,8 +110,16 @@ class World {
     std::vector<Platen>& platens() { return platens_; }
     const std::vector<Crack>& cracks() const { return cracks_; }
     const std::vector<Material>& materials() const { return materials_; }
-    /// Bond parameters per material pair; Bonds::pair_params indexes this table.
-    const std::vector<BondParams>& bond_params() const { return bond_params_; }
+    const ContactLawEntry& contact_law() const { return *contact_law_; }
+    const BondLawEntry& bond_law() const { return *bond_law_; }
+    /// The bond law's Params per material pair, as its type (Bonds::pair_params indexes it).
+    template <class Law> const std::vector<typename Law::Params>& bond_pair_params() const {
+        return bond_pairs_.get<std::vector<typename Law::Params>>();
+    }
+    /// M_n (Pa) of bond b's material pair: its normal stiffness is M_n A / L0.
+    double bond_normal_modulus(int b) const {
+        return bond_law_->normal_modulus(bond_pairs_, bonds_.pair_params[b]);
+    }
     const WorldConfig& config() const { return config_; }
     long step_count() const { return step_; }
     double time() const { return time_; }
@@ -133,10 +142,11 @@ class World {
 
     WorldConfig config_;
     std::vector<Material> materials_;
-    std::vector<ContactParams> contact_params_; ///< per material pair (a * n + b)
-    std::vector<BondParams> bond_params_;
     const ContactLawEntry* contact_law_;
     const BondLawEntry* bond_law_;
+    LawParameters contact_pairs_; ///< the contact law's Params per material pair (a·n + b)
+    LawParameters bond_pairs_;    ///< the bond law's Params per material pair
+    LawParameters platen_params_; ///< the contact law's Params per platen (their `contact`)
 
     Grains grains_;
     Bonds bonds_;

@@ -118,23 +118,59 @@ void read_specimen(Section s, Scenario& sc) {
     s.finish();
 }
 
-dem::Material read_material(Section s) {
+/// A [[material]] table as the source a law reads its parameters from.
+class MaterialParameters final : public dem::ParameterSource {
+  public:
+    explicit MaterialParameters(Section& s) : s_(s) {}
+    double number(const std::string& key, const Bounds& bounds) override {
+        return s_.number(key, bounds);
+    }
+    double number(const std::string& key, double fallback, const Bounds& bounds) override {
+        return s_.number(key, fallback, bounds);
+    }
+    [[noreturn]] void fail(const std::string& key, const std::string& message) const override {
+        s_.fail(key, message);
+    }
+
+  private:
+    Section& s_;
+};
+
+/// A key the active law left unread but another law of the same kind reads: refused by naming
+/// the laws that read it (a plain "unknown key" otherwise, by Section::finish).
+template <class Entry>
+void refuse_other_laws_keys(const Section& s, const std::vector<Entry>& laws,
+                            const std::string& active, const char* kind) {
+    for (const std::string& key : s.unread_keys()) {
+        std::vector<std::string> readers;
+        for (const Entry& law : laws) {
+            const std::vector<std::string> keys = dem::parameter_keys(law.read);
+            if (law.keyword != active && std::find(keys.begin(), keys.end(), key) != keys.end())
+                readers.push_back(fmt::format("\"{}\"", law.keyword));
+        }
+        if (readers.empty()) continue;
+        s.fail(key,
+               fmt::format("only the {} law{} {} read{} this key; the {} law is \"{}\" (set "
+                           "[mechanics] {}_law = {} or remove the key)",
+                           kind, readers.size() > 1 ? "s" : "", join(readers, ", "),
+                           readers.size() > 1 ? "" : "s", kind, active, kind, readers.front()));
+    }
+}
+
+/// One [[material]]: its name, density and thermal constants, then the active contact and bond
+/// laws read their own parameters from the same table.
+dem::Material read_material(Section s, const Scenario& sc) {
     dem::Material m;
     m.name = s.string("name");
     m.density = s.number("density_kg_m3", Bounds::positive());
-    m.contact_normal_stiffness = s.number("contact_normal_stiffness_N_m", Bounds::positive());
-    m.contact_tangential_stiffness = s.number("contact_tangential_stiffness_N_m",
-                                              m.contact_normal_stiffness, Bounds::positive());
-    m.friction_coefficient = s.number("friction_coefficient", 0.5, Bounds::non_negative());
-    m.contact_damping_ratio = s.number("contact_damping_ratio", 0.0, {0.0, 1.0, false, false});
-    m.bond_normal_modulus = s.number("bond_normal_modulus_Pa", Bounds::positive());
-    m.bond_tangential_modulus = s.number("bond_tangential_modulus_Pa", Bounds::positive());
-    m.bond_strain_threshold = s.number("bond_strain_threshold", Bounds::positive());
-    m.bond_shear_strain_threshold =
-        s.number("bond_shear_strain_threshold", m.bond_strain_threshold, Bounds::positive());
+    MaterialParameters source(s);
+    m.contact = dem::contact_law(sc.contact_law).read(source);
+    m.bond = dem::bond_law(sc.bond_law).read(source);
     m.thermal_expansion = s.number("thermal_expansion_per_K", 0.0, {-1e-3, 1e-3, false, false});
     m.conductivity = s.number("conductivity_W_mK", 0.0, Bounds::positive());
     m.heat_capacity = s.number("heat_capacity_J_kgK", 0.0, Bounds::positive());
+    refuse_other_laws_keys(s, dem::contact_laws(), sc.contact_law, "contact");
+    refuse_other_laws_keys(s, dem::bond_laws(), sc.bond_law, "bond");
     s.finish();
     return m;
 }
@@ -500,21 +536,6 @@ void check_lab_test(const Scenario& sc, Section& top) {
                            "test's stage (docs/scenario.md, staged scenarios)");
 }
 
-/// bond_shear_strain_threshold belongs to the tension_shear law; elsewhere it would be ignored.
-void check_bond_thresholds(const toml::table& root, const Scenario& sc) {
-    if (sc.bond_law == "tension_shear") return;
-    const toml::array* materials = root["material"].as_array();
-    for (std::size_t i = 0; materials && i < materials->size(); ++i) {
-        const toml::table* m = (*materials)[i].as_table();
-        if (m && m->contains("bond_shear_strain_threshold"))
-            throw InputError(fmt::format(
-                "{}: [material[{}]] bond_shear_strain_threshold: only the bond law "
-                "\"tension_shear\" has a separate shear threshold; the bond law is \"{}\" (set "
-                "[mechanics] bond_law = \"tension_shear\" or remove the key)",
-                sc.file, i, sc.bond_law));
-    }
-}
-
 } // namespace
 
 std::uint64_t text_digest(std::string_view bytes) {
@@ -564,8 +585,10 @@ Scenario read_scenario(const toml::table& root, const std::string& path) {
         sc.coupling = CouplingSpec{};
     }
     read_run(top.table("run"), sc, sc.coupling.has_value() || top.has("test"));
+    // The laws first: each reads its own parameters from the [[material]] tables.
+    if (auto m = top.optional_table("mechanics")) read_mechanics(*m, sc);
     for (Section& m : top.tables("material"))
-        sc.materials.push_back(read_material(m));
+        sc.materials.push_back(read_material(m, sc));
     if (sc.materials.empty())
         top.fail("[[material]]", "missing: define at least one [[material]] table");
     if (sc.thermal) check_thermal_materials(sc);
@@ -586,8 +609,6 @@ Scenario read_scenario(const toml::table& root, const std::string& path) {
             throw InputError(fmt::format("{}: [specimen] material: no [[material]] is named '{}'",
                                          path, sc.specimen.material));
     }
-    if (auto m = top.optional_table("mechanics")) read_mechanics(*m, sc);
-    check_bond_thresholds(root, sc);
     if (auto g = top.optional_table("guard")) sc.guard = read_guard(*g);
     for (Section& g : top.tables("group")) {
         sc.groups.push_back(read_group(g, sc));

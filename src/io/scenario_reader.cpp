@@ -12,22 +12,6 @@
 
 namespace thermodem::io {
 
-std::string Bounds::describe() const {
-    const bool has_lo = lo > -1e308, has_hi = hi < 1e308;
-    if (has_lo && has_hi)
-        return fmt::format("in {}{:g}, {:g}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
-    if (has_lo) return fmt::format("{} {:g}", lo_open ? ">" : ">=", lo);
-    if (has_hi) return fmt::format("{} {:g}", hi_open ? "<" : "<=", hi);
-    return "a finite number";
-}
-
-bool Bounds::contains(double x) const {
-    if (!std::isfinite(x)) return false;
-    if (lo_open ? !(x > lo) : !(x >= lo)) return false;
-    if (hi_open ? !(x < hi) : !(x <= hi)) return false;
-    return true;
-}
-
 Section::Section(const toml::table& table, std::string file, std::string path)
     : table_(&table), file_(std::move(file)), path_(std::move(path)) {}
 
@@ -228,6 +212,13 @@ std::vector<Section> Section::tables(const std::string& key) {
         out.emplace_back(*a->get(i)->as_table(), file_,
                          fmt::format("{}{}[{}]", path_.empty() ? "" : path_ + ".", key, i));
     return out;
+}
+
+std::vector<std::string> Section::unread_keys() const {
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : *table_)
+        if (!read_.count(std::string(k.str()))) keys.emplace_back(k.str());
+    return keys;
 }
 
 void Section::finish(const std::vector<std::string>& extra_allowed) const {

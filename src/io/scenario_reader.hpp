@@ -3,6 +3,7 @@
 // key, says what was wrong and what is allowed.
 #pragma once
 
+#include "common/bounds.hpp"
 #include "common/keywords.hpp"
 #include "common/vec.hpp"
 
@@ -14,20 +15,7 @@
 
 namespace thermodem::io {
 
-/// Allowed range of a number: lo <= x (or lo < x when lo_open), x <= hi (or x < hi).
-struct Bounds {
-    double lo = -1e308;
-    double hi = 1e308;
-    bool lo_open = false;
-    bool hi_open = false;
-
-    static Bounds positive() { return {0.0, 1e308, true, false}; }
-    static Bounds non_negative() { return {0.0, 1e308, false, false}; }
-    static Bounds fraction() { return {0.0, 1.0, false, true}; } ///< [0, 1)
-    static Bounds any() { return {}; }
-    std::string describe() const;
-    bool contains(double x) const;
-};
+using thermodem::Bounds; ///< common/bounds.hpp
 
 class Section {
   public:
@@ -67,6 +55,8 @@ class Section {
 
     /// The keys of this table, in the file's order.
     std::vector<std::string> keys() const;
+    /// The keys not read so far.
+    std::vector<std::string> unread_keys() const;
 
     Section table(const std::string& key);
     std::optional<Section> optional_table(const std::string& key);

@@ -48,8 +48,9 @@ int material_index(const io::Scenario& sc, const std::string& name) {
     throw InputError(fmt::format("{}: no [[material]] is named '{}'", sc.file, name));
 }
 
-dem::Platen make_platen(const io::PlatenSpec& p, const specimen::Specimen& spec,
-                        const dem::Material& m) {
+/// The platen of a [[platen]] on its side of the specimen; the world gives it its contact
+/// parameters (World::add_platen).
+dem::Platen make_platen(const io::PlatenSpec& p, const specimen::Specimen& spec) {
     dem::Platen pl;
     pl.name = p.name;
     const Vec2 size = spec.upper - spec.lower;
@@ -68,15 +69,12 @@ dem::Platen make_platen(const io::PlatenSpec& p, const specimen::Specimen& spec,
         break;
     }
     pl.velocity = p.speed * pl.normal;
-    pl.params = {p.normal_stiffness.value_or(m.contact_normal_stiffness),
-                 p.tangential_stiffness.value_or(m.contact_tangential_stiffness), p.friction,
-                 m.contact_damping_ratio};
+    pl.surface = {p.normal_stiffness, p.tangential_stiffness, p.friction};
     return pl;
 }
 
 /// The two platens of a [test]: bottom and top, each closing at strain_rate × height / 2.
-std::vector<dem::Platen> lab_test_platens(const io::Scenario& sc, const specimen::Specimen& spec,
-                                          const dem::Material& m) {
+std::vector<dem::Platen> lab_test_platens(const io::Scenario& sc, const specimen::Specimen& spec) {
     const io::LabTestSpec& t = *sc.lab_test;
     const double height = spec.upper.y() - spec.lower.y();
     if (t.type == io::LabTestType::brazilian) {
@@ -95,7 +93,7 @@ std::vector<dem::Platen> lab_test_platens(const io::Scenario& sc, const specimen
         p.speed = 0.5 * t.strain_rate * height;
         p.normal_stiffness = t.platen_normal_stiffness;
         p.friction = t.platen_friction;
-        platens.push_back(make_platen(p, spec, m));
+        platens.push_back(make_platen(p, spec));
     }
     return platens;
 }
@@ -225,10 +223,10 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
     }
     const long broken_before = world->bonds().size() - world->bonds_intact();
     for (const auto& p : sc.platens)
-        world->add_platen(make_platen(p, extent, sc.materials[material]));
+        world->add_platen(make_platen(p, extent), material);
     if (sc.lab_test)
-        for (dem::Platen& p : lab_test_platens(sc, extent, sc.materials[material]))
-            world->add_platen(std::move(p));
+        for (dem::Platen& p : lab_test_platens(sc, extent))
+            world->add_platen(std::move(p), material);
 
     const dem::TimeStepEstimate crit = dem::critical_time_step(*world);
     const double limit = dem::kSafeTimeStepFraction * crit.critical;

@@ -303,10 +303,8 @@ dem::World two_minerals(double contrast, double dT, Grid grid = Grid::squares) {
     dem::Material a;
     a.name = "quartz-like";
     a.density = 2650;
-    a.contact_normal_stiffness = a.contact_tangential_stiffness = 1e8;
-    a.bond_normal_modulus = 2e9;
-    a.bond_tangential_modulus = 4.17e9;
-    a.bond_strain_threshold = 2e-3;
+    a.contact = dem::LinearSpringContact::Params{1e8, 1e8, 0.5, 0.0};
+    a.bond = dem::StrainBond::Params{2e9, 4.17e9, 2e-3};
     dem::Material b = a;
     b.name = "mica-like";
     a.thermal_expansion = 8e-6 + 0.5 * contrast;
@@ -328,7 +326,8 @@ double largest_criterion(const dem::World& w) {
         for (int q = 0; q < 2; ++q)
             c = std::max(c, (std::abs(w.bonds().normal_strain[b][q]) +
                              std::abs(w.bonds().tangential_strain[b][q])) /
-                                w.bond_params()[w.bonds().pair_params[b]].strain_threshold);
+                                w.bond_pair_params<dem::StrainBond>()[w.bonds().pair_params[b]]
+                                    .strain_threshold);
     return c;
 }
 

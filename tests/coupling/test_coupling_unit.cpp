@@ -186,7 +186,7 @@ TEST(Relaxation, ReferenceForceIsTheBondForceOfAFullyConstrainedGrowth) {
     dem::World w = grid_world(2, 1, 0.01, 5e-4, m);
     // one bond: k_b = M_n A / L0 with A = 0.01 m x 0.1 m, L0 = 2 r0; each face moves out by
     // α ΔT L_c by either model (Eq. 8: r − r0; homothety: (s − 1) L_c)
-    const double kb = m.bond_normal_modulus * 0.01 * 0.1 / 1e-3;
+    const double kb = m.bond_params<dem::StrainBond>().normal_modulus * 0.01 * 0.1 / 1e-3;
     // at the reference temperature: the round-off floor, k_b × 1e-9 × (L_c,a + L_c,b)
     EXPECT_NEAR(coupling::thermal_reference_force(w), kb * coupling::kRoundOffGrowth * 0.01,
                 1e-6 * kb * coupling::kRoundOffGrowth);

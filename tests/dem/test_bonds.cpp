@@ -90,7 +90,8 @@ TEST(Bond, RelativeRotationIsResistedByAMoment) {
     // Rotating B about the face midpoint opens one Gauss point and closes the other:
     // the two-point rule gives the moment of a linear traction, M = M_n t L³ θ / (12 L0).
     dem::Material soft_contacts = test_material(); // so that the corner contact adds no moment
-    soft_contacts.contact_normal_stiffness = soft_contacts.contact_tangential_stiffness = 1e-3;
+    auto& contact = soft_contacts.contact_params<dem::LinearSpringContact>();
+    contact.normal_stiffness = contact.tangential_stiffness = 1e-3;
     dem::World w = bonded_pair({0, 0}, soft_contacts);
     const double theta = 1e-4;
     const Vec2 mid(0.5, 1.0);
@@ -110,7 +111,8 @@ namespace {
 double moment_of_a_relative_rotation(double theta, const std::string& bond_law,
                                      dem::World* out = nullptr) {
     dem::Material soft_contacts = test_material();
-    soft_contacts.contact_normal_stiffness = soft_contacts.contact_tangential_stiffness = 1e-3;
+    auto& contact = soft_contacts.contact_params<dem::LinearSpringContact>();
+    contact.normal_stiffness = contact.tangential_stiffness = 1e-3;
     dem::World w = bonded_pair({0, 0}, soft_contacts, bond_law);
     const Vec2 mid(0.5, 1.0);
     const Vec2 rel = w.grains().position[1] - mid;
@@ -161,14 +163,15 @@ TEST(BondFailure, ChosenByTheActiveLawsCriterion) {
     dem::Bonds b;
     b.normal_strain = {{0.012, -0.001}};
     b.tangential_strain = {{0.0, 0.02}};
-    const dem::BondParams p{2e9, 2e9, 0.0115, 0.053};
+    const dem::TensionShearBond::Params p{2e9, 2e9, 0.0115, 0.053};
     const dem::BondFailure ts = dem::bond_failure<dem::TensionShearBond>(b, 0, p);
     EXPECT_EQ(ts.gauss_point, 0); // criterion 1.04 against 0.38
     EXPECT_TRUE(ts.tensile);
-    const dem::BondFailure eq3 = dem::bond_failure<dem::StrainBond>(b, 0, p);
+    const dem::StrainBond::Params one_threshold{2e9, 2e9, 0.0115};
+    const dem::BondFailure eq3 = dem::bond_failure<dem::StrainBond>(b, 0, one_threshold);
     EXPECT_EQ(eq3.gauss_point, 1); // (|ε_n| + |ε_t|)/ε_th: 1.04 against 1.83
     EXPECT_FALSE(eq3.tensile);
     // compression-dominated failure under Eq. 3 is not tensile
     b.normal_strain = {{-0.02, -0.02}};
-    EXPECT_FALSE(dem::bond_failure<dem::StrainBond>(b, 0, p).tensile);
+    EXPECT_FALSE(dem::bond_failure<dem::StrainBond>(b, 0, one_threshold).tensile);
 }

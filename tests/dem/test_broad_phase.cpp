@@ -11,8 +11,7 @@ using namespace thermodem;
 namespace {
 dem::World jostled_disc(double jitter, unsigned seed) {
     const specimen::Specimen s = specimen::build_specimen(specimen::mesh_disc(0.05, 0.005), 1e-4);
-    dem::Material m;
-    m.name = "m";
+    const dem::Material m{.name = "m"}; // (assigning the name trips GCC 12's -Wrestrict, PR 105329)
     dem::WorldConfig c;
     c.thickness = 0.01;
     c.time_step = 1e-9;

@@ -112,7 +112,7 @@ TEST(TwoGrainContact, TangentialForceCapsAtFrictionTimesNormal) {
 TEST(TwoGrainContact, UndampedElasticCollisionConservesEnergy) {
     // A moves right into B, aligned faces, no friction, no damping.
     dem::Material m = test_material();
-    m.friction_coefficient = 0.0;
+    m.contact_params<dem::LinearSpringContact>().friction = 0.0;
     dem::World w =
         make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1.001, 0}, {2.001, 0}, {2.001, 1}, {1.001, 1}},
                    {{0, 1, 2, 3}, {4, 5, 6, 7}}, r, m);

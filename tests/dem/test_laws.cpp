@@ -13,7 +13,7 @@ using namespace thermodem::dem;
 
 TEST(LinearSpringContact, NormalForceIsStiffnessTimesOverlap) {
     Vec2 spring = Vec2::Zero();
-    const ContactParams p{2e6, 1e6, 0.3, 0.0};
+    const LinearSpringContact::Params p{2e6, 1e6, 0.3, 0.0};
     const auto f =
         LinearSpringContact::evaluate<2>({Vec2(0, 1), 1e-4, Vec2::Zero(), 1.0, 1e-6}, p, spring);
     EXPECT_DOUBLE_EQ(f.normal_force, 200.0);
@@ -23,7 +23,7 @@ TEST(LinearSpringContact, NormalForceIsStiffnessTimesOverlap) {
 
 TEST(LinearSpringContact, TangentialSpringGrowsThenSlidesAtCoulombLimit) {
     Vec2 spring = Vec2::Zero();
-    const ContactParams p{2e6, 1e6, 0.3, 0.0};
+    const LinearSpringContact::Params p{2e6, 1e6, 0.3, 0.0};
     const ContactKinematics<2> k{Vec2(0, 1), 1e-4, Vec2(0.01, 0), 1.0, 1e-6};
     auto f = LinearSpringContact::evaluate<2>(k, p, spring);
     EXPECT_NEAR(f.force.x(), -1e6 * 0.01 * 1e-6, 1e-15); // -K_t v Δt after one step
@@ -35,7 +35,7 @@ TEST(LinearSpringContact, TangentialSpringGrowsThenSlidesAtCoulombLimit) {
 
 TEST(LinearSpringContact, ViscousDampingNeverPulls) {
     Vec2 spring = Vec2::Zero();
-    const ContactParams p{1e6, 1e6, 0.5, 0.5};
+    const LinearSpringContact::Params p{1e6, 1e6, 0.5, 0.5};
     // Separating fast: K δ − γ v_n < 0 must give zero force (contacts are compressive only).
     const auto f =
         LinearSpringContact::evaluate<2>({Vec2(0, 1), 1e-6, Vec2(0, 10.0), 1.0, 1e-6}, p, spring);
@@ -44,7 +44,7 @@ TEST(LinearSpringContact, ViscousDampingNeverPulls) {
 }
 
 TEST(StrainBond, TractionsAndCriterion) {
-    const BondParams p{2e9, 1e9, 0.02, 0.02};
+    const StrainBond::Params p{2e9, 1e9, 0.02};
     const BondTraction t = StrainBond::evaluate(0.01, -0.005, p);
     EXPECT_DOUBLE_EQ(t.normal, 2e7);
     EXPECT_DOUBLE_EQ(t.tangential, -5e6);
@@ -52,12 +52,12 @@ TEST(StrainBond, TractionsAndCriterion) {
 }
 
 TEST(StrainBond, CompressionBreaksLikeTension) {
-    const BondParams p{2e9, 1e9, 0.02, 0.02};
+    const StrainBond::Params p{2e9, 1e9, 0.02};
     EXPECT_DOUBLE_EQ(StrainBond::evaluate(-0.03, 0.0, p).criterion, 1.5); // Eq. 3 uses |ε_n|
 }
 
 TEST(TensionShearBond, SameTractionsCompressionNeverBreaks) {
-    const BondParams p{2e9, 1e9, 0.02, 0.05};
+    const TensionShearBond::Params p{2e9, 1e9, 0.02, 0.05};
     const BondTraction t = TensionShearBond::evaluate(0.01, -0.01, p);
     EXPECT_DOUBLE_EQ(t.normal, 2e7);
     EXPECT_DOUBLE_EQ(t.tangential, -1e7);
@@ -86,7 +86,7 @@ TEST(LocalDamping, OpposesMotionByAFractionOfTheForce) {
 }
 
 TEST(MechSysBond, ClipsCompressionAndCountsOnlyOpeningAndSliding) {
-    const BondParams p{2e9, 1e9, 0.02, 0.05};
+    const MechSysBond::Params p{2e9, 1e9, 0.02};
     const BondTraction t = MechSysBond::evaluate(0.01, -0.005, p);
     EXPECT_DOUBLE_EQ(t.normal, 2e7);
     EXPECT_DOUBLE_EQ(t.tangential, -5e6);

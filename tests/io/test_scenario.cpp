@@ -50,7 +50,9 @@ TEST(Scenario, ReadsValuesAndDefaults) {
     EXPECT_EQ(sc.steps, 10);
     EXPECT_EQ(sc.specimen.nx, 2);
     EXPECT_EQ(sc.specimen.material, "rock");
-    EXPECT_DOUBLE_EQ(sc.materials[0].contact_tangential_stiffness, 1e8); // defaults to K_n
+    EXPECT_DOUBLE_EQ(
+        sc.materials[0].contact_params<dem::LinearSpringContact>().tangential_stiffness,
+        1e8); // defaults to K_n
     EXPECT_DOUBLE_EQ(sc.local_damping, 0.7);
     EXPECT_FALSE(sc.time_step.has_value());
 }

@@ -1,13 +1,17 @@
-// Keyword tables of the interaction laws. Adding a law: write it in one header of laws/
-// (a struct with a `keyword` and a static `evaluate`), then add one line to the table in
-// law_table.cpp.
+// The interaction laws by keyword. A law is one header of laws/: a struct with a `keyword`, its
+// `Params` with `read` (from a [[material]] table) and `mix` (two materials), the bounds the
+// time step needs and a static `evaluate`; adding it to the program is one row of the table in
+// law_table.cpp (ARCHITECTURE.md, "Adding a law"). The entries below are what the world and the
+// scenario reader call; they are made from the law by contact_law_entry<Law>() and
+// bond_law_entry<Law>() and are the only code that casts LawParameters back to the law's type.
 #pragma once
 
 #include "dem/bonds.hpp"
 #include "dem/contacts.hpp"
 #include "dem/grains.hpp"
-#include "dem/laws/contact_params.hpp"
+#include "dem/laws/law_parameters.hpp"
 #include "dem/laws/strain_bond.hpp"
+#include "dem/material.hpp"
 #include "dem/platen.hpp"
 
 #include <string>
@@ -17,17 +21,34 @@ namespace thermodem::dem {
 
 struct ContactLawEntry {
     const char* keyword;
+    /// One material's Params from its [[material]] table.
+    LawParameters (*read)(ParameterSource&);
+    /// The Params of every material pair (a·n + b, mixed by the law): a std::vector<Params>.
+    LawParameters (*pair_table)(const std::vector<Material>&);
+    /// The Params of a grain of a material (its `contact`) against a platen surface.
+    LawParameters (*platen)(const LawParameters& material, const PlatenSurface&);
+    /// The platens' Params (each Platen::contact) in order: a std::vector<Params>.
+    LawParameters (*platen_table)(const std::vector<Platen>&);
+    /// Upper bound of the contact stiffness (N/m) of one Params, for the critical time step.
+    double (*stiffness_bound)(const LawParameters&);
     /// Returns the first pair over the overlap limit (contact_kernel in dem/kernels.hpp).
-    int (*contacts)(const Grains&, ContactList&, const std::vector<ContactParams>&, double dt,
+    int (*contacts)(const Grains&, ContactList&, const LawParameters& pair_table, double dt,
                     double overlap_limit);
-    void (*platens)(const Grains&, PlatenContactList&, const std::vector<Platen>&, double dt);
+    void (*platens)(const Grains&, PlatenContactList&, const std::vector<Platen>&,
+                    const LawParameters& platen_table, double dt);
 };
 
 struct BondLawEntry {
     const char* keyword;
-    void (*bonds)(const Grains&, Bonds&, const std::vector<BondParams>&,
-                  std::vector<std::uint8_t>&);
-    BondFailure (*failure)(const Bonds&, int bond, const BondParams&);
+    LawParameters (*read)(ParameterSource&);
+    LawParameters (*pair_table)(const std::vector<Material>&);
+    /// Upper bound of the moduli (Pa) of one Params, for the critical time step.
+    double (*modulus_bound)(const LawParameters&);
+    /// M_n (Pa) of one material pair of the table: the bond's normal stiffness is M_n A / L0.
+    double (*normal_modulus)(const LawParameters& pair_table, int pair);
+    void (*bonds)(const Grains&, Bonds&, const LawParameters& pair_table,
+                  std::vector<std::uint8_t>& just_broken);
+    BondFailure (*failure)(const Bonds&, int bond, const LawParameters& pair_table);
 };
 
 const std::vector<ContactLawEntry>& contact_laws();
@@ -35,5 +56,9 @@ const std::vector<BondLawEntry>& bond_laws();
 /// The entry for a keyword; throws InputError listing the known keywords otherwise.
 const ContactLawEntry& contact_law(const std::string& keyword);
 const BondLawEntry& bond_law(const std::string& keyword);
+
+/// The [[material]] keys a law's `read` looks at (found by running it on a recording source),
+/// so that a key of another law is refused by naming the law that reads it.
+std::vector<std::string> parameter_keys(LawParameters (*read)(ParameterSource&));
 
 } // namespace thermodem::dem

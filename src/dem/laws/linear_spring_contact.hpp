@@ -8,10 +8,17 @@
 //
 // δ overlap (m), n unit normal pointing toward the grain that receives +F, v relative
 // velocity of that grain at the contact point (m/s), m_eff reduced mass (kg).
+//
+// Parameters ([[material]] keys): K_n contact_normal_stiffness_N_m (> 0, required), K_t
+// contact_tangential_stiffness_N_m (> 0, default K_n), μ friction_coefficient (>= 0, default
+// 0.5), ζ contact_damping_ratio (in [0, 1], default 0). Two materials in contact: the arithmetic
+// mean of each. Against a platen: the platen's K_n, K_t where it gives them, else the grain
+// material's; the platen's μ; the material's ζ. History per pair: the spring ξ.
 #pragma once
 
 #include "common/vec.hpp"
-#include "dem/laws/contact_params.hpp"
+#include "dem/laws/law_parameters.hpp"
+#include "dem/platen.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,8 +41,44 @@ template <int D> struct ContactForce {
 struct LinearSpringContact {
     static constexpr const char* keyword = "linear_spring";
 
+    struct Params {
+        double normal_stiffness = 1e8;     ///< K_n (N/m)
+        double tangential_stiffness = 1e8; ///< K_t (N/m)
+        double friction = 0.5;             ///< μ
+        double damping_ratio = 0.0;        ///< ζ, viscous damping γ = 2ζ√(m_eff K)
+    };
+    /// What the law keeps per pair between steps (and across broad-phase rebuilds and
+    /// checkpoints): the tangential spring ξ (m).
+    template <int D> using History = Vec<D>;
+
+    static Params read(ParameterSource& s) {
+        Params p;
+        p.normal_stiffness = s.number("contact_normal_stiffness_N_m", Bounds::positive());
+        p.tangential_stiffness =
+            s.number("contact_tangential_stiffness_N_m", p.normal_stiffness, Bounds::positive());
+        p.friction = s.number("friction_coefficient", 0.5, Bounds::non_negative());
+        p.damping_ratio = s.number("contact_damping_ratio", 0.0, {0.0, 1.0, false, false});
+        return p;
+    }
+    static Params mix(const Params& a, const Params& b) {
+        return {0.5 * (a.normal_stiffness + b.normal_stiffness),
+                0.5 * (a.tangential_stiffness + b.tangential_stiffness),
+                0.5 * (a.friction + b.friction), 0.5 * (a.damping_ratio + b.damping_ratio)};
+    }
+    static Params platen(const Params& material, const PlatenSurface& surface) {
+        return {surface.normal_stiffness.value_or(material.normal_stiffness),
+                surface.tangential_stiffness.value_or(material.tangential_stiffness),
+                surface.friction, material.damping_ratio};
+    }
+    /// Upper bound of the spring stiffness (N/m), for the critical time step.
+    static double stiffness_bound(const Params& p) {
+        return std::max(p.normal_stiffness, p.tangential_stiffness);
+    }
+    /// Whether evaluate() reads the reduced mass (the kernel skips its division otherwise).
+    static bool uses_effective_mass(const Params& p) { return p.damping_ratio > 0.0; }
+
     template <int D>
-    static ContactForce<D> evaluate(const ContactKinematics<D>& k, const ContactParams& p,
+    static ContactForce<D> evaluate(const ContactKinematics<D>& k, const Params& p,
                                     Vec<D>& spring) {
         const Vec<D>& n = k.normal;
         const double vn = k.relative_velocity.dot(n);

@@ -12,9 +12,10 @@
 // test (MechSys weights the twist angle by 0). thermodem's default laws (strain_threshold,
 // tension_shear) evaluate the traction at each Gauss point instead, so that the bond also carries
 // compression and bending.
+//
+// Parameters: those of StrainBond (M_n, M_t, ε_th; the same keys, mixed the same way).
 #pragma once
 
-#include "dem/laws/contact_params.hpp"
 #include "dem/laws/strain_bond.hpp"
 
 #include <algorithm>
@@ -22,13 +23,12 @@
 
 namespace thermodem::dem {
 
-struct MechSysBond {
+struct MechSysBond : StrainBondParameters {
     static constexpr const char* keyword = "mechsys";
     /// The kernel passes both Gauss points the mean of their strains.
     static constexpr bool at_face_centre = true;
 
-    static BondTraction evaluate(double normal_strain, double tangential_strain,
-                                 const BondParams& p) {
+    static BondTraction evaluate(double normal_strain, double tangential_strain, const Params& p) {
         const double opening = std::max(normal_strain, 0.0);
         return {p.normal_modulus * opening, p.tangential_modulus * tangential_strain,
                 (opening + std::abs(tangential_strain)) / p.strain_threshold,

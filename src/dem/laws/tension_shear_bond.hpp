@@ -10,9 +10,12 @@
 // disc, which caps σc/σt (docs/validation.md). Cemented grain contacts (Potyondy and Cundall
 // 2004's parallel bond; MUSEN's "compressive breakage" off by default) fail in tension and
 // shear only; compressive strength then comes from shear failure and friction.
+//
+// Parameters: StrainBond's (M_n, M_t, ε_th) and ε_th,t bond_shear_strain_threshold (> 0,
+// default ε_th); mixed as arithmetic means.
 #pragma once
 
-#include "dem/laws/contact_params.hpp"
+#include "dem/laws/law_parameters.hpp"
 #include "dem/laws/strain_bond.hpp"
 
 #include <algorithm>
@@ -23,8 +26,30 @@ namespace thermodem::dem {
 struct TensionShearBond {
     static constexpr const char* keyword = "tension_shear";
 
-    static BondTraction evaluate(double normal_strain, double tangential_strain,
-                                 const BondParams& p) {
+    struct Params {
+        double normal_modulus = 2e9;           ///< M_n (Pa)
+        double tangential_modulus = 4.17e9;    ///< M_t (Pa)
+        double strain_threshold = 0.024;       ///< ε_th, tensile
+        double shear_strain_threshold = 0.024; ///< ε_th,t
+    };
+
+    static Params read(ParameterSource& s) {
+        const StrainBond::Params e = StrainBond::read(s);
+        return {e.normal_modulus, e.tangential_modulus, e.strain_threshold,
+                s.number("bond_shear_strain_threshold", e.strain_threshold, Bounds::positive())};
+    }
+    static Params mix(const Params& a, const Params& b) {
+        return {0.5 * (a.normal_modulus + b.normal_modulus),
+                0.5 * (a.tangential_modulus + b.tangential_modulus),
+                0.5 * (a.strain_threshold + b.strain_threshold),
+                0.5 * (a.shear_strain_threshold + b.shear_strain_threshold)};
+    }
+    static double normal_modulus(const Params& p) { return p.normal_modulus; }
+    static double modulus_bound(const Params& p) {
+        return std::max(p.normal_modulus, p.tangential_modulus);
+    }
+
+    static BondTraction evaluate(double normal_strain, double tangential_strain, const Params& p) {
         const double opening = std::max(normal_strain, 0.0) / p.strain_threshold;
         return {p.normal_modulus * normal_strain, p.tangential_modulus * tangential_strain,
                 opening + std::abs(tangential_strain) / p.shear_strain_threshold, opening};
