@@ -12,6 +12,7 @@
 #include "dem/world.hpp"
 #include "io/scenario.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -58,13 +59,39 @@ class RunObserver {
     virtual void results_written(const std::string& out_dir, bool figures);
 };
 
+/// One row of a run's history, handed to the output observers as history.csv gets it.
+struct HistoryRow {
+    const std::string& out_dir;              ///< the folder it is written in (a stage's)
+    const std::vector<std::string>& columns; ///< history.csv's header
+    const std::vector<double>& values;       ///< this row, in full precision
+    const dem::World* world;                 ///< the grains now; nullptr in a heat-only run
+    /// The value of a column by name; InputError listing the columns when there is none.
+    double operator[](std::string_view column) const;
+};
+
+/// A user's own output, fed at the run's history cadence: [output] interval_steps of a
+/// mechanical run, each thermal increment of a quasi-static coupled run, [thermal]
+/// history_interval_s of a heat-only run; in every stage of a staged run (each stage is a run
+/// folder of its own). A resumed run feeds it from the resumed state on.
+class OutputObserver {
+  public:
+    virtual ~OutputObserver() = default;
+    /// The columns of the run folder's history, before its first row (also on a resume).
+    virtual void history_opened(const std::string& out_dir,
+                                const std::vector<std::string>& columns);
+    virtual void history_row(const HistoryRow& row) = 0;
+    /// The run folder's results are written (summary.json): why the run ended.
+    virtual void run_finished(const std::string& out_dir, StopReason reason);
+};
+
 struct RunOptions {
     std::string out_dir;    ///< the run folder
     int threads = 0;        ///< OpenMP threads; 0: OpenMP's default
     bool resume = false;    ///< continue from OUT/checkpoint.h5 (same scenario bytes)
     long max_steps = 0;     ///< > 0: stop as interrupted after this DEM step (checkpoint kept)
     bool overwrite = false; ///< a fresh run may replace the results in a non-empty folder
-    RunObserver* observer = nullptr; ///< not owned; nullptr: a silent run
+    RunObserver* observer = nullptr;      ///< not owned; nullptr: a silent run
+    std::vector<OutputObserver*> outputs; ///< not owned; the user's own outputs
     /// The TOML text of a scenario given as text (Simulation::from_toml): OUT/scenario.toml.
     std::string scenario_text;
 };
@@ -110,6 +137,12 @@ class Simulation {
     /// Steps to the end and writes the results (finish). Returns the exit code: 0, or
     /// kExitInterrupted when a stop request ended it.
     int run();
+    /// Steps until `stop` returns true (asked after every `check_every` units) or the run ends
+    /// by its own rules; does not finish it (finish() then ends it as interrupted, resumable;
+    /// or step on). Returns the units done.
+    long run_until(const std::function<bool(const Simulation&)>& stop, long check_every = 1);
+    /// Adds an output observer (not owned; it must outlive the run); before start().
+    void add_output(OutputObserver& output);
     /// Ends the run where it stands: the last outputs, the final checkpoint and summary.json.
     /// A run not finished by its own rules ends as interrupted (resumable). Idempotent.
     int finish();

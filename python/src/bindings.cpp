@@ -81,9 +81,31 @@ class PythonObserver final : public RunObserver {
     app::ProgressLine line_;
 };
 
-/// A Simulation with its observer (the observer must outlive the run's use of it).
+/// A Python callable fed each history row as a dict {column: value} (the GIL taken for it;
+/// an exception it raises ends the run and reaches the caller of step/run).
+class PythonHistoryCallback final : public OutputObserver {
+  public:
+    explicit PythonHistoryCallback(py::function f) : f_(std::move(f)) {}
+    ~PythonHistoryCallback() override {
+        py::gil_scoped_acquire gil;
+        f_ = py::function();
+    }
+    void history_row(const HistoryRow& row) override {
+        py::gil_scoped_acquire gil;
+        py::dict values;
+        for (std::size_t i = 0; i < row.columns.size(); ++i)
+            values[py::str(row.columns[i])] = row.values[i];
+        f_(values);
+    }
+
+  private:
+    py::function f_;
+};
+
+/// A Simulation with its observers (they must outlive the run's use of them).
 struct PySimulation {
     std::unique_ptr<PythonObserver> observer;
+    std::vector<std::unique_ptr<PythonHistoryCallback>> outputs;
     std::optional<Simulation> sim;
 
     Simulation& get() { return *sim; }
@@ -277,6 +299,15 @@ PYBIND11_MODULE(_core, m) {
             "finish", [](PySimulation& s) { return stepping([&] { return s.get().finish(); }); },
             "writes the results where the run stands (a run not at its end: as interrupted, "
             "resumable)")
+        .def(
+            "on_history_row",
+            [](PySimulation& s, py::function f) {
+                s.outputs.push_back(std::make_unique<PythonHistoryCallback>(std::move(f)));
+                s.get().add_output(*s.outputs.back());
+            },
+            py::arg("callback"),
+            "calls callback(row) at each history row (row: dict column -> value), in every "
+            "stage; before the run starts")
         .def_property_readonly("finished", [](PySimulation& s) { return s.get().finished(); })
         .def_property_readonly(
             "stop_reason",

@@ -54,6 +54,12 @@ class Simulation:
                 break
         return self._core.finish()
 
+    def on_history_row(self, callback):
+        """Calls callback(row) at each history row as history.csv gets it (row: a dict column ->
+        value; every stage of a staged run; from the resumed state on after a resume). Add it
+        before the first step. An exception it raises ends the run and reaches the caller."""
+        self._core.on_history_row(callback)
+
     def finish(self):
         """Writes the results where the run stands (before its end: as interrupted)."""
         return self._core.finish()

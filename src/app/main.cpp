@@ -113,7 +113,13 @@ int main(int argc, char** argv) {
             return 0;
         }
         app::CliObserver observer(quiet, !no_figures);
-        RunOptions options{out_dir, threads, resume, max_steps, overwrite, &observer, {}};
+        RunOptions options;
+        options.out_dir = out_dir;
+        options.threads = threads;
+        options.resume = resume;
+        options.max_steps = max_steps;
+        options.overwrite = overwrite;
+        options.observer = &observer;
         Simulation simulation = Simulation::from_file(scenario_path, options);
         return simulation.run();
     } catch (const InputError& e) {

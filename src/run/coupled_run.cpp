@@ -289,6 +289,7 @@ class CoupledRun final : public GrainRun {
         restart_checkpoint_clock();
         log_setup();
         history_ = history_schema();
+        open_history(*out_, history_.names(), !options_.resume);
         if (options_.resume) {
             resume_from_checkpoint();
         } else {
@@ -297,7 +298,6 @@ class CoupledRun final : public GrainRun {
                                               sc_.coupling->expansion);
             world_.step(); // fills the contact lists and the forces of the reference state
             if (sc_.modulus_probe) probe_ = probe_modulus();
-            out_->history_header(history_.names());
             coupling::RelaxationResult reference_state;
             reference_state.converged = true; // built stress-free (after the probe: relaxed)
             if (borehole_) borehole_->after_increment(world_, 0, driver_.time());
@@ -596,8 +596,9 @@ class CoupledRun final : public GrainRun {
             t_max = std::max(t_max, g.temperature[i]);
         }
         const Mat2 strain = measure::affine_strain(reference_positions_, g.position);
-        out_->history_row(
-            history_.row({relax_steps, relax, s, t_mean / area, t_min, t_max, strain}));
+        write_history_row(
+            *out_, history_.row({relax_steps, relax, s, t_mean / area, t_min, t_max, strain}),
+            &world_);
     }
 
     /// Profiles, grains and lattice VTK at an output time.
@@ -931,6 +932,7 @@ class CoupledRun final : public GrainRun {
         if (borehole_ && !dynamic())
             out_->write_text("section_forces.csv", borehole_->section_csv());
         out_->finish(world_, summary(wall), borehole_.has_value());
+        outputs_finished(stop_reason_);
         log(fmt::format("done: {} increments, {} DEM steps in {:.1f} s ({:.1f} s thermal), {} "
                         "bonds broken",
                         increment_, world_.step_count(), wall, thermal_wall_,

@@ -12,6 +12,10 @@
 #include <string_view>
 #include <vector>
 
+namespace thermodem::io {
+class RunOutput;
+}
+
 namespace thermodem::run {
 
 using Clock = std::chrono::steady_clock;
@@ -44,6 +48,9 @@ class Driver {
     virtual double thermal_time() const { return std::numeric_limits<double>::quiet_NaN(); }
     virtual const std::map<std::string, std::vector<int>>* groups() const { return nullptr; }
 
+    /// An output observer for the run (before start; a staged run hands it to each stage).
+    void add_output(OutputObserver& output) { options_.outputs.push_back(&output); }
+
     bool started() const { return started_; }
     bool finished_writing() const { return finished_; }
     const RunOptions& options() const { return options_; }
@@ -72,6 +79,15 @@ class Driver {
         if (options_.observer) options_.observer->results_written(options_.out_dir, figures);
     }
     void restart_progress_clock() { last_progress_ = Clock::now(); }
+
+    /// The history's columns: history.csv's header (unless resuming: the file has it) and the
+    /// output observers' `history_opened`.
+    void open_history(io::RunOutput& out, std::vector<std::string> columns, bool write_header);
+    /// One history row: history.csv, then each output observer (with the world, if any).
+    void write_history_row(io::RunOutput& out, const std::vector<double>& values,
+                           const dem::World* world);
+    /// Each output observer's `run_finished`, once the results are written.
+    void outputs_finished(StopReason reason) const;
     /// The wall-time checkpoint interval counts from the start of the stepping.
     void restart_checkpoint_clock() { last_checkpoint_ = Clock::now(); }
 
@@ -98,6 +114,7 @@ class Driver {
     Clock::time_point last_progress_ = Clock::now();
     Clock::time_point last_checkpoint_ = Clock::now();
     long steps_at_checkpoint_ = 0;
+    std::vector<std::string> history_columns_;
 };
 
 } // namespace thermodem::run

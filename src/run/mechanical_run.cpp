@@ -233,10 +233,10 @@ class MechanicalRun final : public GrainRun {
         uniaxial_ = sc_.lab_test && sc_.lab_test->type == io::LabTestType::uniaxial_compression;
         reference_positions_ = world.grains().position;
         history_ = history_schema(world, uniaxial_);
+        open_history(*out_, history_.names(), !options_.resume);
         if (options_.resume) {
             resume();
         } else {
-            out_->history_header(history_.names());
             world.step(); // the first step fills the contact lists; record the state it starts from
             record(measure::snapshot(world));
             if (sc_.vtk_interval > 0) out_->vtk(world);
@@ -256,7 +256,7 @@ class MechanicalRun final : public GrainRun {
             const Mat2 e = measure::affine_strain(reference_positions_, world.grains().position);
             specimen = SpecimenStrain{-e(1, 1), e(0, 0)};
         }
-        out_->history_row(history_.row({s, specimen}));
+        write_history_row(*out_, history_.row({s, specimen}), &world);
         recorded_step_ = world.step_count();
         if (s.platens.size() >= 2)
             curve_.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
@@ -369,6 +369,7 @@ class MechanicalRun final : public GrainRun {
 
         const double wall = seconds_since(start_time_);
         out_->finish(world, summary(wall));
+        outputs_finished(stop_reason_);
         out_->log(fmt::format("done: {} steps in {} ({}), {} bonds broken", world.step_count(),
                               format_duration(wall), to_string(stop_reason_),
                               world.bonds().size() - world.bonds_intact()));

@@ -1,6 +1,7 @@
 // thermodem::Simulation: picks the driver of the scenario's kind and forwards to it.
 #include "thermodem/simulation.hpp"
 
+#include "io/output.hpp"
 #include "io/scenario_reader.hpp"
 #include "io/vtk_writer.hpp"
 #include "run/coupled_run.hpp"
@@ -77,6 +78,19 @@ bool RunObserver::stop_requested() {
     return false;
 }
 void RunObserver::results_written(const std::string&, bool) {}
+
+void OutputObserver::history_opened(const std::string&, const std::vector<std::string>&) {}
+void OutputObserver::run_finished(const std::string&, StopReason) {}
+
+double HistoryRow::operator[](std::string_view column) const {
+    for (std::size_t i = 0; i < columns.size(); ++i)
+        if (columns[i] == column) return values.at(i);
+    std::string known;
+    for (const std::string& c : columns)
+        known += (known.empty() ? "" : ", ") + c;
+    throw InputError(
+        fmt::format("{}: history has no column '{}'; its columns: {}", out_dir, column, known));
+}
 
 Simulation Simulation::from_file(const std::string& path, RunOptions options) {
     std::vector<io::Scenario> stages = io::load_stages(path);
@@ -158,6 +172,24 @@ int Simulation::run() {
     return finish();
 }
 
+long Simulation::run_until(const std::function<bool(const Simulation&)>& stop, long check_every) {
+    if (check_every <= 0)
+        throw InputError(fmt::format("run_until: check_every is {}; it must be >= 1", check_every));
+    start();
+    long done = 0;
+    while (!finished() && !driver_->finished_writing()) {
+        done += step(check_every);
+        if (stop(*this)) break;
+    }
+    return done;
+}
+
+void Simulation::add_output(OutputObserver& output) {
+    if (driver_->started())
+        throw RunError("add_output: the run has started; add output observers before start()");
+    driver_->add_output(output);
+}
+
 int Simulation::finish() {
     start();
     return guarded([&] { return driver_->finish(); });
@@ -199,6 +231,26 @@ namespace run {
 
 Driver::Driver(RunOptions options) : options_(std::move(options)) {
     if (options_.threads > 0) omp_set_num_threads(options_.threads);
+}
+
+void Driver::open_history(io::RunOutput& out, std::vector<std::string> columns, bool write_header) {
+    history_columns_ = std::move(columns);
+    if (write_header) out.history_header(history_columns_);
+    for (OutputObserver* o : options_.outputs)
+        o->history_opened(options_.out_dir, history_columns_);
+}
+
+void Driver::write_history_row(io::RunOutput& out, const std::vector<double>& values,
+                               const dem::World* world) {
+    out.history_row(values);
+    const HistoryRow row{options_.out_dir, history_columns_, values, world};
+    for (OutputObserver* o : options_.outputs)
+        o->history_row(row);
+}
+
+void Driver::outputs_finished(StopReason reason) const {
+    for (OutputObserver* o : options_.outputs)
+        o->run_finished(options_.out_dir, reason);
 }
 
 double seconds_since(Clock::time_point t) {

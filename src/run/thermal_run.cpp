@@ -87,7 +87,7 @@ template <class Desc> class ThermalRun final : public Driver {
                               sc_.file, options_.out_dir));
         out_->log(describe_lattice(*lat_));
         history_ = history_schema();
-        out_->history_header(history_.names());
+        open_history(*out_, history_.names(), true);
         record();
         if (vtk_steps_.count(0)) snapshot();
         restart_progress_clock();
@@ -119,6 +119,7 @@ template <class Desc> class ThermalRun final : public Driver {
         if (stop_reason_ == StopReason::running) stop_reason_ = StopReason::interrupted;
         const double wall = seconds_since(start_time_);
         out_->finish_files(summary(wall));
+        outputs_finished(stop_reason_);
         out_->log(fmt::format("done: {} steps in {:.1f} s", lat_->steps(), wall));
         tell(fmt::format("done: {} steps, results in {}", lat_->steps(), options_.out_dir));
         results_written(sc_.figures);
@@ -153,7 +154,7 @@ template <class Desc> class ThermalRun final : public Driver {
         return h;
     }
 
-    void record() { out_->history_row(history_.row(0)); }
+    void record() { write_history_row(*out_, history_.row(0), nullptr); }
 
     void snapshot() {
         const std::string name = fmt::format("temperature_{:06d}.vti", vtk_index_++);

@@ -199,3 +199,30 @@ def test_a_failed_run_refuses_to_go_on(tmp_path):
         sim.step(10)
     with pytest.raises(thermodem.RunError, match="stopped with an error"):
         sim.step(10)
+
+
+def test_history_rows_reach_a_python_callback(tmp_path):
+    """on_history_row sees each row history.csv gets, as a dict, while the run steps; an
+    exception it raises ends the run and reaches the caller."""
+    path = os.path.join(APP, "toy_ucs.toml")
+    sim = thermodem.Simulation(path, tmp_path / "rows", threads=1)
+    rows = []
+    sim.on_history_row(rows.append)
+    assert sim.run() == 0
+    history = sim.results().history
+    assert len(rows) == len(history) > 2
+    assert list(rows[0]) == list(history.dtype.names)
+    for name in ("step", "axial_stress_Pa", "bonds_intact"):
+        np.testing.assert_allclose([r[name] for r in rows], history[name], rtol=1e-8)
+
+    failing = thermodem.Simulation(path, tmp_path / "fails", threads=1)
+
+    def stop_at_the_third(row):
+        if row["step"] >= 100:
+            raise ValueError("enough")
+
+    failing.on_history_row(stop_at_the_third)
+    with pytest.raises(ValueError, match="enough"):
+        failing.run()
+    with pytest.raises(thermodem.RunError):
+        failing.step(1)
