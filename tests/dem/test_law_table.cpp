@@ -1,5 +1,6 @@
 // The law table: each law reads its own keys, mixes two materials into the world's per-pair
 // tables, and refuses parameters that belong to another law.
+#include "dem/laws/law_entry.hpp"
 #include "dem/laws/law_table.hpp"
 #include "dem/laws/tension_shear_bond.hpp"
 #include "dem/world.hpp"
@@ -11,6 +12,44 @@ using namespace thermodem;
 using namespace thermodem::testing;
 
 namespace {
+
+// The worked example of ARCHITECTURE.md ("Adding a law"), as written there: a law is this
+// struct; its table row is bond_law_entry<StrengthBond>(). Nothing else is edited.
+//
+// Strength bond (a stress criterion, as PFC's parallel bond): elastic as Eq. 2,
+//   σ_n = M_n ε_n,   τ = M_t ε_t                                            (Pa)
+// broken when the tensile stress passes σ_t or the shear stress passes the cohesion c:
+//   max(⟨σ_n⟩/σ_t, |τ|/c) > 1
+// Parameters (> 0, required): M_n bond_normal_modulus_Pa, M_t bond_tangential_modulus_Pa,
+// σ_t bond_tensile_strength_Pa, c bond_cohesion_Pa; two materials: the mean of each.
+struct StrengthBond {
+    static constexpr const char* keyword = "strength";
+    struct Params {
+        double normal_modulus, tangential_modulus, tensile_strength, cohesion;
+    };
+    static Params read(dem::ParameterSource& s) {
+        return {s.number("bond_normal_modulus_Pa", Bounds::positive()),
+                s.number("bond_tangential_modulus_Pa", Bounds::positive()),
+                s.number("bond_tensile_strength_Pa", Bounds::positive()),
+                s.number("bond_cohesion_Pa", Bounds::positive())};
+    }
+    static Params mix(const Params& a, const Params& b) {
+        return {0.5 * (a.normal_modulus + b.normal_modulus),
+                0.5 * (a.tangential_modulus + b.tangential_modulus),
+                0.5 * (a.tensile_strength + b.tensile_strength), 0.5 * (a.cohesion + b.cohesion)};
+    }
+    static double normal_modulus(const Params& p) { return p.normal_modulus; }
+    static double modulus_bound(const Params& p) {
+        return std::max(p.normal_modulus, p.tangential_modulus);
+    }
+    static dem::BondTraction evaluate(double normal_strain, double tangential_strain,
+                                      const Params& p) {
+        const double sigma = p.normal_modulus * normal_strain;
+        const double tau = p.tangential_modulus * tangential_strain;
+        const double opening = std::max(sigma, 0.0) / p.tensile_strength;
+        return {sigma, tau, std::max(opening, std::abs(tau) / p.cohesion), opening};
+    }
+};
 
 /// Two bonded unit squares of materials 0 and 1.
 dem::World two_materials(const std::vector<dem::Material>& materials,
@@ -84,4 +123,33 @@ TEST(LawTable, ParametersOfAnotherLawAreRefused) {
     m.bond = dem::TensionShearBond::Params{1e8, 5e7, 0.01, 0.02};
     EXPECT_NO_THROW(two_materials({m, m}, "tension_shear"));
     EXPECT_THROW(dem::bond_law("no_such_law"), InputError);
+}
+
+TEST(LawTable, TheWorkedExampleLawIsOneStructAndOneRow) {
+    const dem::BondLawEntry entry = dem::bond_law_entry<StrengthBond>();
+    EXPECT_EQ(dem::parameter_keys(entry.read),
+              (std::vector<std::string>{"bond_normal_modulus_Pa", "bond_tangential_modulus_Pa",
+                                        "bond_tensile_strength_Pa", "bond_cohesion_Pa"}));
+    // A = [0,1]², B above it, bonded along y = 1 (face 1 m × 0.1 m, L0 = 2r); B pulled by δ.
+    constexpr double r = 0.01, L0 = 2 * r, area = 0.1, delta = 1e-5, mn = 1e9;
+    dem::World w = make_world({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1, 2}, {0, 2}},
+                              {{0, 1, 2, 3}, {3, 2, 4, 5}}, r);
+    w.step(); // the world frame of the grains (rotations) for the kernel
+    shift(w, 1, {0, delta});
+    dem::Material m = test_material();
+    m.bond = StrengthBond::Params{mn, 5e8, 1e6, 2e6};
+    const dem::LawParameters table = entry.pair_table({m});
+    dem::Bonds bonds = w.bonds();
+    std::vector<std::uint8_t> just_broken(bonds.size(), 0);
+    entry.bonds(w.grains(), bonds, table, just_broken);
+    // σ_n = M_n δ/L0 = 0.5 MPa < σ_t: intact, pulling B back with A σ_n
+    EXPECT_EQ(just_broken[0], 0);
+    EXPECT_NEAR((bonds.force[0][0] + bonds.force[0][1]).y(), -area * mn * delta / L0,
+                1e-9 * area * mn * delta / L0);
+    EXPECT_DOUBLE_EQ(entry.normal_modulus(table, 0), mn);
+    // three times further: σ_n = 1.5 MPa > σ_t, a tensile crack
+    shift(w, 1, {0, 2 * delta});
+    entry.bonds(w.grains(), bonds, table, just_broken);
+    EXPECT_EQ(just_broken[0], 1);
+    EXPECT_TRUE(entry.failure(bonds, 0, table).tensile);
 }
