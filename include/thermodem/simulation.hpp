@@ -59,8 +59,14 @@ class RunObserver {
     virtual void results_written(const std::string& out_dir, bool figures);
 };
 
-/// One row of a run's history, handed to the output observers as history.csv gets it.
+/// One row of a run's history, handed to the output observers as history.csv gets it; valid
+/// during the call only (copy the values to keep them).
 struct HistoryRow {
+    HistoryRow(const std::string& dir, const std::vector<std::string>& names,
+               const std::vector<double>& row, const dem::World* grains)
+        : out_dir(dir), columns(names), values(row), world(grains) {}
+    HistoryRow(const HistoryRow&) = delete;
+
     const std::string& out_dir;              ///< the folder it is written in (a stage's)
     const std::vector<std::string>& columns; ///< history.csv's header
     const std::vector<double>& values;       ///< this row, in full precision
@@ -69,10 +75,11 @@ struct HistoryRow {
     double operator[](std::string_view column) const;
 };
 
-/// A user's own output, fed at the run's history cadence: [output] interval_steps of a
-/// mechanical run, each thermal increment of a quasi-static coupled run, [thermal]
-/// history_interval_s of a heat-only run; in every stage of a staged run (each stage is a run
-/// folder of its own). A resumed run feeds it from the resumed state on.
+/// A user's own output, fed at the run's history cadence: [run] output_interval_steps of a
+/// mechanical or dynamic coupled run, each thermal increment of a quasi-static coupled run,
+/// [thermal] history_interval_s of a heat-only run; in every stage of a staged run (each stage
+/// is a run folder of its own). A resumed run feeds it from the resumed state on. It must not
+/// step the Simulation that calls it.
 class OutputObserver {
   public:
     virtual ~OutputObserver() = default;

@@ -302,12 +302,14 @@ PYBIND11_MODULE(_core, m) {
         .def(
             "on_history_row",
             [](PySimulation& s, py::function f) {
-                s.outputs.push_back(std::make_unique<PythonHistoryCallback>(std::move(f)));
-                s.get().add_output(*s.outputs.back());
+                auto output = std::make_unique<PythonHistoryCallback>(std::move(f));
+                s.get().add_output(*output); // refused once the run has started
+                s.outputs.push_back(std::move(output));
             },
             py::arg("callback"),
             "calls callback(row) at each history row (row: dict column -> value), in every "
-            "stage; before the run starts")
+            "stage; before the run starts (a step or an array view starts it); the callback "
+            "must not step the simulation")
         .def_property_readonly("finished", [](PySimulation& s) { return s.get().finished(); })
         .def_property_readonly(
             "stop_reason",

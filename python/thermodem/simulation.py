@@ -57,7 +57,9 @@ class Simulation:
     def on_history_row(self, callback):
         """Calls callback(row) at each history row as history.csv gets it (row: a dict column ->
         value; every stage of a staged run; from the resumed state on after a resume). Add it
-        before the first step. An exception it raises ends the run and reaches the caller."""
+        before the run starts (the first step, or reading an array view such as `positions`,
+        starts it); it must not step this simulation. An exception it raises ends the run and
+        reaches the caller."""
         self._core.on_history_row(callback)
 
     def finish(self):

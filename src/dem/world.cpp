@@ -17,9 +17,9 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
       bond_law_(&dem::bond_law(config.bond_law)), broad_phase_(0.0), guard_(config.guard) {
     if (materials_.empty()) throw InputError("no material defined");
     const int nm = static_cast<int>(materials_.size());
+    check_law_parameters();
     contact_pairs_ = contact_law_->pair_table(materials_);
     bond_pairs_ = bond_law_->pair_table(materials_);
-    platen_params_ = contact_law_->platen_table(platens_);
 
     const int n = static_cast<int>(spec.grains.size());
     const double t = config_.thickness;
@@ -136,12 +136,29 @@ void World::displace(const std::vector<int>& grains, const Vec2& displacement) {
         grains_.position[g] += displacement;
 }
 
+void World::check_law_parameters() const {
+    for (const Material& m : materials_) {
+        const auto law_of = [&](auto check, const char* kind, const char* law) {
+            try {
+                check();
+            } catch (const std::logic_error&) {
+                throw InputError(fmt::format(
+                    "material '{}': its {} parameters are not those of the {} law \"{}\" (a "
+                    "material is read for the laws of its scenario's [mechanics]; read the "
+                    "scenario again after changing them)",
+                    m.name, kind, kind, law));
+            }
+        };
+        law_of([&] { contact_law_->stiffness_bound(m.contact); }, "contact", contact_law_->keyword);
+        law_of([&] { bond_law_->modulus_bound(m.bond); }, "bond", bond_law_->keyword);
+    }
+}
+
 int World::add_platen(Platen platen, int material) {
     platen.normal.normalize();
     platen.start_point = platen.point;
     platen.contact = contact_law_->platen(materials_.at(material).contact, platen.surface);
     platens_.push_back(std::move(platen));
-    platen_params_ = contact_law_->platen_table(platens_);
     contacts_dirty_ = true;
     return static_cast<int>(platens_.size()) - 1;
 }
@@ -171,6 +188,8 @@ void World::step() {
         grains_, contacts_, contact_pairs_, config_.time_step,
         guarded ? guard.max_overlap : std::numeric_limits<double>::infinity());
     bond_law_->bonds(grains_, bonds_, bond_pairs_, just_broken_);
+    // the platens' Params as they are now (platens() may have changed them since)
+    platen_params_ = contact_law_->platen_table(platens_);
     contact_law_->platens(grains_, platen_contacts_, platens_, platen_params_, config_.time_step);
     gather_and_integrate();
     move_platens();

@@ -64,7 +64,8 @@ class World {
     /// velocities, the others become free (mask 0: a free grain).
     void set_prescription(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
     /// Adds a platen: the contact law makes its Params from the platen's surface and the
-    /// given material (its index), stored in Platen::contact.
+    /// given material (its index), stored in Platen::contact (what the steps use; `surface`
+    /// is read here only).
     int add_platen(Platen platen, int material = 0);
     void set_time_step(double dt) { config_.time_step = dt; }
     /// Moves the given grains rigidly (a quasi-static boundary displacement); the broad phase
@@ -139,6 +140,8 @@ class World {
     void record_breakage();
     void build_gather_lists();
     int contact_pair_params(int a, int b) const;
+    /// InputError naming a material whose Params are not those of the world's laws.
+    void check_law_parameters() const;
 
     WorldConfig config_;
     std::vector<Material> materials_;
@@ -146,7 +149,7 @@ class World {
     const BondLawEntry* bond_law_;
     LawParameters contact_pairs_; ///< the contact law's Params per material pair (a·n + b)
     LawParameters bond_pairs_;    ///< the bond law's Params per material pair
-    LawParameters platen_params_; ///< the contact law's Params per platen (their `contact`)
+    LawParameters platen_params_; ///< the platens' `contact` Params, gathered each step
 
     Grains grains_;
     Bonds bonds_;

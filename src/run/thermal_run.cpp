@@ -108,20 +108,38 @@ template <class Desc> class ThermalRun final : public Driver {
                 show_progress(line, static_cast<double>(s) / steps_);
                 out_->log(line);
             }
-            if (s >= steps_) stop_reason_ = StopReason::end_time;
+            if (s >= steps_)
+                stop_reason_ = StopReason::end_time;
+            else if (stop_requested(0))
+                stop_reason_ = StopReason::interrupted; // Ctrl-C
         }
         return done;
     }
 
+    /// The results where the run stands. An interrupted heat-only run (a stop request, or
+    /// finished before its end time) keeps its outputs so far with its last state recorded;
+    /// it has no checkpoint: it is run again from the start.
     int finish() override {
-        if (finished_) return 0;
+        const bool interrupted =
+            stop_reason_ == StopReason::running || stop_reason_ == StopReason::interrupted;
+        if (finished_) return interrupted ? kExitInterrupted : 0;
         finished_ = true;
-        if (stop_reason_ == StopReason::running) stop_reason_ = StopReason::interrupted;
+        if (interrupted) {
+            stop_reason_ = StopReason::interrupted;
+            const long s = lat_->steps();
+            if (s % history_every_ != 0) record(); // the state it stopped in
+        }
         const double wall = seconds_since(start_time_);
         out_->finish_files(summary(wall));
         outputs_finished(stop_reason_);
         out_->log(fmt::format("done: {} steps in {:.1f} s", lat_->steps(), wall));
         tell(fmt::format("done: {} steps, results in {}", lat_->steps(), options_.out_dir));
+        if (interrupted) {
+            tell(fmt::format("interrupted at lattice step {} of {}: the outputs so far are in {}",
+                             lat_->steps(), steps_, options_.out_dir),
+                 MessageLevel::stop);
+            return kExitInterrupted;
+        }
         results_written(sc_.figures);
         return 0;
     }
@@ -181,6 +199,7 @@ template <class Desc> class ThermalRun final : public Driver {
             {"tau_min", lat_->min_tau()},
             {"tau_max", lat_->max_tau()},
             {"steps", lat_->steps()},
+            {"stop_reason", to_string(stop_reason_)},
             {"simulated_time_s", lat_->time()},
             {"wall_time_s", wall},
             {"threads", omp_get_max_threads()},

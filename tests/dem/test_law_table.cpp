@@ -117,12 +117,35 @@ TEST(LawTable, PlatenTakesItsSurfaceAndTheMaterialsRest) {
 
 TEST(LawTable, ParametersOfAnotherLawAreRefused) {
     // a material read for strain_threshold handed to a tension_shear world
-    EXPECT_THROW(two_materials({test_material(), test_material()}, "tension_shear"),
-                 std::logic_error);
+    try {
+        two_materials({test_material(), test_material()}, "tension_shear");
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("material 'test': its bond parameters are not those "
+                                             "of the bond law \"tension_shear\""),
+                  std::string::npos)
+            << e.what();
+    }
     dem::Material m = test_material();
     m.bond = dem::TensionShearBond::Params{1e8, 5e7, 0.01, 0.02};
     EXPECT_NO_THROW(two_materials({m, m}, "tension_shear"));
     EXPECT_THROW(dem::bond_law("no_such_law"), InputError);
+}
+
+TEST(LawTable, APlatenChangedAfterItWasAddedActsAsChanged) {
+    // both grains 1e-4 into a platen below them: F_n = K_n δ with the platen's K_n of now
+    dem::World w = two_materials({test_material(), test_material()});
+    dem::Platen p;
+    p.normal = {0, 1};
+    p.point = {0, 1e-4}; // the grains' rims reach down to y = 0
+    p.surface.normal_stiffness = 1e6;
+    w.add_platen(p, 0);
+    w.step();
+    const double before = w.platens()[0].reaction.y();
+    w.platens()[0].contact.get<dem::LinearSpringContact::Params>().normal_stiffness = 2e6;
+    w.step();
+    EXPECT_LT(before, 0.0);
+    EXPECT_NEAR(w.platens()[0].reaction.y(), 2.0 * before, 1e-6 * std::abs(before));
 }
 
 TEST(LawTable, TheWorkedExampleLawIsOneStructAndOneRow) {

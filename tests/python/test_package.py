@@ -213,7 +213,7 @@ def test_history_rows_reach_a_python_callback(tmp_path):
     assert len(rows) == len(history) > 2
     assert list(rows[0]) == list(history.dtype.names)
     for name in ("step", "axial_stress_Pa", "bonds_intact"):
-        np.testing.assert_allclose([r[name] for r in rows], history[name], rtol=1e-8)
+        np.testing.assert_array_equal([r[name] for r in rows], history[name])  # round-trip
 
     failing = thermodem.Simulation(path, tmp_path / "fails", threads=1)
 
@@ -226,3 +226,24 @@ def test_history_rows_reach_a_python_callback(tmp_path):
         failing.run()
     with pytest.raises(thermodem.RunError):
         failing.step(1)
+
+
+def test_ctrl_c_stops_a_heat_only_run(tmp_path):
+    """A heat-only run answers a stop request too: KeyboardInterrupt, its outputs so far with
+    the state it stopped in as the last history row, exit code 4."""
+    sc = thermodem.Scenario.from_file(os.path.join(ROOT, "examples", "heat_fixed_temperature.toml"))
+    sc["thermal.end_time_s"] = 1e12  # far more lattice steps than the test waits for
+    sc["thermal.output_times_s"] = [0.0]
+    sim = thermodem.Simulation(sc, tmp_path / "heat", threads=1)
+    sim.step(1)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(10**12)
+    timer.join()
+    assert sim.stop_reason == "interrupted"
+    assert sim.finish() == 4
+    run = sim.results()
+    assert run.summary["stop_reason"] == "interrupted"
+    last = run.history["step"][-1]
+    assert 1 < last < 10**12 and run.history["step"][-2] < last

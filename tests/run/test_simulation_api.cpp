@@ -113,9 +113,8 @@ TEST(OutputObserver, SeesEveryHistoryRowWithTheWorld) {
         ASSERT_LT(n, recorder.rows.size());
         const std::vector<std::string> cells = split(line);
         ASSERT_EQ(cells.size(), recorder.rows[n].size());
-        for (std::size_t c = 0; c < cells.size(); ++c) // the file's 9 significant digits
-            EXPECT_NEAR(std::stod(cells[c]), recorder.rows[n][c],
-                        1e-8 * std::abs(recorder.rows[n][c]) + 1e-300)
+        for (std::size_t c = 0; c < cells.size(); ++c) // the file round-trips the doubles
+            EXPECT_EQ(std::stod(cells[c]), recorder.rows[n][c])
                 << recorder.columns[c] << " row " << n;
     }
     EXPECT_EQ(n, recorder.rows.size());
