@@ -75,7 +75,19 @@ struct HistoryRow {
     double operator[](std::string_view column) const;
 };
 
-/// A user's own output, fed at the run's history cadence: [run] output_interval_steps of a
+/// A snapshot time of a run: when it writes its VTK series ([output] vtk_interval_steps of a
+/// mechanical run and its last state; a coupled or heat-only run's output_times_s). Valid during
+/// the call only.
+struct SnapshotEvent {
+    const std::string& out_dir; ///< the folder (a stage's)
+    double time;                ///< (s): the DEM clock, a coupled run's thermal time, the lattice's
+    const dem::World* world;    ///< the grains now; nullptr in a heat-only run
+};
+
+/// An output of a run. The run's own files are outputs too: history.csv is the first observer
+/// of every run's rows and the VTK series the first of its snapshots (run/run_files.hpp); the
+/// user's come after them, in the order added. A user's output is fed at the run's history
+/// cadence: [run] output_interval_steps of a
 /// mechanical or dynamic coupled run, each thermal increment of a quasi-static coupled run,
 /// [thermal] history_interval_s of a heat-only run; in every stage of a staged run (each stage
 /// is a run folder of its own). A resumed run feeds it from the resumed state on. It must not
@@ -86,9 +98,22 @@ class OutputObserver {
     /// The columns of the run folder's history, before its first row (also on a resume).
     virtual void history_opened(const std::string& out_dir,
                                 const std::vector<std::string>& columns);
-    virtual void history_row(const HistoryRow& row) = 0;
+    virtual void history_row(const HistoryRow& row);
+    /// At each snapshot time (after the run's own VTK files of it are written).
+    virtual void snapshot(const SnapshotEvent& event);
     /// The run folder's results are written (summary.json): why the run ended.
     virtual void run_finished(const std::string& out_dir, StopReason reason);
+};
+
+/// When a run writes its checkpoint (besides its end and a stop request). The default is the
+/// scenario's [checkpoint] (interval_steps DEM steps, interval_wall_s seconds of wall time).
+class CheckpointPolicy {
+  public:
+    virtual ~CheckpointPolicy() = default;
+    /// Asked after every DEM step of mechanical and dynamic coupled runs (a quasi-static
+    /// coupled run checkpoints after every increment): the DEM steps and wall seconds since the
+    /// last checkpoint.
+    virtual bool due(long steps_since, double wall_seconds_since) = 0;
 };
 
 struct RunOptions {
@@ -97,8 +122,9 @@ struct RunOptions {
     bool resume = false;    ///< continue from OUT/checkpoint.h5 (same scenario bytes)
     long max_steps = 0;     ///< > 0: stop as interrupted after this DEM step (checkpoint kept)
     bool overwrite = false; ///< a fresh run may replace the results in a non-empty folder
-    RunObserver* observer = nullptr;      ///< not owned; nullptr: a silent run
-    std::vector<OutputObserver*> outputs; ///< not owned; the user's own outputs
+    RunObserver* observer = nullptr;               ///< not owned; nullptr: a silent run
+    std::vector<OutputObserver*> outputs;          ///< not owned; the user's own outputs
+    CheckpointPolicy* checkpoint_policy = nullptr; ///< not owned; nullptr: [checkpoint]
     /// The TOML text of a scenario given as text (Simulation::from_toml): OUT/scenario.toml.
     std::string scenario_text;
 };

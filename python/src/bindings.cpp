@@ -81,31 +81,39 @@ class PythonObserver final : public RunObserver {
     app::ProgressLine line_;
 };
 
-/// A Python callable fed each history row as a dict {column: value} (the GIL taken for it;
-/// an exception it raises ends the run and reaches the caller of step/run).
-class PythonHistoryCallback final : public OutputObserver {
+/// A Python callable fed each history row as a dict {column: value} (`rows`) or the time of
+/// each snapshot (not `rows`); the GIL taken for it; an exception it raises ends the run and
+/// reaches the caller of step/run.
+class PythonOutput final : public OutputObserver {
   public:
-    explicit PythonHistoryCallback(py::function f) : f_(std::move(f)) {}
-    ~PythonHistoryCallback() override {
+    PythonOutput(py::function f, bool rows) : f_(std::move(f)), rows_(rows) {}
+    ~PythonOutput() override {
         py::gil_scoped_acquire gil;
         f_ = py::function();
     }
     void history_row(const HistoryRow& row) override {
+        if (!rows_) return;
         py::gil_scoped_acquire gil;
         py::dict values;
         for (std::size_t i = 0; i < row.columns.size(); ++i)
             values[py::str(row.columns[i])] = row.values[i];
         f_(values);
     }
+    void snapshot(const SnapshotEvent& event) override {
+        if (rows_) return;
+        py::gil_scoped_acquire gil;
+        f_(event.time);
+    }
 
   private:
     py::function f_;
+    bool rows_;
 };
 
 /// A Simulation with its observers (they must outlive the run's use of them).
 struct PySimulation {
     std::unique_ptr<PythonObserver> observer;
-    std::vector<std::unique_ptr<PythonHistoryCallback>> outputs;
+    std::vector<std::unique_ptr<PythonOutput>> outputs;
     std::optional<Simulation> sim;
 
     Simulation& get() { return *sim; }
@@ -302,7 +310,7 @@ PYBIND11_MODULE(_core, m) {
         .def(
             "on_history_row",
             [](PySimulation& s, py::function f) {
-                auto output = std::make_unique<PythonHistoryCallback>(std::move(f));
+                auto output = std::make_unique<PythonOutput>(std::move(f), true);
                 s.get().add_output(*output); // refused once the run has started
                 s.outputs.push_back(std::move(output));
             },
@@ -310,6 +318,16 @@ PYBIND11_MODULE(_core, m) {
             "calls callback(row) at each history row (row: dict column -> value), in every "
             "stage; before the run starts (a step or an array view starts it); the callback "
             "must not step the simulation")
+        .def(
+            "on_snapshot",
+            [](PySimulation& s, py::function f) {
+                auto output = std::make_unique<PythonOutput>(std::move(f), false);
+                s.get().add_output(*output);
+                s.outputs.push_back(std::move(output));
+            },
+            py::arg("callback"),
+            "calls callback(time_s) at each snapshot time (after the run's VTK files of it), in "
+            "every stage; before the run starts; the callback may read the views, not step")
         .def_property_readonly("finished", [](PySimulation& s) { return s.get().finished(); })
         .def_property_readonly(
             "stop_reason",

@@ -62,6 +62,13 @@ class Simulation:
         reaches the caller."""
         self._core.on_history_row(callback)
 
+    def on_snapshot(self, callback):
+        """Calls callback(time_s) at each snapshot time, when the run writes its VTK series
+        (time_s: the DEM clock, a coupled run's thermal time, a heat-only run's lattice time),
+        after those files are written; the callback may read the array views (your own
+        snapshot format) but must not step. Add it before the run starts."""
+        self._core.on_snapshot(callback)
+
     def finish(self):
         """Writes the results where the run stands (before its end: as interrupted)."""
         return self._core.finish()

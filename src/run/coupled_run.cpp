@@ -289,7 +289,8 @@ class CoupledRun final : public GrainRun {
         restart_checkpoint_clock();
         log_setup();
         history_ = history_schema();
-        open_history(*out_, history_.names(), !options_.resume);
+        open_outputs(*out_, history_.names(), options_.resume,
+                     [this](const SnapshotEvent&) { write_snapshot_files(); });
         if (options_.resume) {
             resume_from_checkpoint();
         } else {
@@ -597,12 +598,14 @@ class CoupledRun final : public GrainRun {
         }
         const Mat2 strain = measure::affine_strain(reference_positions_, g.position);
         write_history_row(
-            *out_, history_.row({relax_steps, relax, s, t_mean / area, t_min, t_max, strain}),
-            &world_);
+            history_.row({relax_steps, relax, s, t_mean / area, t_min, t_max, strain}), &world_);
     }
 
+    /// An output time: the run's own files of it, then the user's outputs.
+    void output_snapshot() { write_snapshot(driver_.time(), &world_); }
+
     /// Profiles, grains and lattice VTK at an output time.
-    void output_snapshot() {
+    void write_snapshot_files() {
         profiles_.add(driver_.time(), fourier(driver_.time()), world_, driver_.lattice());
         out_->vtk(world_, driver_.time());
         if (const Lattice2D* lat = driver_.lattice())

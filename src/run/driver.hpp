@@ -6,8 +6,10 @@
 #include "thermodem/simulation.hpp"
 
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -80,22 +82,28 @@ class Driver {
     }
     void restart_progress_clock() { last_progress_ = Clock::now(); }
 
-    /// The history's columns: history.csv's header (unless resuming: the file has it) and the
-    /// output observers' `history_opened`.
-    void open_history(io::RunOutput& out, std::vector<std::string> columns, bool write_header);
-    /// One history row: history.csv, then each output observer (with the world, if any).
-    void write_history_row(io::RunOutput& out, const std::vector<double>& values,
-                           const dem::World* world);
-    /// Each output observer's `run_finished`, once the results are written.
+    /// The run's outputs: its own files first (history.csv into `out`, unless resuming: the
+    /// file has its header; the snapshot files by `write_snapshot`), then the user's. Then the
+    /// history's columns go to each (`history_opened`).
+    void open_outputs(io::RunOutput& out, std::vector<std::string> columns, bool resuming,
+                      std::function<void(const SnapshotEvent&)> write_snapshot);
+    /// One history row to each output (with the world, if any).
+    void write_history_row(const std::vector<double>& values, const dem::World* world);
+    /// A snapshot time: each output's `snapshot` (the run's own files first).
+    void write_snapshot(double time, const dem::World* world);
+    /// Each output's `run_finished`, once the results are written.
     void outputs_finished(StopReason reason) const;
     /// The wall-time checkpoint interval counts from the start of the stepping.
     void restart_checkpoint_clock() { last_checkpoint_ = Clock::now(); }
 
     /// The [checkpoint] cadence of every run: due when `interval_steps` DEM steps or
     /// `interval_wall_s` seconds of wall time have passed since the last checkpoint.
+    /// RunOptions::checkpoint_policy replaces it.
     bool checkpoint_due(const io::Scenario& sc, long dem_steps) const {
-        return (sc.checkpoint_interval_steps > 0 &&
-                dem_steps - steps_at_checkpoint_ >= sc.checkpoint_interval_steps) ||
+        const long steps = dem_steps - steps_at_checkpoint_;
+        if (options_.checkpoint_policy)
+            return options_.checkpoint_policy->due(steps, seconds_since(last_checkpoint_));
+        return (sc.checkpoint_interval_steps > 0 && steps >= sc.checkpoint_interval_steps) ||
                (sc.checkpoint_interval_wall > 0 &&
                 seconds_since(last_checkpoint_) >= sc.checkpoint_interval_wall);
     }
@@ -115,6 +123,8 @@ class Driver {
     Clock::time_point last_checkpoint_ = Clock::now();
     long steps_at_checkpoint_ = 0;
     std::vector<std::string> history_columns_;
+    std::vector<std::unique_ptr<OutputObserver>> run_files_; ///< history.csv, snapshot files
+    std::vector<OutputObserver*> outputs_;                   ///< run_files_, then the user's
 };
 
 } // namespace thermodem::run

@@ -233,13 +233,14 @@ class MechanicalRun final : public GrainRun {
         uniaxial_ = sc_.lab_test && sc_.lab_test->type == io::LabTestType::uniaxial_compression;
         reference_positions_ = world.grains().position;
         history_ = history_schema(world, uniaxial_);
-        open_history(*out_, history_.names(), !options_.resume);
+        open_outputs(*out_, history_.names(), options_.resume,
+                     [this](const SnapshotEvent&) { out_->vtk(world_()); });
         if (options_.resume) {
             resume();
         } else {
             world.step(); // the first step fills the contact lists; record the state it starts from
             record(measure::snapshot(world));
-            if (sc_.vtk_interval > 0) out_->vtk(world);
+            if (sc_.vtk_interval > 0) write_snapshot(world.time(), &world);
         }
         done_ = world.step_count();
         first_step_ = done_ + 1; // of this process (a resumed run counts from here)
@@ -256,7 +257,7 @@ class MechanicalRun final : public GrainRun {
             const Mat2 e = measure::affine_strain(reference_positions_, world.grains().position);
             specimen = SpecimenStrain{-e(1, 1), e(0, 0)};
         }
-        write_history_row(*out_, history_.row({s, specimen}), &world);
+        write_history_row(history_.row({s, specimen}), &world);
         recorded_step_ = world.step_count();
         if (s.platens.size() >= 2)
             curve_.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
@@ -332,7 +333,8 @@ class MechanicalRun final : public GrainRun {
             if (sc_.stop_at_axial_strain && s.axial_strain >= *sc_.stop_at_axial_strain)
                 stop_reason_ = StopReason::axial_strain;
         }
-        if (sc_.vtk_interval > 0 && step % sc_.vtk_interval == 0) out_->vtk(world);
+        if (sc_.vtk_interval > 0 && step % sc_.vtk_interval == 0)
+            write_snapshot(world.time(), &world);
         // a stop rule met on this very step ends the run as finished, not interrupted
         if (stop_reason_ == StopReason::running && stop_requested(step))
             stop_reason_ = StopReason::interrupted;
@@ -363,7 +365,7 @@ class MechanicalRun final : public GrainRun {
         // The last state; a [test] always keeps it, for its damage-pattern figure.
         if (!finished_before_ && ((sc_.vtk_interval > 0 && done_ % sc_.vtk_interval != 0) ||
                                   (sc_.lab_test && sc_.vtk_interval == 0)))
-            out_->vtk(world);
+            write_snapshot(world.time(), &world);
         if (!interrupted && !finished_before_)
             save_checkpoint(true); // a later run may start from it
 

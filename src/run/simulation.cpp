@@ -80,6 +80,8 @@ bool RunObserver::stop_requested() {
 void RunObserver::results_written(const std::string&, bool) {}
 
 void OutputObserver::history_opened(const std::string&, const std::vector<std::string>&) {}
+void OutputObserver::history_row(const HistoryRow&) {}
+void OutputObserver::snapshot(const SnapshotEvent&) {}
 void OutputObserver::run_finished(const std::string&, StopReason) {}
 
 double HistoryRow::operator[](std::string_view column) const {
@@ -233,23 +235,63 @@ Driver::Driver(RunOptions options) : options_(std::move(options)) {
     if (options_.threads > 0) omp_set_num_threads(options_.threads);
 }
 
-void Driver::open_history(io::RunOutput& out, std::vector<std::string> columns, bool write_header) {
+namespace {
+
+/// history.csv: the first output of every run's rows.
+class HistoryFile final : public OutputObserver {
+  public:
+    HistoryFile(io::RunOutput& out, bool resuming) : out_(out), resuming_(resuming) {}
+    void history_opened(const std::string&, const std::vector<std::string>& columns) override {
+        if (!resuming_) out_.history_header(columns); // a resumed file has its header
+    }
+    void history_row(const HistoryRow& row) override { out_.history_row(row.values); }
+
+  private:
+    io::RunOutput& out_;
+    bool resuming_;
+};
+
+/// The run's own snapshot files (VTK series; a coupled run's profiles and lattice images).
+class SnapshotFiles final : public OutputObserver {
+  public:
+    explicit SnapshotFiles(std::function<void(const SnapshotEvent&)> write)
+        : write_(std::move(write)) {}
+    void snapshot(const SnapshotEvent& event) override { write_(event); }
+
+  private:
+    std::function<void(const SnapshotEvent&)> write_;
+};
+
+} // namespace
+
+void Driver::open_outputs(io::RunOutput& out, std::vector<std::string> columns, bool resuming,
+                          std::function<void(const SnapshotEvent&)> write_snapshot) {
+    run_files_.clear();
+    run_files_.push_back(std::make_unique<HistoryFile>(out, resuming));
+    run_files_.push_back(std::make_unique<SnapshotFiles>(std::move(write_snapshot)));
+    outputs_.clear();
+    for (const auto& f : run_files_)
+        outputs_.push_back(f.get());
+    outputs_.insert(outputs_.end(), options_.outputs.begin(), options_.outputs.end());
     history_columns_ = std::move(columns);
-    if (write_header) out.history_header(history_columns_);
-    for (OutputObserver* o : options_.outputs)
+    for (OutputObserver* o : outputs_)
         o->history_opened(options_.out_dir, history_columns_);
 }
 
-void Driver::write_history_row(io::RunOutput& out, const std::vector<double>& values,
-                               const dem::World* world) {
-    out.history_row(values);
+void Driver::write_history_row(const std::vector<double>& values, const dem::World* world) {
     const HistoryRow row{options_.out_dir, history_columns_, values, world};
-    for (OutputObserver* o : options_.outputs)
+    for (OutputObserver* o : outputs_)
         o->history_row(row);
 }
 
+void Driver::write_snapshot(double time, const dem::World* world) {
+    const SnapshotEvent event{options_.out_dir, time, world};
+    for (OutputObserver* o : outputs_)
+        o->snapshot(event);
+}
+
 void Driver::outputs_finished(StopReason reason) const {
-    for (OutputObserver* o : options_.outputs)
+    for (OutputObserver* o : outputs_)
         o->run_finished(options_.out_dir, reason);
 }
 

@@ -87,7 +87,8 @@ template <class Desc> class ThermalRun final : public Driver {
                               sc_.file, options_.out_dir));
         out_->log(describe_lattice(*lat_));
         history_ = history_schema();
-        open_history(*out_, history_.names(), true);
+        open_outputs(*out_, history_.names(), false,
+                     [this](const SnapshotEvent&) { write_snapshot_files(); });
         record();
         if (vtk_steps_.count(0)) snapshot();
         restart_progress_clock();
@@ -172,9 +173,12 @@ template <class Desc> class ThermalRun final : public Driver {
         return h;
     }
 
-    void record() { write_history_row(*out_, history_.row(0), nullptr); }
+    void record() { write_history_row(history_.row(0), nullptr); }
 
-    void snapshot() {
+    void snapshot() { write_snapshot(lat_->time(), nullptr); }
+
+    /// temperature_NNNNNN.vti, listed in series.pvd.
+    void write_snapshot_files() {
         const std::string name = fmt::format("temperature_{:06d}.vti", vtk_index_++);
         io::write_temperature_vti((std::filesystem::path(options_.out_dir) / name).string(),
                                   lat_->cells(), lat_->centre(0), lat_->spacing(),

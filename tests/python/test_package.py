@@ -247,3 +247,20 @@ def test_ctrl_c_stops_a_heat_only_run(tmp_path):
     assert run.summary["stop_reason"] == "interrupted"
     last = run.history["step"][-1]
     assert 1 < last < 10**12 and run.history["step"][-2] < last
+
+
+def test_snapshots_reach_a_python_callback(tmp_path):
+    """on_snapshot is called once per VTK snapshot of the series, at its time, and may read
+    the views then (the positions at that time)."""
+    sc = thermodem.Scenario.from_file(os.path.join(APP, "toy_ucs.toml"))
+    sc["run.vtk_interval_steps"] = 200
+    sim = thermodem.Simulation(sc, tmp_path / "snap", threads=1)
+    seen = []
+    sim.on_snapshot(lambda t: seen.append((t, sim.step_count, float(sim.positions[:, 1].mean()))))
+    assert sim.run() == 0
+    import xml.etree.ElementTree as ET
+    grains = [float(d.get("timestep")) for d in ET.parse(tmp_path / "snap" / "series.pvd").iter("DataSet")
+              if d.get("file").startswith("grains_")]
+    assert len(seen) == len(grains) > 2
+    np.testing.assert_allclose([t for t, _, _ in seen], grains, rtol=1e-9)
+    assert [n for _, n, _ in seen][1:3] == [200, 400]

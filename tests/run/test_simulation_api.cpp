@@ -19,6 +19,7 @@ const char* kGridScenario = R"(
 [run]
 steps = 200
 output_interval_steps = 20
+vtk_interval_steps = 50
 thickness_m = 0.1
 [specimen]
 type = "square_grid"
@@ -69,6 +70,10 @@ class Recorder final : public OutputObserver {
         had_world = had_world && row.world != nullptr;
         if (row.world) world_steps.push_back(row.world->step_count());
     }
+    void snapshot(const SnapshotEvent& e) override {
+        snapshot_times.push_back(e.time);
+        snapshot_files.push_back(fs::exists(fs::path(e.out_dir) / "series.pvd"));
+    }
     void run_finished(const std::string&, StopReason reason) override {
         finished = true;
         stop = reason;
@@ -78,6 +83,8 @@ class Recorder final : public OutputObserver {
     std::vector<std::vector<double>> rows;
     std::vector<double> steps;
     std::vector<long> world_steps;
+    std::vector<double> snapshot_times;
+    std::vector<bool> snapshot_files; ///< the run's own files of it were there
     bool had_world = true;
     bool finished = false;
     StopReason stop = StopReason::running;
@@ -127,6 +134,43 @@ TEST(OutputObserver, SeesEveryHistoryRowWithTheWorld) {
         EXPECT_EQ(recorder.world_steps[k], static_cast<long>(recorder.steps[k]));
     EXPECT_TRUE(recorder.finished);
     EXPECT_EQ(recorder.stop, StopReason::steps);
+    // one snapshot per VTK file of the series, at its time, after the file was written
+    std::ifstream pvd(dir.path / "out" / "series.pvd");
+    std::vector<double> pvd_times;
+    for (std::string l; std::getline(pvd, l);)
+        if (const auto at = l.find("timestep=\"");
+            at != std::string::npos && l.find("grains_") != std::string::npos)
+            pvd_times.push_back(std::stod(l.substr(at + 10)));
+    EXPECT_EQ(pvd_times.size(), 5u); // steps 1, 50, 100, 150, 200
+    ASSERT_EQ(recorder.snapshot_times.size(), pvd_times.size());
+    for (std::size_t k = 0; k < pvd_times.size(); ++k)
+        EXPECT_NEAR(recorder.snapshot_times[k], pvd_times[k], 1e-9 * pvd_times.back());
+    EXPECT_EQ(recorder.snapshot_files, std::vector<bool>(pvd_times.size(), true));
+}
+
+namespace {
+/// A checkpoint every 30 DEM steps, whatever the scenario says.
+class Every30Steps final : public CheckpointPolicy {
+  public:
+    bool due(long steps_since, double) override { return steps_since >= 30; }
+};
+} // namespace
+
+TEST(CheckpointPolicy, ReplacesTheScenariosCadence) {
+    TempFolder dir("policy");
+    RunOptions options;
+    options.out_dir = (dir.path / "out").string();
+    Every30Steps policy;
+    options.checkpoint_policy = &policy;
+    Simulation sim =
+        Simulation::from_toml(kGridScenario, (dir.path / "grid.toml").string(), options);
+    EXPECT_EQ(sim.run(), 0);
+    std::ifstream log(dir.path / "out" / "run.log");
+    std::vector<long> at;
+    for (std::string l; std::getline(log, l);)
+        if (const auto k = l.find("checkpoint at step "); k != std::string::npos)
+            at.push_back(std::stol(l.substr(k + 19)));
+    EXPECT_EQ(at, (std::vector<long>{30, 60, 90, 120, 150, 180, 200})); // and the final one
 }
 
 TEST(OutputObserver, UnknownColumnNamesTheColumns) {
