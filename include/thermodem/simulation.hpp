@@ -59,8 +59,8 @@ class RunObserver {
     virtual void results_written(const std::string& out_dir, bool figures);
 };
 
-/// One row of a run's history, handed to the output observers as history.csv gets it; valid
-/// during the call only (copy the values to keep them).
+/// One row of a run's history, handed to the output observers as history.csv gets it. It holds
+/// references: valid during the call only (copy the values to keep them).
 struct HistoryRow {
     HistoryRow(const std::string& dir, const std::vector<std::string>& names,
                const std::vector<double>& row, const dem::World* grains)
@@ -75,7 +75,7 @@ struct HistoryRow {
     double operator[](std::string_view column) const;
 };
 
-/// A snapshot time of a run: when it writes its VTK series ([output] vtk_interval_steps of a
+/// A snapshot time of a run: when it writes its VTK series ([run] vtk_interval_steps of a
 /// mechanical run and its last state; a coupled or heat-only run's output_times_s). Valid during
 /// the call only.
 struct SnapshotEvent {
@@ -85,7 +85,8 @@ struct SnapshotEvent {
 };
 
 /// An output of a run. The run's own files are outputs too: history.csv is the first observer
-/// of every run's rows and the VTK series the first of its snapshots (run/run_files.hpp); the
+/// of every run's rows and the VTK series the first of its snapshots (src/run/simulation.cpp);
+/// the
 /// user's come after them, in the order added. A user's output is fed at the run's history
 /// cadence: [run] output_interval_steps of a
 /// mechanical or dynamic coupled run, each thermal increment of a quasi-static coupled run,

@@ -39,7 +39,8 @@ class Simulation:
     def step(self, n=1):
         """Advances by up to n units (`step_unit`: DEM steps, or increments of a quasi-static
         coupled run); returns the units done. Ctrl-C raises KeyboardInterrupt with the run
-        ended as interrupted (checkpoint written: Simulation(..., resume=True) continues it)."""
+        ended as interrupted (checkpoint written: Simulation(..., resume=True) continues it; a
+        heat-only run has no checkpoint and is rerun)."""
         return self._core.step(n)
 
     def run(self, callback=None, every=1):
@@ -65,8 +66,8 @@ class Simulation:
     def on_snapshot(self, callback):
         """Calls callback(time_s) at each snapshot time, when the run writes its VTK series
         (time_s: the DEM clock, a coupled run's thermal time, a heat-only run's lattice time),
-        after those files are written; the callback may read the array views (your own
-        snapshot format) but must not step. Add it before the run starts."""
+        after those files are written; in a run with grains the callback may read the array
+        views (your own snapshot format); it must not step. Add it before the run starts."""
         self._core.on_snapshot(callback)
 
     def finish(self):

@@ -141,7 +141,7 @@ void World::check_law_parameters() const {
         const auto law_of = [&](auto check, const char* kind, const char* law) {
             try {
                 check();
-            } catch (const std::logic_error&) {
+            } catch (const LawParametersError&) {
                 throw InputError(fmt::format(
                     "material '{}': its {} parameters are not those of the {} law \"{}\" (a "
                     "material is read for the laws of its scenario's [mechanics]; read the "

@@ -633,23 +633,24 @@ class CoupledRun final : public GrainRun {
     /// The increments' end times (the base increments and the output times, on the field's
     /// step: the lattice advances in whole steps) and the first output still ahead.
     void begin_quasi_static() {
-        outputs_ = output_times();
+        output_times_ = output_times();
         halving_.emplace(driver_.end_time() / sc_.coupling->increments,
                          sc_.coupling->max_subdivisions, driver_.time_step());
         const coupling::IncrementHalving& halving = *halving_;
         const double end = driver_.end_time();
         for (int k = 1; k <= sc_.coupling->increments; ++k)
             times_.push_back(halving.on_step(end * k / sc_.coupling->increments));
-        for (double t : outputs_)
+        for (double t : output_times_)
             if (t > 0.0) times_.push_back(halving.on_step(t));
         std::sort(times_.begin(), times_.end());
         times_.erase(std::unique(times_.begin(), times_.end()), times_.end());
         next_output_ = 0;
-        while (next_output_ < outputs_.size() && halving.on_step(outputs_[next_output_]) <= 0.0)
+        while (next_output_ < output_times_.size() &&
+               halving.on_step(output_times_[next_output_]) <= 0.0)
             ++next_output_; // the state at t = 0 was written already
         if (resumed_at_ >= 0.0)
-            while (next_output_ < outputs_.size() &&
-                   halving.on_step(outputs_[next_output_]) <= resumed_at_)
+            while (next_output_ < output_times_.size() &&
+                   halving.on_step(output_times_[next_output_]) <= resumed_at_)
                 ++next_output_;
         restart_progress_clock();
         if (times_.empty()) stop_reason_ = StopReason::end_time;
@@ -670,7 +671,7 @@ class CoupledRun final : public GrainRun {
         }
         bool interrupted = stop_requested();
         for (const auto& [a, b] : halving_->remaining_parts(start, t, driver_.time()))
-            if (!interrupted) interrupted = !advance_increment(a, b, *halving_, outputs_);
+            if (!interrupted) interrupted = !advance_increment(a, b, *halving_, output_times_);
         if (interrupted) {
             stop_reason_ = StopReason::interrupted;
             return true;
@@ -772,9 +773,9 @@ class CoupledRun final : public GrainRun {
         dynamic_.every =
             driver_.lattice() ? std::max(1L, std::lround(driver_.time_step() / dt)) : 1L;
         dynamic_.total = std::min(sc_.steps, std::lround(driver_.end_time() / dt));
-        outputs_ = output_times();
+        output_times_ = output_times();
         next_output_ = 0;
-        while (next_output_ < outputs_.size() && outputs_[next_output_] <= 0.0)
+        while (next_output_ < output_times_.size() && output_times_[next_output_] <= 0.0)
             ++next_output_;
         restart_progress_clock();
         first_progress_done_ = world_.step_count();
@@ -805,7 +806,8 @@ class CoupledRun final : public GrainRun {
             state.converged = state.ratio < settings_.tolerance;
             record(0, state);
         }
-        while (next_output_ < outputs_.size() && outputs_[next_output_] <= step * dt + 0.5 * dt) {
+        while (next_output_ < output_times_.size() &&
+               output_times_[next_output_] <= step * dt + 0.5 * dt) {
             output_snapshot();
             ++next_output_;
         }
@@ -973,8 +975,8 @@ class CoupledRun final : public GrainRun {
     double resumed_at_ = -1.0;      ///< thermal time of the checkpoint a resumed run started from
     long first_progress_done_ = -1; ///< `done` before this process's first progress line
     // the loop's position: quasi-static increments' end times, dynamic steps
-    std::vector<double> outputs_; ///< output times (s)
-    std::vector<double> times_;   ///< quasi-static: the increments' end times (s)
+    std::vector<double> output_times_; ///< output times (s)
+    std::vector<double> times_;        ///< quasi-static: the increments' end times (s)
     std::size_t next_increment_ = 0;
     std::optional<coupling::IncrementHalving> halving_;
     struct {

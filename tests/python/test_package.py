@@ -246,7 +246,7 @@ def test_ctrl_c_stops_a_heat_only_run(tmp_path):
     run = sim.results()
     assert run.summary["stop_reason"] == "interrupted"
     last = run.history["step"][-1]
-    assert 1 < last < 10**12 and run.history["step"][-2] < last
+    assert 1 < last < 10**12 and last == run.summary["steps"]  # the state it stopped in
 
 
 def test_snapshots_reach_a_python_callback(tmp_path):

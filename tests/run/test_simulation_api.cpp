@@ -72,7 +72,8 @@ class Recorder final : public OutputObserver {
     }
     void snapshot(const SnapshotEvent& e) override {
         snapshot_times.push_back(e.time);
-        snapshot_files.push_back(fs::exists(fs::path(e.out_dir) / "series.pvd"));
+        snapshot_files.push_back(fs::exists(
+            fs::path(e.out_dir) / fmt::format("grains_{:06d}.vtu", snapshot_files.size())));
     }
     void run_finished(const std::string&, StopReason reason) override {
         finished = true;
@@ -84,7 +85,7 @@ class Recorder final : public OutputObserver {
     std::vector<double> steps;
     std::vector<long> world_steps;
     std::vector<double> snapshot_times;
-    std::vector<bool> snapshot_files; ///< the run's own files of it were there
+    std::vector<bool> snapshot_files; ///< the run's own VTK file of it was there
     bool had_world = true;
     bool finished = false;
     StopReason stop = StopReason::running;

@@ -31,6 +31,11 @@ class ParameterSource {
     ~ParameterSource() = default;
 };
 
+/// Parameters read as another law's type.
+struct LawParametersError : std::logic_error {
+    using std::logic_error::logic_error;
+};
+
 /// One law's parameters (its Params struct) or a table of them (std::vector<Params>).
 class LawParameters {
   public:
@@ -41,12 +46,12 @@ class LawParameters {
 
     bool has_value() const { return value_.has_value(); }
 
-    /// The parameters as the law's own type; a logic_error when they belong to another law
+    /// The parameters as the law's own type; LawParametersError when they belong to another law
     /// (a Material made for one law handed to a world running another).
     template <class P> const P& get() const {
         if (const P* p = std::any_cast<P>(&value_)) return *p;
-        throw std::logic_error(std::string("law parameters of type ") + value_.type().name() +
-                               " read as " + typeid(P).name());
+        throw LawParametersError(std::string("law parameters of type ") + value_.type().name() +
+                                 " read as " + typeid(P).name());
     }
     template <class P> P& get() {
         return const_cast<P&>(static_cast<const LawParameters&>(*this).get<P>());
