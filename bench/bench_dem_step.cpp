@@ -78,8 +78,8 @@ dem::World make_disc(double element_size, bool guard = true, DiscKind kind = Dis
                                                             : 2000;
     for (int i = 0; i < loading_steps; ++i)
         w.step(); // load it: contacts and bond forces everywhere
-    for (dem::Platen& p : w.platens())
-        p.velocity = Vec2::Zero(); // then hold it: timed steps must not crush the disc
+    for (int p = 0; p < static_cast<int>(w.platens().size()); ++p)
+        w.set_platen_velocity(p, Vec2::Zero()); // then hold it: timed steps must not crush it
     return w;
 }
 

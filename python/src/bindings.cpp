@@ -458,9 +458,10 @@ PYBIND11_MODULE(_core, m) {
         .def(
             "set_platen_velocity",
             [](PySimulation& s, const std::string& name, double vx, double vy) {
-                for (dem::Platen& p : s.get().world().platens())
-                    if (p.name == name) {
-                        p.velocity = Vec2(vx, vy);
+                dem::World& w = s.get().world();
+                for (std::size_t p = 0; p < w.platens().size(); ++p)
+                    if (w.platens()[p].name == name) {
+                        w.set_platen_velocity(static_cast<int>(p), Vec2(vx, vy));
                         return;
                     }
                 throw InputError(fmt::format("set_platen_velocity: no platen '{}'", name));

@@ -20,6 +20,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
     check_law_parameters();
     contact_pairs_ = contact_law_->pair_table(materials_);
     bond_pairs_ = bond_law_->pair_table(materials_);
+    platen_params_ = contact_law_->platen_table(platens_); // none yet
 
     const int n = static_cast<int>(spec.grains.size());
     const double t = config_.thickness;
@@ -136,6 +137,11 @@ void World::displace(const std::vector<int>& grains, const Vec2& displacement) {
         grains_.position[g] += displacement;
 }
 
+void World::set_platen_contact(int p, LawParameters contact) {
+    platens_.at(p).contact = std::move(contact);
+    platen_params_ = contact_law_->platen_table(platens_); // checks the law's type
+}
+
 void World::check_law_parameters() const {
     for (const Material& m : materials_) {
         const auto law_of = [&](auto check, const char* kind, const char* law) {
@@ -159,6 +165,7 @@ int World::add_platen(Platen platen, int material) {
     platen.start_point = platen.point;
     platen.contact = contact_law_->platen(materials_.at(material).contact, platen.surface);
     platens_.push_back(std::move(platen));
+    platen_params_ = contact_law_->platen_table(platens_);
     contacts_dirty_ = true;
     return static_cast<int>(platens_.size()) - 1;
 }
@@ -188,8 +195,6 @@ void World::step() {
         grains_, contacts_, contact_pairs_, config_.time_step,
         guarded ? guard.max_overlap : std::numeric_limits<double>::infinity());
     bond_law_->bonds(grains_, bonds_, bond_pairs_, just_broken_);
-    // the platens' Params as they are now (platens() may have changed them since)
-    platen_params_ = contact_law_->platen_table(platens_);
     contact_law_->platens(grains_, platen_contacts_, platens_, platen_params_, config_.time_step);
     gather_and_integrate();
     move_platens();

@@ -64,8 +64,7 @@ class World {
     /// velocities, the others become free (mask 0: a free grain).
     void set_prescription(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
     /// Adds a platen: the contact law makes its Params from the platen's surface and the
-    /// given material (its index), stored in Platen::contact (what the steps use; `surface`
-    /// is read here only).
+    /// given material (its index), stored in Platen::contact (`surface` is read here only).
     int add_platen(Platen platen, int material = 0);
     void set_time_step(double dt) { config_.time_step = dt; }
     /// Moves the given grains rigidly (a quasi-static boundary displacement); the broad phase
@@ -108,7 +107,10 @@ class World {
     const ContactList& contacts() const { return contacts_; }
     const PlatenContactList& platen_contacts() const { return platen_contacts_; }
     const std::vector<Platen>& platens() const { return platens_; }
-    std::vector<Platen>& platens() { return platens_; }
+    /// Platen p moves at `velocity` from the next step on (m/s).
+    void set_platen_velocity(int p, const Vec2& velocity) { platens_.at(p).velocity = velocity; }
+    /// Platen p's contact Params (the contact law's type) from the next step on.
+    void set_platen_contact(int p, LawParameters contact);
     const std::vector<Crack>& cracks() const { return cracks_; }
     const std::vector<Material>& materials() const { return materials_; }
     const ContactLawEntry& contact_law() const { return *contact_law_; }
@@ -149,7 +151,8 @@ class World {
     const BondLawEntry* bond_law_;
     LawParameters contact_pairs_; ///< the contact law's Params per material pair (a·n + b)
     LawParameters bond_pairs_;    ///< the bond law's Params per material pair
-    LawParameters platen_params_; ///< the platens' `contact` Params, gathered each step
+    LawParameters
+        platen_params_; ///< the platens' `contact` Params (add_platen, set_platen_contact)
 
     Grains grains_;
     Bonds bonds_;

@@ -132,7 +132,7 @@ TEST(LawTable, ParametersOfAnotherLawAreRefused) {
     EXPECT_THROW(dem::bond_law("no_such_law"), InputError);
 }
 
-TEST(LawTable, APlatenChangedAfterItWasAddedActsAsChanged) {
+TEST(LawTable, APlatenContactSetAfterItWasAddedActsAsSet) {
     // both grains 1e-4 into a platen below them: F_n = K_n δ with the platen's K_n of now
     dem::World w = two_materials({test_material(), test_material()});
     dem::Platen p;
@@ -142,10 +142,14 @@ TEST(LawTable, APlatenChangedAfterItWasAddedActsAsChanged) {
     w.add_platen(p, 0);
     w.step();
     const double before = w.platens()[0].reaction.y();
-    w.platens()[0].contact.get<dem::LinearSpringContact::Params>().normal_stiffness = 2e6;
+    auto stiffer = w.platens()[0].contact.get<dem::LinearSpringContact::Params>();
+    stiffer.normal_stiffness = 2e6;
+    w.set_platen_contact(0, stiffer);
     w.step();
     EXPECT_LT(before, 0.0);
     EXPECT_NEAR(w.platens()[0].reaction.y(), 2.0 * before, 1e-6 * std::abs(before));
+    // another law's Params are refused
+    EXPECT_THROW(w.set_platen_contact(0, dem::StrainBond::Params{}), dem::LawParametersError);
 }
 
 TEST(LawTable, TheWorkedExampleLawIsOneStructAndOneRow) {
