@@ -318,7 +318,7 @@ class CoupledRun final : public GrainRun {
         stop_reason_ = StopReason::interrupted;
         if (!dynamic()) return;
         save_checkpoint();
-        record(0, {});
+        if (recorded_step_ != world_.step_count()) record(0, {});
     }
 
     // --- checkpoints: the world, the lattice, and this run's counters and outputs so far ---
@@ -587,6 +587,7 @@ class CoupledRun final : public GrainRun {
     }
 
     void record(long relax_steps, const coupling::RelaxationResult& relax) {
+        recorded_step_ = world_.step_count();
         const dem::Grains& g = world_.grains();
         const measure::Snapshot s = measure::snapshot(world_);
         double t_mean = 0.0, t_min = 1e300, t_max = -1e300, area = 0.0;
@@ -816,7 +817,7 @@ class CoupledRun final : public GrainRun {
         maybe_checkpoint(stop);
         if (stop) {
             stop_reason_ = StopReason::interrupted;
-            record(0, {});
+            if (recorded_step_ != world_.step_count()) record(0, {}); // not twice at a step
             return;
         }
         if (step >= total) end_dynamic();
@@ -965,6 +966,7 @@ class CoupledRun final : public GrainRun {
     ProbeResult probe_;
     double diffusivity_ = 0.0, capacity_ = 0.0, length_ = 0.0; ///< of the specimen's material
     long increment_ = 0;
+    long recorded_step_ = -1; ///< the DEM step of the last history row
     long subdivisions_ = 0;       ///< quasi-static increments redone as two halves
     long relax_steps_undone_ = 0; ///< DEM steps of the tries that were undone
     std::size_t next_output_ = 0; ///< quasi-static: the next output time's index

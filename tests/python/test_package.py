@@ -264,3 +264,13 @@ def test_snapshots_reach_a_python_callback(tmp_path):
     assert len(seen) == len(grains) > 2
     np.testing.assert_allclose([t for t, _, _ in seen], grains, rtol=1e-9)
     assert [n for _, n, _ in seen][1:3] == [200, 400]
+
+
+def test_a_dynamic_run_stopped_on_an_output_step_records_it_once(tmp_path):
+    """max_steps on an output step (small_dynamic writes a row every 5000 DEM steps): the
+    interrupted run's history has that step once, not twice."""
+    sim = thermodem.Simulation(os.path.join(APP, "small_dynamic.toml"), tmp_path / "dyn",
+                               threads=1, max_steps=5000)
+    assert sim.run() == 4
+    steps = list(sim.results().history["dem_steps"])
+    assert steps == [1, 5000]
