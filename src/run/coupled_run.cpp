@@ -966,7 +966,7 @@ class CoupledRun final : public GrainRun {
     ProbeResult probe_;
     double diffusivity_ = 0.0, capacity_ = 0.0, length_ = 0.0; ///< of the specimen's material
     long increment_ = 0;
-    long recorded_step_ = -1; ///< the DEM step of the last history row
+    long recorded_step_ = -1;     ///< the DEM step of the last history row
     long subdivisions_ = 0;       ///< quasi-static increments redone as two halves
     long relax_steps_undone_ = 0; ///< DEM steps of the tries that were undone
     std::size_t next_output_ = 0; ///< quasi-static: the next output time's index
