@@ -119,6 +119,14 @@ struct PySimulation {
     Simulation& get() { return *sim; }
 };
 
+/// Adds a Python callback as an output of the run (refused once it has started); the
+/// PySimulation keeps it alive.
+void add_python_output(PySimulation& s, py::function f, bool rows) {
+    auto output = std::make_unique<PythonOutput>(std::move(f), rows);
+    s.get().add_output(*output); // refused once the run has started
+    s.outputs.push_back(std::move(output));
+}
+
 RunOptions make_options(const std::string& out, int threads, bool resume, bool overwrite,
                         long max_steps, PythonObserver* observer) {
     RunOptions o;
@@ -309,22 +317,14 @@ PYBIND11_MODULE(_core, m) {
             "resumable)")
         .def(
             "on_history_row",
-            [](PySimulation& s, py::function f) {
-                auto output = std::make_unique<PythonOutput>(std::move(f), true);
-                s.get().add_output(*output); // refused once the run has started
-                s.outputs.push_back(std::move(output));
-            },
+            [](PySimulation& s, py::function f) { add_python_output(s, std::move(f), true); },
             py::arg("callback"),
             "calls callback(row) at each history row (row: dict column -> value), in every "
             "stage; before the run starts (a step or an array view starts it); the callback "
             "must not step the simulation")
         .def(
             "on_snapshot",
-            [](PySimulation& s, py::function f) {
-                auto output = std::make_unique<PythonOutput>(std::move(f), false);
-                s.get().add_output(*output);
-                s.outputs.push_back(std::move(output));
-            },
+            [](PySimulation& s, py::function f) { add_python_output(s, std::move(f), false); },
             py::arg("callback"),
             "calls callback(time_s) at each snapshot time (after the run's VTK files of it), in "
             "every stage; before the run starts; the callback may read the views, not step")

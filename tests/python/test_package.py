@@ -21,6 +21,15 @@ def cli_run(scenario, out):
                     "--no-figures", "--threads", "1"], check=True)
 
 
+def interrupt_while(step):
+    """Sends this process SIGINT 0.3 s into step() and expects KeyboardInterrupt from it."""
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        step()
+    timer.join()
+
+
 def same_results(a, b):
     for name in ("history.csv", "cracks.csv"):
         assert open(os.path.join(a, name), "rb").read() == open(os.path.join(b, name), "rb").read(), name
@@ -113,11 +122,7 @@ def test_ctrl_c_raises_and_the_run_resumes_bitwise(tmp_path):
     cli_run(path, tmp_path / "whole")
     sim = thermodem.Simulation(path, tmp_path / "cut", threads=1)
     sim.step(1)
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        sim.step(10**9)
-    timer.join()
+    interrupt_while(lambda: sim.step(10**9))
     assert sim.stop_reason == "interrupted" and 1 < sim.step_count
     assert sim.finish() == 4
     again = thermodem.Simulation(path, tmp_path / "cut", threads=1, resume=True)
@@ -236,11 +241,7 @@ def test_ctrl_c_stops_a_heat_only_run(tmp_path):
     sc["thermal.output_times_s"] = [0.0]
     sim = thermodem.Simulation(sc, tmp_path / "heat", threads=1)
     sim.step(1)
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        sim.step(10**12)
-    timer.join()
+    interrupt_while(lambda: sim.step(10**12))
     assert sim.stop_reason == "interrupted"
     assert sim.finish() == 4
     run = sim.results()
