@@ -57,6 +57,7 @@ add_library(thermodem_app
   app/interrupt.cpp
   app/installation.cpp
   app/child_runs.cpp
+  app/run_launcher.cpp
   app/calibration.cpp
   app/borehole_study.cpp
 )

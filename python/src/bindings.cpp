@@ -157,6 +157,36 @@ template <class F> auto stepping(F f) {
     return result;
 }
 
+/// A calibration's or study's child runs handed to a Python callable (thermodem.executors:
+/// it submits them to a concurrent.futures.Executor): launcher(list of dicts with name,
+/// scenario, out_dir, log, threads, figures) returns their exit codes in order.
+class PythonRunLauncher final : public app::RunLauncher {
+  public:
+    explicit PythonRunLauncher(py::object launcher) : launcher_(std::move(launcher)) {}
+    std::vector<int> run(const std::vector<app::ChildRun>& runs) override {
+        py::gil_scoped_acquire gil;
+        py::list jobs;
+        for (const app::ChildRun& r : runs) {
+            py::dict job;
+            job["name"] = r.name;
+            job["scenario"] = r.scenario;
+            job["out_dir"] = r.out_dir;
+            job["log"] = r.log;
+            job["threads"] = r.threads;
+            job["figures"] = r.figures;
+            jobs.append(job);
+        }
+        auto exit_codes = launcher_(jobs).cast<std::vector<int>>();
+        if (exit_codes.size() != runs.size())
+            throw RunError(fmt::format("the run launcher returned {} exit codes for {} runs",
+                                       exit_codes.size(), runs.size()));
+        return exit_codes;
+    }
+
+  private:
+    py::object launcher_;
+};
+
 /// What a view keeps alive: the Simulation, whose arrays it shows; none for a staged run,
 /// whose views are copies (each stage has its own world, freed when the next one starts).
 py::handle view_base(py::handle self) {
@@ -470,18 +500,20 @@ PYBIND11_MODULE(_core, m) {
 
     m.def(
         "calibrate",
-        [](const std::string& path, const std::string& out, int jobs, bool verbose, bool figures) {
+        [](const std::string& path, const std::string& out, int jobs, bool verbose, bool figures,
+           const py::object& launcher) {
             const app::CalibrationSpec spec = app::load_calibration(path);
-            return stepping([&] {
-                return app::run_calibration(spec, {out, jobs, verbose, figures});
-            });
+            PythonRunLauncher python_launcher(launcher);
+            app::CalibrationOptions options{out, jobs, verbose, figures};
+            if (!launcher.is_none()) options.launcher = &python_launcher;
+            return stepping([&] { return app::run_calibration(spec, options); });
         },
         py::arg("path"), py::arg("out"), py::arg("jobs") = 2, py::arg("verbose") = false,
-        py::arg("figures") = true);
+        py::arg("figures") = true, py::arg("launcher") = py::none());
     m.def(
         "study_borehole",
         [](const std::string& homogeneous, const std::string& heterogeneous, const std::string& out,
-           std::vector<long> seeds, int jobs, bool verbose) {
+           std::vector<long> seeds, int jobs, bool verbose, const py::object& launcher) {
             app::BoreholeStudyOptions o;
             o.homogeneous = homogeneous;
             o.heterogeneous = heterogeneous;
@@ -489,8 +521,14 @@ PYBIND11_MODULE(_core, m) {
             o.seeds = std::move(seeds);
             o.jobs = jobs;
             o.progress = verbose;
+            PythonRunLauncher python_launcher(launcher);
+            if (!launcher.is_none()) o.launcher = &python_launcher;
             return stepping([&] { return app::run_borehole_study(o); });
         },
         py::arg("homogeneous"), py::arg("heterogeneous"), py::arg("out"),
-        py::arg("seeds") = std::vector<long>{1}, py::arg("jobs") = 2, py::arg("verbose") = false);
+        py::arg("seeds") = std::vector<long>{1}, py::arg("jobs") = 2, py::arg("verbose") = false,
+        py::arg("launcher") = py::none());
+    m.def(
+        "interrupt_requested", [] { return interrupt_requested(); },
+        "true once Ctrl-C (SIGINT) or SIGTERM asked the calibration or study in progress to stop");
 }

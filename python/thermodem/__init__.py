@@ -9,6 +9,7 @@
         print(sim.step_count, sim.positions[:, 1].mean())
     sim.finish()
     run = thermodem.read_run("out/ucs")     # summary, history and cracks as numpy arrays
+    result = thermodem.sweep("rates.toml", "out/rates", executor=ex)   # many runs, any Executor
 
 docs/python.md documents the package.
 """
@@ -17,11 +18,14 @@ from ._core import InputError, RunError
 from .run_folder import RunFolder, read_run
 from .scenario import Scenario
 from .simulation import Simulation
+from .executors import make_executor
 from .studies import calibrate, program_path, study
+from .sweep import Sweep, SweepResult, sweep
 
 __version__ = _core.version
-__all__ = ["Scenario", "Simulation", "RunFolder", "read_run", "calibrate", "study",
-           "program_path", "InputError", "RunError", "check"]
+__all__ = ["Scenario", "Simulation", "RunFolder", "read_run", "calibrate", "study", "sweep",
+           "Sweep", "SweepResult", "make_executor", "program_path", "InputError", "RunError",
+           "check"]
 
 
 def check(path):

@@ -3,6 +3,7 @@
     sc = Scenario.from_file("examples/ucs_triangles.toml")
     sc["run.steps"] = 5000                  # dotted keys reach into tables
     sc["material"][0]["bond_tensile_strain"] = 2e-4
+    sc["material.granite.bond_tensile_strain"] = 2e-4   # an array of tables: by name or index
     text = sc.to_toml()                     # what the run gets (and OUT/scenario.toml keeps)
 
 Relative paths in the scenario ([specimen] path, from_checkpoint) resolve against the folder
@@ -13,6 +14,18 @@ import os
 import tomllib
 
 from . import _core
+
+
+def _element(tables, part, key):
+    """The table of an array of tables named `part` (its "name" key), or at index `part`."""
+    for t in tables:
+        if isinstance(t, dict) and t.get("name") == part:
+            return t
+    if part.isdigit() and int(part) < len(tables):
+        return tables[int(part)]
+    names = [t["name"] for t in tables if isinstance(t, dict) and "name" in t]
+    raise KeyError(f"{key}: no table named '{part}' in this array of tables (names: "
+                   f"{', '.join(names) or 'none'}; or an index 0..{len(tables) - 1})")
 
 
 class Scenario:
@@ -44,13 +57,20 @@ class Scenario:
         parts = key.split(".")
         table = self.data
         for p in parts[:-1]:
-            if p not in table:
+            if isinstance(table, list):  # an array of tables ([[material]]): by name or index
+                table = _element(table, p, key)
+            elif p not in table:
                 if not create:
                     raise KeyError(key)
                 table[p] = {}
-            table = table[p]
-            if not isinstance(table, dict):
+                table = table[p]
+            else:
+                table = table[p]
+            if not isinstance(table, (dict, list)):
                 raise KeyError(f"{key}: '{p}' is not a table")
+        if isinstance(table, list):
+            raise KeyError(f"{key}: '{parts[-2]}' is an array of tables: name one of them "
+                           f"({'.'.join(parts[:-1])}.NAME.{parts[-1]})")
         return table, parts[-1]
 
     def __getitem__(self, key):

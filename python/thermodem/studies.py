@@ -1,5 +1,6 @@
 """Calibrations and studies: they start the `thermodem` program as child runs (one process per
-run), found next to this package (the build tree or the install) or by $THERMODEM_PROGRAM."""
+run), found next to this package (the build tree or the install) or by $THERMODEM_PROGRAM; on
+this machine (`jobs` at once) or on any concurrent.futures.Executor (thermodem.executors)."""
 import os
 import shutil
 
@@ -25,24 +26,35 @@ def _with_program():
     _core.set_program_path(program_path())
 
 
-def calibrate(calibration, out, *, jobs=2, verbose=False, figures=True):
-    """`thermodem calibrate CALIBRATION -o OUT`: NLopt over paired UCS/Brazilian runs. Returns
-    the exit code; the results are in OUT (calibration.json, evaluations.csv)."""
+def _launcher(executor):
+    if executor is None:
+        return None
+    from .executors import launcher
+    return launcher(executor, program_path())
+
+
+def calibrate(calibration, out, *, jobs=2, verbose=False, figures=True, executor=None):
+    """`thermodem calibrate CALIBRATION -o OUT`: NLopt over paired UCS/Brazilian runs, on
+    `executor` (default: `jobs` child processes at once). Returns the exit code; the results
+    are in OUT (calibration.json, fit_history.csv)."""
     _with_program()
     return _core.calibrate(str(calibration), str(out), jobs=jobs, verbose=verbose,
-                           figures=figures)
+                           figures=figures, launcher=_launcher(executor))
 
 
 class study:
     """The paper's studies."""
 
     @staticmethod
-    def borehole(homogeneous, heterogeneous, out, *, seeds=(1,), jobs=2, verbose=False):
-        """`thermodem study borehole`: homogeneous vs heterogeneous heated-borehole runs and
-        their comparison (OUT/report.md, study.json, figures). Returns the exit code."""
+    def borehole(homogeneous, heterogeneous, out, *, seeds=(1,), jobs=2, verbose=False,
+                 executor=None):
+        """`thermodem study borehole`: homogeneous vs heterogeneous heated-borehole runs (on
+        `executor`, default `jobs` child processes at once) and their comparison
+        (OUT/report.md, study.json, figures). Returns the exit code."""
         _with_program()
         return _core.study_borehole(str(homogeneous), str(heterogeneous), str(out),
-                                    seeds=list(seeds), jobs=jobs, verbose=verbose)
+                                    seeds=list(seeds), jobs=jobs, verbose=verbose,
+                                    launcher=_launcher(executor))
 
 
 try:  # figures of Python runs (python -m thermodem.figures) find the package by the program

@@ -9,6 +9,8 @@
 // OUTDIR/runs/NAME/   each run's folder and NAME.log (NAME = homogeneous, heterogeneous_seedN)
 #pragma once
 
+#include "app/run_launcher.hpp"
+
 #include <string>
 #include <vector>
 
@@ -18,8 +20,9 @@ struct BoreholeStudyOptions {
     std::string homogeneous, heterogeneous; ///< scenario files
     std::string out_dir;
     std::vector<long> seeds = {1}; ///< [run] seed of the heterogeneous runs
-    int jobs = 2;                  ///< runs at once
+    int jobs = 2;                  ///< runs at once (the local launcher's)
     bool progress = true;
+    RunLauncher* launcher = nullptr; ///< where the runs run; null: this machine, `jobs` at once
 };
 
 /// Runs the study; returns the process exit code.

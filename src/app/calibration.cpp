@@ -1,6 +1,7 @@
 #include "app/calibration.hpp"
 
 #include "app/child_runs.hpp"
+#include "app/run_launcher.hpp"
 #include "app/interrupt.hpp"
 #include "common/errors.hpp"
 #include "io/scenario.hpp"
@@ -9,7 +10,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <exception>
 #include <filesystem>
 #include <fmt/format.h>
@@ -109,7 +109,9 @@ double json_number(const nlohmann::json& j, const char* key) {
 class Calibration {
   public:
     Calibration(const CalibrationSpec& spec, const CalibrationOptions& options)
-        : spec_(spec), options_(options), start_(std::chrono::steady_clock::now()) {
+        : spec_(spec), options_(options), local_launcher_(options.jobs),
+          launcher_(options.launcher ? *options.launcher : local_launcher_),
+          start_(std::chrono::steady_clock::now()) {
         // A folder of an earlier calibration: its results go (only the files this writes).
         const fs::path out = options.out_dir;
         try {
@@ -189,42 +191,27 @@ class Calibration {
         struct Job {
             std::string name, base;
             const toml::table* table;
-            pid_t pid = 0;
-            int rc = 0;
         };
         std::vector<Job> jobs;
         if (!spec_.ucs_scenario.empty())
             jobs.push_back({"compression", spec_.ucs_scenario, &spec_.ucs_table});
         if (!spec_.brazilian_scenario.empty())
             jobs.push_back({"brazilian", spec_.brazilian_scenario, &spec_.brazilian_table});
-        std::vector<Job*> running; // at most options_.jobs at once
-        try {
-            for (std::size_t i = 0; i < jobs.size(); ++i) {
-                Job& job = jobs[i];
-                const std::string scenario = fmt::format("{}/{}.toml", dir, job.name);
-                write_trial(job.base, *job.table, spec_, values, scenario);
-                if (k == 1) io::load_scenario(scenario); // a bad key fails here, with its message
-                job.pid = spawn_run(scenario, fmt::format("{}/{}", dir, job.name),
-                                    fmt::format("{}/{}.log", dir, job.name));
-                running.push_back(&job);
-                if (static_cast<int>(running.size()) == options_.jobs || i + 1 == jobs.size()) {
-                    for (Job* r : running)
-                        r->rc = wait_for(r->pid);
-                    running.clear();
-                }
-            }
-        } catch (...) {
-            for (Job* r : running) { // no run outlives its calibration
-                kill(r->pid, SIGTERM);
-                wait_for(r->pid);
-            }
-            throw;
-        }
-        Measured m;
+        std::vector<ChildRun> runs;
         for (const Job& job : jobs) {
-            if (job.rc != 0) {
-                m.failure += fmt::format("{} run exit {} (see {}/{}.log); ", job.name, job.rc, dir,
-                                         job.name);
+            const std::string scenario = fmt::format("{}/{}.toml", dir, job.name);
+            write_trial(job.base, *job.table, spec_, values, scenario);
+            if (k == 1) io::load_scenario(scenario); // a bad key fails here, with its message
+            runs.push_back({job.name, scenario, fmt::format("{}/{}", dir, job.name),
+                            fmt::format("{}/{}.log", dir, job.name)});
+        }
+        const std::vector<int> exit_codes = launcher_.run(runs);
+        Measured m;
+        for (std::size_t i = 0; i < jobs.size(); ++i) {
+            const Job& job = jobs[i];
+            if (exit_codes[i] != 0) {
+                m.failure += fmt::format("{} run exit {} (see {}); ", job.name, exit_codes[i],
+                                         runs[i].log);
                 continue;
             }
             std::ifstream f(fmt::format("{}/{}/summary.json", dir, job.name));
@@ -360,6 +347,8 @@ class Calibration {
 
     const CalibrationSpec& spec_;
     const CalibrationOptions& options_;
+    LocalRunLauncher local_launcher_;
+    RunLauncher& launcher_; ///< options.launcher, or the local one
     std::chrono::steady_clock::time_point start_;
     std::ofstream log_, history_;
     int evaluations_ = 0;

@@ -11,6 +11,8 @@
 // optimiser: the same calibration file gives the same fit.
 #pragma once
 
+#include "app/run_launcher.hpp"
+
 #include <optional>
 #include <string>
 #include <toml++/toml.h>
@@ -43,9 +45,10 @@ CalibrationSpec load_calibration(const std::string& path);
 
 struct CalibrationOptions {
     std::string out_dir;
-    int jobs = 2;         ///< runs at once (one thread each)
+    int jobs = 2;         ///< runs at once (one thread each) of the local launcher
     bool progress = true; ///< a line per evaluation on stderr
     bool figures = true;
+    RunLauncher* launcher = nullptr; ///< where the runs run; null: this machine, `jobs` at once
 };
 
 /// Runs the calibration; returns the process exit code.

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
 
 extern char** environ;
@@ -65,15 +66,12 @@ int wait_for(pid_t pid) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-int run_python_module(const std::string& module, const std::vector<std::string>& arguments) {
-    const bool debian_python = std::filesystem::exists("/usr/bin/python3");
-    std::vector<std::string> args = {"python3", "-m", "thermodem." + module};
-    args.insert(args.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (std::string& a : args)
-        argv.push_back(a.data());
-    argv.push_back(nullptr);
-    // the package next to this program first (PYTHONPATH), then the interpreter's own path
+namespace {
+
+/// This process's environment with the package next to this program first on PYTHONPATH (then
+/// the PYTHONPATH it had) and THERMODEM_PROGRAM set to this program, so that the package's
+/// scripts start the same program's child runs.
+std::vector<std::string> python_environment() {
     std::vector<std::string> env;
     const std::string package_dir = python_package_dir();
     std::string python_path = package_dir;
@@ -82,24 +80,54 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
         if (entry.rfind("PYTHONPATH=", 0) == 0) {
             const std::string before = entry.substr(11);
             if (!before.empty()) python_path += (python_path.empty() ? "" : ":") + before;
-        } else {
+        } else if (entry.rfind("THERMODEM_PROGRAM=", 0) != 0) {
             env.push_back(entry);
         }
     }
     if (!python_path.empty()) env.push_back("PYTHONPATH=" + python_path);
-    std::vector<char*> envp;
-    for (std::string& e : env)
-        envp.push_back(e.data());
-    envp.push_back(nullptr);
+    if (program_path_known()) env.push_back("THERMODEM_PROGRAM=" + program_path());
+    return env;
+}
+
+std::vector<char*> c_strings(std::vector<std::string>& strings) {
+    std::vector<char*> pointers;
+    for (std::string& s : strings)
+        pointers.push_back(s.data());
+    pointers.push_back(nullptr);
+    return pointers;
+}
+
+/// Debian's interpreter has the python3-* modules the scripts use; else the one on PATH.
+const char* python_interpreter() {
+    return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+} // namespace
+
+int run_python_module(const std::string& module, const std::vector<std::string>& arguments) {
+    std::vector<std::string> args = {python_interpreter(), "-m", "thermodem." + module};
+    args.insert(args.end(), arguments.begin(), arguments.end());
+    std::vector<std::string> env = python_environment();
+    std::vector<char*> argv = c_strings(args), envp = c_strings(env);
     pid_t pid = 0;
-    // Debian's interpreter has the python3-* modules the scripts use; else the one on PATH
-    const int rc =
-        debian_python
-            ? posix_spawn(&pid, "/usr/bin/python3", nullptr, nullptr, argv.data(), envp.data())
-            : posix_spawnp(&pid, "python3", nullptr, nullptr, argv.data(), envp.data());
-    if (rc != 0) return 1;
+    if (posix_spawnp(&pid, python_interpreter(), nullptr, nullptr, argv.data(), envp.data()) != 0)
+        return 1;
     const int status = wait_for(pid);
     return status < 0 ? 1 : status;
+}
+
+void exec_python_cli(const std::vector<std::string>& arguments, bool under_mpi) {
+    // argv[0] the interpreter's path: Python's sys.executable, which Dask and mpi4py start
+    // their workers with, comes from it
+    std::vector<std::string> args = {python_interpreter()};
+    if (under_mpi) args.insert(args.end(), {"-m", "mpi4py.futures"});
+    args.insert(args.end(), {"-m", "thermodem"});
+    args.insert(args.end(), arguments.begin(), arguments.end());
+    std::vector<std::string> env = python_environment();
+    std::vector<char*> argv = c_strings(args), envp = c_strings(env);
+    execvpe(python_interpreter(), argv.data(), envp.data());
+    throw RunError(fmt::format("cannot start {} -m thermodem ({})", python_interpreter(),
+                               std::strerror(errno)));
 }
 
 int make_figures(const std::string& out_dir) {

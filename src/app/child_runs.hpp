@@ -33,6 +33,13 @@ int wait_for(pid_t pid);
 /// not be started).
 int run_python_module(const std::string& module, const std::vector<std::string>& arguments);
 
+/// Replaces this process by `python3 [-m mpi4py.futures] -m thermodem ARGUMENTS...` (the
+/// package's command line: sweeps, and calibrations and studies on an executor), the package
+/// next to this program first on PYTHONPATH and $THERMODEM_PROGRAM this program. Under
+/// `mpiexec` each rank becomes the interpreter, rank 0 the client of mpi4py's pool. Returns
+/// only by throwing RunError (the interpreter could not be started).
+[[noreturn]] void exec_python_cli(const std::vector<std::string>& arguments, bool under_mpi);
+
 /// The PNG figures of a run folder (thermodem.figures). Returns its exit code.
 int make_figures(const std::string& out_dir);
 

@@ -29,6 +29,10 @@ const std::string& program_path() {
     return stored_program();
 }
 
+bool program_path_known() {
+    return !stored_program().empty();
+}
+
 std::string python_package_dir() {
     if (stored_program().empty()) return {};
     const fs::path bin = fs::path(stored_program()).parent_path();

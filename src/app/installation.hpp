@@ -13,6 +13,7 @@ namespace thermodem::app {
 /// (main); the Python package to the program next to it.
 void set_program_path(const std::string& path);
 const std::string& program_path();
+bool program_path_known();
 
 /// The folder that holds the `thermodem` Python package (for PYTHONPATH), found next to the
 /// program; empty when there is none (the interpreter's own path is used then).

@@ -1,6 +1,9 @@
-// thermodem command line: run, check, figures, calibrate and study.
+// thermodem command line: run, check, figures, calibrate, study and sweep. A sweep, and a
+// calibration or study on another executor than this machine's processes, continue in the
+// Python package's command line (python3 -m thermodem), which this process becomes.
 #include "app/borehole_study.hpp"
 #include "app/calibration.hpp"
+#include "app/child_runs.hpp"
 #include "app/cli_observer.hpp"
 #include "app/installation.hpp"
 #include "app/interrupt.hpp"
@@ -57,6 +60,18 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     calibrate->add_flag("--quiet", quiet, "no progress lines");
     calibrate->add_flag("--no-figures", no_figures, "do not make the PNG figures");
+    std::string executor = "local", scheduler;
+    const auto add_executor_options = [&](CLI::App* command) {
+        command
+            ->add_option("--executor", executor,
+                         "where the runs run: local (child processes, --jobs at once), mpi "
+                         "(mpi4py's pool: the other ranks under mpiexec), dask (the cluster at "
+                         "--scheduler, or a local one of --jobs workers)")
+            ->check(CLI::IsMember({"local", "mpi", "dask"}));
+        command->add_option("--scheduler", scheduler,
+                            "the Dask scheduler's address (with --executor dask)");
+    };
+    add_executor_options(calibrate);
 
     app::BoreholeStudyOptions study_options;
     CLI::App* study = cli.add_subcommand("study", "run one of the paper's studies");
@@ -77,6 +92,18 @@ int main(int argc, char** argv) {
     borehole->add_option("--jobs", study_options.jobs, "runs at once, one thread each (default 2)")
         ->check(CLI::Range(1, 1024));
     borehole->add_flag("--quiet", quiet, "no progress lines");
+    add_executor_options(borehole);
+
+    std::string sweep_path;
+    CLI::App* sweep = cli.add_subcommand(
+        "sweep", "run a base scenario over a grid or list of key values and seeds (docs/sweep.md)");
+    sweep->add_option("sweep", sweep_path, "sweep TOML file")->required();
+    sweep->add_option("-o,--output", out_dir, "output folder")->required();
+    sweep->add_option("--jobs", jobs, "runs at once on this machine (default 2)")
+        ->check(CLI::Range(1, 1024));
+    sweep->add_flag("--quiet", quiet, "no progress lines");
+    sweep->add_flag("--no-figures", no_figures, "do not make the sweep's figure");
+    add_executor_options(sweep);
 
     try {
         cli.parse(argc, argv);
@@ -85,7 +112,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         // a usage error: exit 2 like every input error (docs/usage.md), with the usage line
         fmt::print(stderr,
-                   "error: {}\nusage: thermodem run|check|figures|calibrate|study ... "
+                   "error: {}\nusage: thermodem run|check|figures|calibrate|study|sweep ... "
                    "(thermodem --help; thermodem SUBCOMMAND --help)\n",
                    e.what());
         return 2;
@@ -96,6 +123,12 @@ int main(int argc, char** argv) {
         if (resume && overwrite)
             throw InputError("--resume continues the run in the folder, --overwrite replaces "
                              "it: give one of them");
+        if (!scheduler.empty() && executor != "dask")
+            throw InputError("--scheduler is the address of a Dask scheduler: it needs "
+                             "--executor dask");
+        if (*sweep || executor != "local") // the package's command line takes it from here
+            app::exec_python_cli(std::vector<std::string>(argv + 1, argv + argc),
+                                 executor == "mpi");
         if (*figures) {
             if (!std::filesystem::is_directory(figures_dir))
                 throw InputError(fmt::format("{}: no such run folder", figures_dir));

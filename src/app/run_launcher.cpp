@@ -1,0 +1,80 @@
+#include "app/run_launcher.hpp"
+
+#include "app/child_runs.hpp"
+#include "app/interrupt.hpp"
+#include "common/errors.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <fmt/format.h>
+#include <sys/wait.h>
+
+namespace thermodem::app {
+
+namespace {
+
+struct Running {
+    std::size_t index;
+    pid_t pid;
+    std::chrono::steady_clock::time_point start;
+};
+
+} // namespace
+
+std::vector<int> LocalRunLauncher::run(const std::vector<ChildRun>& runs) {
+    std::vector<int> exit_codes(runs.size(), kRunNotStarted);
+    std::vector<Running> running;
+    const bool progress = !progress_label_.empty();
+    const auto stop_all = [&] { // no run outlives its batch; each writes what it has
+        for (const Running& r : running) {
+            kill(r.pid, SIGTERM);
+            exit_codes[r.index] = wait_for(r.pid);
+        }
+        running.clear();
+    };
+    std::size_t next = 0;
+    try {
+        while (next < runs.size() || !running.empty()) {
+            while (next < runs.size() && static_cast<int>(running.size()) < jobs_ &&
+                   !interrupt_requested()) {
+                const ChildRun& r = runs[next];
+                running.push_back({next, spawn_run(r.scenario, r.out_dir, r.log, r.threads,
+                                                   r.figures),
+                                   std::chrono::steady_clock::now()});
+                if (progress) fmt::print(stderr, "{}: started {}\n", progress_label_, r.name);
+                ++next;
+            }
+            if (running.empty()) break; // interrupted before the next start
+            int status = 0;
+            const pid_t done = waitpid(-1, &status, 0);
+            if (done < 0) {
+                if (errno != EINTR) throw RunError("lost track of the child runs");
+                if (interrupt_requested()) break;
+                continue;
+            }
+            for (std::size_t i = 0; i < running.size(); ++i) {
+                if (running[i].pid != done) continue;
+                const Running r = running[i];
+                exit_codes[r.index] =
+                    WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+                if (progress)
+                    fmt::print(
+                        stderr, "{}: {} finished (exit {}) in {:.0f} s\n", progress_label_,
+                        runs[r.index].name, exit_codes[r.index],
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start)
+                            .count());
+                running.erase(running.begin() + static_cast<long>(i));
+                break;
+            }
+            if (interrupt_requested()) break;
+        }
+    } catch (...) {
+        stop_all();
+        throw;
+    }
+    stop_all(); // after an interrupt: the children stop too
+    return exit_codes;
+}
+
+} // namespace thermodem::app
