@@ -83,8 +83,16 @@ thermodem_cli_test(borehole_study borehole_study.sh ${CMAKE_SOURCE_DIR}/examples
 # Python package tests (label "python"): pytest on the build tree's package (tests/python).
 if(TARGET thermodem_python)
   add_test(NAME python.package
-           COMMAND ${THERMODEM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+           COMMAND ${THERMODEM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweeps.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.package PROPERTIES LABELS "python"
+                       ENVIRONMENT "THERMODEM_BUILD=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
+  # sweeps, calibrations and studies on the local, MPI (mpiexec) and Dask executors
+  add_test(NAME python.sweeps
+           COMMAND ${THERMODEM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweeps.py)
+  set_tests_properties(python.sweeps PROPERTIES LABELS "python" PROCESSORS 2
                        ENVIRONMENT "THERMODEM_BUILD=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
   # cmake --install into a fresh prefix: the program, the Python package (found relative to
   # it) and a C++ program built against the installed CMake package

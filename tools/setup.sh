@@ -11,5 +11,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
     libgmsh-dev gmsh libomp-dev libhdf5-dev libcgal-dev libnlopt-cxx-dev zlib1g-dev \
     libgtest-dev libgmock-dev libbenchmark-dev \
     python3 python3-dev python3-numpy python3-matplotlib python3-pytest python3-pandas pybind11-dev \
+    python3-mpi4py openmpi-bin python3-distributed \
     clang clang-format >/dev/null
 echo "setup: packages installed"

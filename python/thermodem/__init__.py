@@ -20,7 +20,7 @@ from .scenario import Scenario
 from .simulation import Simulation
 from .executors import make_executor
 from .studies import calibrate, program_path, study
-from .sweep import Sweep, SweepResult, sweep
+from .sweeps import Sweep, SweepResult, sweep
 
 __version__ = _core.version
 __all__ = ["Scenario", "Simulation", "RunFolder", "read_run", "calibrate", "study", "sweep",

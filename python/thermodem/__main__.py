@@ -14,7 +14,7 @@ import sys
 from . import _core
 from .executors import EXECUTORS, launcher, make_executor
 from .studies import program_path
-from .sweep import sweep
+from .sweeps import sweep
 
 EXIT_INPUT, EXIT_FAILED, EXIT_INTERRUPTED = 2, 3, 4
 

@@ -21,6 +21,10 @@ import threading
 import time
 
 EXECUTORS = ("local", "mpi", "dask")
+# After a stop request the running runs have this long to stop by themselves (Ctrl-C at the
+# terminal reached them too; a second signal would end them at once, without their outputs)
+# before they are sent SIGTERM (as the program's own calibrations and studies do).
+STOP_GRACE_S = 10.0
 
 _children = set()  # the runs this process is waiting for (a local executor's threads)
 _children_lock = threading.Lock()
@@ -81,12 +85,21 @@ def _last_error_line(log):
     return lines[-1] if lines else ""
 
 
-def _may_resume(out_dir, scenario):
-    """True when `out_dir` holds a checkpoint of this very scenario text (its scenario.toml)."""
+def _write_status(path, record):
+    tmp = path + ".partial"
+    with open(tmp, "w") as f:
+        json.dump(record, f, indent=2, sort_keys=True)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def _may_resume(out_dir, status_file, digest):
+    """True when `out_dir` holds a checkpoint of a run of this very scenario: the status file
+    (written as the run starts and again as it ends) has the scenario's digest."""
     try:
-        with open(os.path.join(out_dir, "scenario.toml")) as a, open(scenario) as b:
-            same = a.read() == b.read()
-    except OSError:
+        with open(status_file) as f:
+            same = json.load(f).get("digest") == digest
+    except (OSError, ValueError):
         return False
     return same and os.path.exists(os.path.join(out_dir, "checkpoint.h5"))
 
@@ -95,14 +108,19 @@ def run_child(job):
     """Runs one job on this worker: `thermodem run` as a child process, waited for.
 
     job: program, scenario, out_dir, log (paths, relative to cwd when not absolute), cwd (or
-    None), threads, figures, and resume (True: continue from the run folder's checkpoint when
-    it is of the same scenario, else start afresh). Returns a dict: exit_code, error (the run's
-    error line when exit_code != 0), wall_s, host, resumed. With job["status_file"], the dict
-    (and job["digest"]) is also written there before it returns, so a result survives the
-    client that asked for it."""
+    None), threads, figures; and optionally status_file and digest (the scenario's): the status
+    file gets the digest as the run starts, and the result as it ends, so a result survives
+    the client that asked for it; resume (True: continue from the run folder's checkpoint when
+    the status file says it is of this digest, else start afresh). Returns a dict: exit_code,
+    error (the run's error line when exit_code != 0), wall_s, host, resumed."""
     cwd = job.get("cwd")
     here = (lambda p: os.path.join(cwd, p)) if cwd else (lambda p: p)
-    resumed = bool(job.get("resume")) and _may_resume(here(job["out_dir"]), here(job["scenario"]))
+    status_file = here(job["status_file"]) if job.get("status_file") else None
+    resumed = bool(job.get("resume")) and status_file is not None and \
+        _may_resume(here(job["out_dir"]), status_file, job.get("digest"))
+    if status_file:
+        _write_status(status_file, {"digest": job.get("digest", ""), "exit_code": None,
+                                    "host": socket.gethostname(), "resumed": resumed})
     args = [job["program"], "run", job["scenario"], "-o", job["out_dir"],
             "--threads", str(job.get("threads", 1)), "--quiet"]
     args.append("--resume" if resumed else "--overwrite")
@@ -130,13 +148,8 @@ def run_child(job):
               "error": _last_error_line(here(job["log"])) if exit_code != 0 else "",
               "wall_s": time.monotonic() - start, "host": socket.gethostname(),
               "resumed": resumed}
-    if job.get("status_file"):
-        record = dict(result, digest=job.get("digest", ""))
-        tmp = here(job["status_file"]) + ".partial"
-        with open(tmp, "w") as f:
-            json.dump(record, f, indent=2, sort_keys=True)
-            f.write("\n")
-        os.replace(tmp, here(job["status_file"]))
+    if status_file:
+        _write_status(status_file, dict(result, digest=job.get("digest", "")))
     return result
 
 
@@ -155,8 +168,9 @@ def run_all(jobs, executor, *, interrupted=None, on_done=None, poll_s=0.2):
 
     interrupted: a function that says a stop was asked (the C++ side's Ctrl-C flag while a
     calibration runs); then the jobs not yet started are cancelled and the running ones waited
-    for. on_done(index, result) is called as each job finishes. Ctrl-C in Python
-    (KeyboardInterrupt) does the same and is raised again once the running jobs have ended."""
+    for (the local ones sent SIGTERM if they have not stopped within STOP_GRACE_S). on_done(index,
+    result) is called as each job finishes. Ctrl-C in Python (KeyboardInterrupt) does the same
+    and is raised again once the running jobs have ended."""
     futures = [executor.submit(run_child, job) for job in jobs]
     index = {f: i for i, f in enumerate(futures)}
     results = [None] * len(jobs)
@@ -170,22 +184,25 @@ def run_all(jobs, executor, *, interrupted=None, on_done=None, poll_s=0.2):
             if on_done:
                 on_done(index[f], results[index[f]])
 
+    def stop():
+        nonlocal pending
+        for f in pending:
+            f.cancel()
+        done, pending = concurrent.futures.wait(pending, timeout=STOP_GRACE_S)
+        collect(done)
+        stop_local_children()
+        collect(concurrent.futures.wait(pending)[0])
+
     try:
         while pending:
             done, pending = concurrent.futures.wait(pending, timeout=poll_s)
             collect(done)
             if interrupted and interrupted():
-                stop_local_children()
                 break
     except KeyboardInterrupt:
-        for f in pending:
-            f.cancel()
-        stop_local_children()
-        collect(concurrent.futures.wait(pending)[0])
+        stop()
         raise
-    for f in pending:
-        f.cancel()
-    collect(concurrent.futures.wait(pending)[0])
+    stop()
     return results
 
 

@@ -9,6 +9,7 @@
 #include <csignal>
 #include <fmt/format.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace thermodem::app {
 
@@ -26,7 +27,22 @@ std::vector<int> LocalRunLauncher::run(const std::vector<ChildRun>& runs) {
     std::vector<int> exit_codes(runs.size(), kRunNotStarted);
     std::vector<Running> running;
     const bool progress = !progress_label_.empty();
-    const auto stop_all = [&] { // no run outlives its batch; each writes what it has
+    // No run outlives its batch. After a stop request the runs have `grace` to stop by
+    // themselves (Ctrl-C at the terminal reached them too: a second signal would end them at
+    // once, without their outputs); those still running are sent SIGTERM, each writes what it
+    // has. After an error they are sent it at once.
+    const auto stop_all = [&](std::chrono::duration<double> grace) {
+        const auto deadline = std::chrono::steady_clock::now() + grace;
+        while (!running.empty() && std::chrono::steady_clock::now() < deadline) {
+            for (std::size_t i = 0; i < running.size(); ++i) {
+                int status = 0;
+                if (waitpid(running[i].pid, &status, WNOHANG) != running[i].pid) continue;
+                exit_codes[running[i].index] =
+                    WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+                running.erase(running.begin() + static_cast<long>(i--));
+            }
+            if (!running.empty()) usleep(20000);
+        }
         for (const Running& r : running) {
             kill(r.pid, SIGTERM);
             exit_codes[r.index] = wait_for(r.pid);
@@ -70,10 +86,10 @@ std::vector<int> LocalRunLauncher::run(const std::vector<ChildRun>& runs) {
             if (interrupt_requested()) break;
         }
     } catch (...) {
-        stop_all();
+        stop_all(std::chrono::seconds(0));
         throw;
     }
-    stop_all(); // after an interrupt: the children stop too
+    stop_all(kStopGrace); // after an interrupt: the children stop too
     return exit_codes;
 }
 

@@ -4,6 +4,7 @@
 // concurrent.futures.Executor (local processes, MPI ranks, a Dask cluster).
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ struct ChildRun {
     bool figures = false;
 };
 
+/// After a stop request, how long the running runs have to stop by themselves before they are
+/// sent SIGTERM (a run stops at the end of its current step or check interval).
+inline constexpr std::chrono::seconds kStopGrace{10};
+
 /// The exit code of a run that was never started (the batch was interrupted first).
 inline constexpr int kRunNotStarted = -1;
 
@@ -27,7 +32,7 @@ class RunLauncher {
     /// Runs every run of `runs` and returns their exit codes in the same order (128 + the
     /// signal for a run a signal ended; kRunNotStarted for one an interrupt kept from
     /// starting). After a stop request (interrupt_requested()) it starts no more runs and
-    /// returns once the running ones have stopped.
+    /// returns once the running ones have stopped (sent SIGTERM after kStopGrace).
     virtual std::vector<int> run(const std::vector<ChildRun>& runs) = 0;
 };
 

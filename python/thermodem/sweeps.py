@@ -220,7 +220,7 @@ class SweepResult:
     def table(self):
         import pandas
         return pandas.read_csv(os.path.join(self.out, "results.csv"), keep_default_na=False,
-                               na_values=[""])
+                               na_values=[""], float_precision="round_trip")  # exact values
 
     @property
     def runs(self):
