@@ -501,19 +501,20 @@ PYBIND11_MODULE(_core, m) {
     m.def(
         "calibrate",
         [](const std::string& path, const std::string& out, int jobs, bool verbose, bool figures,
-           const py::object& launcher) {
+           const py::object& launcher, int threads) {
             const app::CalibrationSpec spec = app::load_calibration(path);
             PythonRunLauncher python_launcher(launcher);
-            app::CalibrationOptions options{out, jobs, verbose, figures};
+            app::CalibrationOptions options{out, jobs, verbose, figures, nullptr, threads};
             if (!launcher.is_none()) options.launcher = &python_launcher;
             return stepping([&] { return app::run_calibration(spec, options); });
         },
         py::arg("path"), py::arg("out"), py::arg("jobs") = 2, py::arg("verbose") = false,
-        py::arg("figures") = true, py::arg("launcher") = py::none());
+        py::arg("figures") = true, py::arg("launcher") = py::none(), py::arg("threads") = 1);
     m.def(
         "study_borehole",
         [](const std::string& homogeneous, const std::string& heterogeneous, const std::string& out,
-           std::vector<long> seeds, int jobs, bool verbose, const py::object& launcher) {
+           std::vector<long> seeds, int jobs, bool verbose, const py::object& launcher,
+           int threads) {
             app::BoreholeStudyOptions o;
             o.homogeneous = homogeneous;
             o.heterogeneous = heterogeneous;
@@ -521,13 +522,14 @@ PYBIND11_MODULE(_core, m) {
             o.seeds = std::move(seeds);
             o.jobs = jobs;
             o.progress = verbose;
+            o.run_threads = threads;
             PythonRunLauncher python_launcher(launcher);
             if (!launcher.is_none()) o.launcher = &python_launcher;
             return stepping([&] { return app::run_borehole_study(o); });
         },
         py::arg("homogeneous"), py::arg("heterogeneous"), py::arg("out"),
         py::arg("seeds") = std::vector<long>{1}, py::arg("jobs") = 2, py::arg("verbose") = false,
-        py::arg("launcher") = py::none());
+        py::arg("launcher") = py::none(), py::arg("threads") = 1);
     m.def(
         "interrupt_requested", [] { return interrupt_requested(); },
         "true once Ctrl-C (SIGINT) or SIGTERM asked the calibration or study in progress to stop");

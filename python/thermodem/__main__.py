@@ -25,6 +25,8 @@ def _add_executor_options(p):
     p.add_argument("--executor", choices=EXECUTORS, default="local",
                    help="where the runs run (default local)")
     p.add_argument("--scheduler", help="the Dask scheduler's address (--executor dask)")
+    p.add_argument("--threads", type=int, default=None, help="each run's OpenMP threads "
+                   "(default: a sweep's [sweep] threads, else 1)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
@@ -55,7 +57,7 @@ def _parser():
 def _run(args, executor):
     if args.command == "sweep":
         result = sweep(args.sweep, args.output, executor=executor, jobs=args.jobs,
-                       verbose=not args.quiet, figure=not args.no_figures)
+                       verbose=not args.quiet, figure=not args.no_figures, threads=args.threads)
         if result.failed:
             print(f"sweep: {len(result.failed)} of {len(result.runs)} runs failed (see "
                   f"{args.output}/results.csv): {', '.join(result.failed)}", file=sys.stderr)
@@ -63,13 +65,15 @@ def _run(args, executor):
         return 0
     _core.set_program_path(program_path())
     launch = launcher(executor, program_path())
+    threads = args.threads or 1
     if args.command == "calibrate":
         return _core.calibrate(args.calibration, args.output, jobs=args.jobs,
                                verbose=not args.quiet, figures=not args.no_figures,
-                               launcher=launch)
+                               launcher=launch, threads=threads)
     seeds = [int(s) for s in args.seeds.split(",")]
     return _core.study_borehole(args.homogeneous, args.heterogeneous, args.output, seeds=seeds,
-                                jobs=args.jobs, verbose=not args.quiet, launcher=launch)
+                                jobs=args.jobs, verbose=not args.quiet, launcher=launch,
+                                threads=threads)
 
 
 def main(argv=None):
@@ -83,8 +87,8 @@ def main(argv=None):
         print(f"error: started by mpiexec on {ranks} ranks: give --executor mpi (else every "
               "rank would run the whole sweep into the same folder)", file=sys.stderr)
         return EXIT_INPUT
-    if args.jobs < 1:
-        print("error: --jobs: at least 1", file=sys.stderr)
+    if args.jobs < 1 or (args.threads is not None and args.threads < 1):
+        print("error: --jobs and --threads: at least 1", file=sys.stderr)
         return EXIT_INPUT
     try:
         with make_executor(args.executor, args.jobs, args.scheduler) as executor:

@@ -6,7 +6,8 @@ job) and waits for it; the run's outputs go to its folder (a shared file system 
 
     make_executor("local", jobs=2)      # runs as child processes of this machine, 2 at once
     make_executor("mpi")                # mpi4py's MPIPoolExecutor: the other ranks of mpiexec
-    make_executor("dask", scheduler="tcp://head:8786")   # a dask.distributed cluster
+    make_executor("dask", scheduler="tcp://head:8786")   # a dask.distributed cluster (or the
+                                                         # path of its scheduler file)
 
 Any other Executor works as well (thermodem.sweep(..., executor=my_executor)).
 """
@@ -36,8 +37,9 @@ def make_executor(name, jobs=2, scheduler=None):
     local: a thread pool of `jobs` threads, each starting and waiting for one child process
     (the runs are processes; the threads only wait). mpi: mpi4py.futures.MPIPoolExecutor; under
     `mpiexec -n N python3 -m mpi4py.futures -m thermodem ...` its workers are ranks 1..N-1,
-    alone it spawns `jobs` workers. dask: the client of the scheduler at `scheduler`, or of a
-    local cluster of `jobs` single-threaded worker processes."""
+    alone it spawns `jobs` workers. dask: the client of the scheduler at `scheduler` (an
+    address, or a scheduler file), or of a local cluster of `jobs` single-threaded worker
+    processes."""
     if name == "local":
         return concurrent.futures.ThreadPoolExecutor(max_workers=jobs)
     if name == "mpi":
@@ -55,7 +57,9 @@ def make_executor(name, jobs=2, scheduler=None):
 def _dask_executor(jobs, scheduler):
     from distributed import Client, LocalCluster
     cluster = None
-    if scheduler:
+    if scheduler and os.path.isfile(scheduler):  # a scheduler file (dask scheduler --scheduler-file)
+        client = Client(scheduler_file=scheduler)
+    elif scheduler:
         client = Client(scheduler)
     else:
         cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,

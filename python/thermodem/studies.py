@@ -33,13 +33,14 @@ def _launcher(executor):
     return launcher(executor, program_path())
 
 
-def calibrate(calibration, out, *, jobs=2, verbose=False, figures=True, executor=None):
+def calibrate(calibration, out, *, jobs=2, verbose=False, figures=True, executor=None,
+              threads=1):
     """`thermodem calibrate CALIBRATION -o OUT`: NLopt over paired UCS/Brazilian runs, on
-    `executor` (default: `jobs` child processes at once). Returns the exit code; the results
-    are in OUT (calibration.json, fit_history.csv)."""
+    `executor` (default: `jobs` child processes at once), each run with `threads` threads.
+    Returns the exit code; the results are in OUT (calibration.json, fit_history.csv)."""
     _with_program()
     return _core.calibrate(str(calibration), str(out), jobs=jobs, verbose=verbose,
-                           figures=figures, launcher=_launcher(executor))
+                           figures=figures, launcher=_launcher(executor), threads=threads)
 
 
 class study:
@@ -47,14 +48,14 @@ class study:
 
     @staticmethod
     def borehole(homogeneous, heterogeneous, out, *, seeds=(1,), jobs=2, verbose=False,
-                 executor=None):
+                 executor=None, threads=1):
         """`thermodem study borehole`: homogeneous vs heterogeneous heated-borehole runs (on
-        `executor`, default `jobs` child processes at once) and their comparison
+        `executor`, default `jobs` child processes at once; `threads` each) and their comparison
         (OUT/report.md, study.json, figures). Returns the exit code."""
         _with_program()
         return _core.study_borehole(str(homogeneous), str(heterogeneous), str(out),
                                     seeds=list(seeds), jobs=jobs, verbose=verbose,
-                                    launcher=_launcher(executor))
+                                    launcher=_launcher(executor), threads=threads)
 
 
 try:  # figures of Python runs (python -m thermodem.figures) find the package by the program

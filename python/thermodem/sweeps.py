@@ -246,11 +246,11 @@ def _read_json(path):
         return None
 
 
-def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True):
+def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True, threads=None):
     """Runs a sweep (a Sweep or a sweep file) into folder `out` on `executor` (any
-    concurrent.futures.Executor; default: `jobs` local child processes at once). Returns a
-    SweepResult; Ctrl-C stops the runs (each writes its checkpoint), writes the table so far
-    and raises KeyboardInterrupt."""
+    concurrent.futures.Executor; default: `jobs` local child processes at once), each run with
+    `threads` threads (default: the sweep's). Returns a SweepResult; Ctrl-C stops the runs
+    (each writes its checkpoint), writes the table so far and raises KeyboardInterrupt."""
     sw = spec if isinstance(spec, Sweep) else Sweep.from_file(spec)
     out = os.path.abspath(str(out))
     for sub in ("scenarios", "runs"):
@@ -282,7 +282,8 @@ def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True):
             continue
         jobs_to_run.append((i, {
             "program": program, "cwd": out, "scenario": f"scenarios/{name}.toml",
-            "out_dir": f"runs/{name}", "log": f"runs/{name}.log", "threads": sw.threads,
+            "out_dir": f"runs/{name}", "log": f"runs/{name}.log",
+            "threads": threads or sw.threads,
             "figures": sw.run_figures, "resume": True, "digest": digest,
             "status_file": f"runs/{name}.status.json"}))
     if verbose:

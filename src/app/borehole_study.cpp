@@ -1,8 +1,8 @@
 #include "app/borehole_study.hpp"
 
 #include "app/child_runs.hpp"
-#include "app/run_launcher.hpp"
 #include "app/interrupt.hpp"
+#include "app/run_launcher.hpp"
 #include "common/errors.hpp"
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
@@ -42,7 +42,7 @@ int run_borehole_study(const BoreholeStudyOptions& o) {
     std::vector<ChildRun> runs;
     const auto add_run = [&](const std::string& name, const std::string& file) {
         runs.push_back({name, file, fmt::format("{}/runs/{}", o.out_dir, name),
-                        fmt::format("{}/runs/{}.log", o.out_dir, name), 1, true});
+                        fmt::format("{}/runs/{}.log", o.out_dir, name), o.run_threads, true});
     };
     {
         const std::string file = o.out_dir + "/scenarios/homogeneous.toml";
@@ -68,7 +68,8 @@ int run_borehole_study(const BoreholeStudyOptions& o) {
     std::string failed;
     for (std::size_t i = 0; i < runs.size(); ++i)
         if (exit_codes[i] != 0)
-            failed += fmt::format(" {} (exit {}, see {})", runs[i].name, exit_codes[i], runs[i].log);
+            failed +=
+                fmt::format(" {} (exit {}, see {})", runs[i].name, exit_codes[i], runs[i].log);
     if (!failed.empty()) throw RunError("study borehole: runs failed:" + failed);
     if (run_python_module("borehole_report", {o.out_dir}) != 0)
         throw RunError(fmt::format("study borehole: the comparison (tools/borehole_study.py) "

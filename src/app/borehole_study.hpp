@@ -23,6 +23,7 @@ struct BoreholeStudyOptions {
     int jobs = 2;                  ///< runs at once (the local launcher's)
     bool progress = true;
     RunLauncher* launcher = nullptr; ///< where the runs run; null: this machine, `jobs` at once
+    int run_threads = 1;             ///< each run's --threads
 };
 
 /// Runs the study; returns the process exit code.

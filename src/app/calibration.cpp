@@ -1,8 +1,8 @@
 #include "app/calibration.hpp"
 
 #include "app/child_runs.hpp"
-#include "app/run_launcher.hpp"
 #include "app/interrupt.hpp"
+#include "app/run_launcher.hpp"
 #include "common/errors.hpp"
 #include "io/scenario.hpp"
 #include "io/scenario_reader.hpp"
@@ -203,15 +203,15 @@ class Calibration {
             write_trial(job.base, *job.table, spec_, values, scenario);
             if (k == 1) io::load_scenario(scenario); // a bad key fails here, with its message
             runs.push_back({job.name, scenario, fmt::format("{}/{}", dir, job.name),
-                            fmt::format("{}/{}.log", dir, job.name)});
+                            fmt::format("{}/{}.log", dir, job.name), options_.run_threads});
         }
         const std::vector<int> exit_codes = launcher_.run(runs);
         Measured m;
         for (std::size_t i = 0; i < jobs.size(); ++i) {
             const Job& job = jobs[i];
             if (exit_codes[i] != 0) {
-                m.failure += fmt::format("{} run exit {} (see {}); ", job.name, exit_codes[i],
-                                         runs[i].log);
+                m.failure +=
+                    fmt::format("{} run exit {} (see {}); ", job.name, exit_codes[i], runs[i].log);
                 continue;
             }
             std::ifstream f(fmt::format("{}/{}/summary.json", dir, job.name));

@@ -45,10 +45,11 @@ CalibrationSpec load_calibration(const std::string& path);
 
 struct CalibrationOptions {
     std::string out_dir;
-    int jobs = 2;         ///< runs at once (one thread each) of the local launcher
+    int jobs = 2;         ///< runs at once of the local launcher
     bool progress = true; ///< a line per evaluation on stderr
     bool figures = true;
     RunLauncher* launcher = nullptr; ///< where the runs run; null: this machine, `jobs` at once
+    int run_threads = 1;             ///< each run's --threads
 };
 
 /// Runs the calibration; returns the process exit code.

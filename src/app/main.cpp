@@ -56,7 +56,10 @@ int main(int argc, char** argv) {
         "calibrate", "search micro-parameters that reproduce target E, σc, σt (and ν)");
     calibrate->add_option("calibration", calibration_path, "calibration TOML file")->required();
     calibrate->add_option("-o,--output", out_dir, "output folder")->required();
-    calibrate->add_option("--jobs", jobs, "runs at once, one thread each (default 2)")
+    calibrate->add_option("--jobs", jobs, "runs at once on this machine (default 2)")
+        ->check(CLI::Range(1, 1024));
+    int run_threads = 1;
+    calibrate->add_option("--threads", run_threads, "each run's OpenMP threads (default 1)")
         ->check(CLI::Range(1, 1024));
     calibrate->add_flag("--quiet", quiet, "no progress lines");
     calibrate->add_flag("--no-figures", no_figures, "do not make the PNG figures");
@@ -89,7 +92,11 @@ int main(int argc, char** argv) {
                      "[run] seeds of the heterogeneous runs (default 1)")
         ->delimiter(',')
         ->check(CLI::Range(0L, 2'000'000'000L));
-    borehole->add_option("--jobs", study_options.jobs, "runs at once, one thread each (default 2)")
+    borehole->add_option("--jobs", study_options.jobs, "runs at once on this machine (default 2)")
+        ->check(CLI::Range(1, 1024));
+    borehole
+        ->add_option("--threads", study_options.run_threads,
+                     "each run's OpenMP threads (default 1)")
         ->check(CLI::Range(1, 1024));
     borehole->add_flag("--quiet", quiet, "no progress lines");
     add_executor_options(borehole);
@@ -100,6 +107,10 @@ int main(int argc, char** argv) {
     sweep->add_option("sweep", sweep_path, "sweep TOML file")->required();
     sweep->add_option("-o,--output", out_dir, "output folder")->required();
     sweep->add_option("--jobs", jobs, "runs at once on this machine (default 2)")
+        ->check(CLI::Range(1, 1024));
+    sweep
+        ->add_option("--threads", run_threads,
+                     "each run's OpenMP threads (default: [sweep] threads, else 1)")
         ->check(CLI::Range(1, 1024));
     sweep->add_flag("--quiet", quiet, "no progress lines");
     sweep->add_flag("--no-figures", no_figures, "do not make the sweep's figure");
@@ -140,7 +151,7 @@ int main(int argc, char** argv) {
         }
         if (*calibrate)
             return app::run_calibration(app::load_calibration(calibration_path),
-                                        {out_dir, jobs, !quiet, !no_figures});
+                                        {out_dir, jobs, !quiet, !no_figures, nullptr, run_threads});
         if (*check) {
             fmt::print("{}: ok: {}\n", scenario_path, check_scenario_file(scenario_path));
             return 0;

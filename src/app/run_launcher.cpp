@@ -55,8 +55,8 @@ std::vector<int> LocalRunLauncher::run(const std::vector<ChildRun>& runs) {
             while (next < runs.size() && static_cast<int>(running.size()) < jobs_ &&
                    !interrupt_requested()) {
                 const ChildRun& r = runs[next];
-                running.push_back({next, spawn_run(r.scenario, r.out_dir, r.log, r.threads,
-                                                   r.figures),
+                running.push_back({next,
+                                   spawn_run(r.scenario, r.out_dir, r.log, r.threads, r.figures),
                                    std::chrono::steady_clock::now()});
                 if (progress) fmt::print(stderr, "{}: started {}\n", progress_label_, r.name);
                 ++next;
