@@ -41,7 +41,18 @@ foreach(bad ${BAD_INPUTS})
   get_filename_component(stem ${bad} NAME_WE)
   add_test(NAME bad_input.${stem}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/expect_error.sh $<TARGET_FILE:thermodem> ${bad})
-  set_tests_properties(bad_input.${stem} PROPERTIES LABELS "cli;unit" ENVIRONMENT ${THERMODEM_TEST_ENV})
+  # a sweep file ("# command: sweep") is read by the Python package: not in sanitizer builds
+  file(STRINGS ${bad} head LIMIT_COUNT 2)
+  if(head MATCHES "# command: sweep")
+    if(TARGET thermodem_python)
+      set_tests_properties(bad_input.${stem} PROPERTIES LABELS "cli;python"
+                           ENVIRONMENT ${THERMODEM_TEST_ENV})
+    else()
+      set_tests_properties(bad_input.${stem} PROPERTIES DISABLED TRUE)
+    endif()
+  else()
+    set_tests_properties(bad_input.${stem} PROPERTIES LABELS "cli;unit" ENVIRONMENT ${THERMODEM_TEST_ENV})
+  endif()
 endforeach()
 # thermodem_cli_test(NAME SCRIPT SCENARIO LABELS [THREADS]): runs tests/app/SCRIPT on thermodem,
 # a scenario and a work folder; THREADS: the script compares thread counts and reserves two

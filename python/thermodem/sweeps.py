@@ -24,6 +24,7 @@ import itertools
 import json
 import os
 import re
+import tempfile
 import tomllib
 
 from . import _core
@@ -246,31 +247,34 @@ def _read_json(path):
         return None
 
 
-def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True, threads=None):
-    """Runs a sweep (a Sweep or a sweep file) into folder `out` on `executor` (any
-    concurrent.futures.Executor; default: `jobs` local child processes at once), each run with
-    `threads` threads (default: the sweep's). Returns a SweepResult; Ctrl-C stops the runs
-    (each writes its checkpoint), writes the table so far and raises KeyboardInterrupt."""
-    sw = spec if isinstance(spec, Sweep) else Sweep.from_file(spec)
-    out = os.path.abspath(str(out))
+def _check_scenario(sw, name, text):
+    """A key or value the scenario reader refuses fails the sweep before any run: the run's
+    scenario is built and checked (`thermodem check`) from a temporary copy."""
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, name + ".toml")
+        with open(path, "w") as f:
+            f.write(text)
+        try:
+            _core.check(path)
+        except _core.InputError as e:
+            message = str(e).replace(folder + os.sep, "")
+            raise _core.InputError(f"{sw.origin}: the scenario of run {name} is not valid: "
+                                   f"{message}") from None
+
+
+def _prepare(sw, out, points, threads):
+    """Writes each run's scenario (where it changed) and returns the table's rows and the jobs
+    to run: every run but those whose status file says they finished with this scenario."""
     for sub in ("scenarios", "runs"):
         os.makedirs(os.path.join(out, sub), exist_ok=True)
     program = program_path()
-    points = sw.points()
-    jobs_to_run, rows = [], []
-    for i, (name, values, seed) in enumerate(points):
-        text = sw.scenario(values, seed).to_toml()
+    rows, jobs_to_run = [], []
+    for i, (name, values, seed, text) in enumerate(points):
         scenario_file = os.path.join(out, "scenarios", name + ".toml")
         if not os.path.exists(scenario_file) or open(scenario_file).read() != text:
             with open(scenario_file + ".partial", "w") as f:
                 f.write(text)
             os.replace(scenario_file + ".partial", scenario_file)
-        if i == 0:  # a key the scenario reader refuses fails the sweep before any run
-            try:
-                _core.check(scenario_file)
-            except _core.InputError as e:
-                raise _core.InputError(f"{sw.origin}: the scenario of run {name} "
-                                       f"(scenarios/{name}.toml) is not valid: {e}")
         digest = _digest(text)
         status = _read_json(os.path.join(out, "runs", name + ".status.json"))
         row = {"run": name, **values}
@@ -282,10 +286,23 @@ def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True, threa
             continue
         jobs_to_run.append((i, {
             "program": program, "cwd": out, "scenario": f"scenarios/{name}.toml",
-            "out_dir": f"runs/{name}", "log": f"runs/{name}.log",
-            "threads": threads or sw.threads,
+            "out_dir": f"runs/{name}", "log": f"runs/{name}.log", "threads": threads,
             "figures": sw.run_figures, "resume": True, "digest": digest,
             "status_file": f"runs/{name}.status.json"}))
+    return rows, jobs_to_run
+
+
+def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True, threads=None):
+    """Runs a sweep (a Sweep or a sweep file) into folder `out` on `executor` (any
+    concurrent.futures.Executor; default: `jobs` local child processes at once), each run with
+    `threads` threads (default: the sweep's). Returns a SweepResult; Ctrl-C stops the runs
+    (each writes its checkpoint), writes the table so far and raises KeyboardInterrupt."""
+    sw = spec if isinstance(spec, Sweep) else Sweep.from_file(spec)
+    out = os.path.abspath(str(out))
+    points = [(name, values, seed, sw.scenario(values, seed).to_toml())
+              for name, values, seed in sw.points()]
+    _check_scenario(sw, points[0][0], points[0][3])  # before anything is written
+    rows, jobs_to_run = _prepare(sw, out, points, threads or sw.threads)
     if verbose:
         print(f"sweep: {len(points)} runs, {len(points) - len(jobs_to_run)} finished before, "
               f"{len(jobs_to_run)} to run")

@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # Runs `thermodem check` and `thermodem run` on a bad scenario (or `thermodem calibrate` on a
-# bad calibration file, whose second line reads "# command: calibrate"). Its first line reads
+# bad calibration file, whose second line reads "# command: calibrate", or `thermodem sweep` on
+# a bad sweep file, "# command: sweep"). Its first line reads
 # "# expect: TEXT"; each command must exit with code 2 and print TEXT (after the file name) on
 # stderr, and write nothing (the run's output folder is never created).
 set -uo pipefail
 exe=$1 scenario=$2
 expected=$(sed -n '1s/^# expect: //p' "$scenario")
 [ -n "$expected" ] || { echo "$scenario: first line must be '# expect: ...'" >&2; exit 1; }
-if [ "$(sed -n '2p' "$scenario")" = "# command: calibrate" ]; then
-    # A calibration file: `thermodem calibrate` must refuse it before creating its folder.
+command=$(sed -n '2s/^# command: //p' "$scenario")
+if [ "$command" = calibrate ] || [ "$command" = sweep ]; then
+    # A calibration or sweep file: the command must refuse it before creating its folder.
     work=$(mktemp -d)
-    out=$("$exe" calibrate "$scenario" -o "$work/out" 2>&1 >/dev/null); rc=$?
-    if [ -e "$work/out" ]; then echo "the refused calibration created $work/out" >&2; exit 1; fi
+    out=$("$exe" "$command" "$scenario" -o "$work/out" 2>&1 >/dev/null); rc=$?
+    if [ -e "$work/out" ]; then echo "the refused $command created $work/out" >&2; exit 1; fi
     rm -rf "$work"
 else
     out=$("$exe" check "$scenario" 2>&1 >/dev/null); rc=$?

@@ -4,7 +4,7 @@ The toy compression test (tests/app/toy_ucs.toml, 112 grains, 1-2 s a run) swept
 per-run outputs are byte-identical through serial `thermodem run`s, the local executor, MPI
 (mpiexec, 3 ranks: a client and 2 workers) and Dask (a local cluster of 2 workers); a sweep
 stopped by Ctrl-C or killed outright and run again finishes with the same table; a failed run
-is a row with its error; a calibration and a study give the same results on an executor as on
+is a row with its error (bad sweep files: tests/bad_inputs/sweep_file_*.toml); a calibration and a study give the same results on an executor as on
 the program's own child processes."""
 import concurrent.futures
 import json
@@ -205,29 +205,6 @@ def test_a_failed_run_is_a_row_and_the_others_finish(tmp_path):
     assert table["exit_code"][1] == 2
     assert "friction_coefficient" in table["error"][1], table["error"][1]
     assert table["peak_stress_Pa"][0] > 0
-
-
-@pytest.mark.parametrize("text,message", [
-    ('[sweep]\nbase = "toy_ucs.toml"\n[sweep.parameters]\n"test.strain_rate" = [1.0]\n',
-     "strain_rate"),
-    ('[sweep]\nbase = "toy_ucs.toml"\n[sweep.parameters]\n'
-     '"material.granite.bond_strain_threshold" = [1.0]\n', "no table named 'granite'"),
-    ('[sweep]\nbase = "toy_ucs.toml"\ncombine = "zip"\n[sweep.parameters]\n"run.x" = [1]\n',
-     "combine"),
-    ('[sweep]\nbase = "toy_ucs.toml"\ncombine = "list"\n[sweep.parameters]\n'
-     '"test.strain_rate_per_s" = [1.0, 2.0]\n"material.rock.friction_coefficient" = [0.5]\n',
-     "as many values"),
-    ('[sweep]\nbase = "missing.toml"\n[sweep.parameters]\n"run.x" = [1]\n', "cannot read"),
-    ('[sweep]\nbase = "toy_ucs.toml"\nparameter = 1\n', "unknown key"),
-])
-def test_a_bad_sweep_file_is_refused_before_any_run(tmp_path, text, message):
-    spec = tmp_path / "sweep.toml"
-    spec.write_text(text.replace('"toy_ucs.toml"', f'"{os.path.join(APP, "toy_ucs.toml")}"'))
-    proc = subprocess.run([program(), "sweep", str(spec), "-o", str(tmp_path / "out")],
-                          env=cli_env(), capture_output=True, text=True)
-    assert proc.returncode == 2, proc.stderr
-    assert message in proc.stderr and "sweep.toml" in proc.stderr, proc.stderr
-    assert not list((tmp_path / "out" / "runs").glob("*/summary.json"))
 
 
 def test_mpiexec_without_the_mpi_executor_is_refused(tmp_path):
