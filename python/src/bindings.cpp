@@ -37,22 +37,26 @@ void on_sigint(int) {
     set_interrupt_requested(true);
 }
 
-/// SIGINT sets a flag while C++ steps without the GIL (Python's own handler cannot run then);
-/// the previous handler is back afterwards.
+/// SIGINT (and SIGTERM) set a flag while C++ steps without the GIL (Python's own handler cannot
+/// run then); the previous handlers are back afterwards.
 class SigintGuard {
   public:
     SigintGuard() {
         struct sigaction sa = {};
         sa.sa_handler = on_sigint;
         sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, &previous_);
+        sigaction(SIGINT, &sa, &previous_int_);
+        sigaction(SIGTERM, &sa, &previous_term_);
     }
-    ~SigintGuard() { sigaction(SIGINT, &previous_, nullptr); }
+    ~SigintGuard() {
+        sigaction(SIGINT, &previous_int_, nullptr);
+        sigaction(SIGTERM, &previous_term_, nullptr);
+    }
     SigintGuard(const SigintGuard&) = delete;
     SigintGuard& operator=(const SigintGuard&) = delete;
 
   private:
-    struct sigaction previous_ = {};
+    struct sigaction previous_int_ = {}, previous_term_ = {};
 };
 
 /// Progress and messages to stderr (verbose) or kept (messages); Ctrl-C as a stop request.

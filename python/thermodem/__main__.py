@@ -9,6 +9,7 @@ Exit codes as the thermodem program's: 0 done, 2 bad input, 3 a run failed, 4 in
 """
 import argparse
 import os
+import signal
 import sys
 
 from . import _core
@@ -49,7 +50,8 @@ def _parser():
     b.add_argument("homogeneous")
     b.add_argument("heterogeneous")
     b.add_argument("-o", "--output", required=True, help="output folder")
-    b.add_argument("--seeds", default="1", help="[run] seeds of the heterogeneous runs (1,2,3)")
+    b.add_argument("--seeds", action="append", default=None,
+                   help="[run] seeds of the heterogeneous runs (1,2,3; default 1)")
     _add_executor_options(b)
     return cli
 
@@ -62,6 +64,11 @@ def _run(args, executor):
             print(f"sweep: {len(result.failed)} of {len(result.runs)} runs failed (see "
                   f"{args.output}/results.csv): {', '.join(result.failed)}", file=sys.stderr)
             return EXIT_FAILED
+        unfinished = [r["run"] for r in result.rows if r["status"] != "finished"]
+        if unfinished:  # stopped from outside (a run's own interrupt, a lost worker)
+            print(f"sweep: {len(unfinished)} runs did not finish: {', '.join(unfinished)}; "
+                  "run the sweep again to finish them", file=sys.stderr)
+            return EXIT_INTERRUPTED
         return 0
     _core.set_program_path(program_path())
     launch = launcher(executor, program_path())
@@ -70,41 +77,55 @@ def _run(args, executor):
         return _core.calibrate(args.calibration, args.output, jobs=args.jobs,
                                verbose=not args.quiet, figures=not args.no_figures,
                                launcher=launch, threads=threads)
-    seeds = [int(s) for s in args.seeds.split(",")]
+    seeds = [int(s) for given in (args.seeds or ["1"]) for s in given.split(",")]
     return _core.study_borehole(args.homogeneous, args.heterogeneous, args.output, seeds=seeds,
                                 jobs=args.jobs, verbose=not args.quiet, launcher=launch,
                                 threads=threads)
 
 
+def _ranks():
+    """How many ranks an MPI launcher (mpiexec, srun) started this program on."""
+    sizes = [os.environ.get(v, "1") for v in ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE",
+                                               "SLURM_STEP_NUM_TASKS")]
+    return max(int(s) if s.isdigit() else 1 for s in sizes)
+
+
+def _input_error(message):
+    print(f"error: {message}", file=sys.stderr)
+    return EXIT_INPUT
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # a stop request, as Ctrl-C
     if args.scheduler and args.executor != "dask":
-        print("error: --scheduler is the address of a Dask scheduler: it needs --executor dask",
-              file=sys.stderr)
-        return EXIT_INPUT
-    ranks = max(int(os.environ.get(v, "1") or 1) for v in ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE"))
+        return _input_error("--scheduler is the address of a Dask scheduler: it needs "
+                            "--executor dask")
+    ranks = _ranks()
     if ranks > 1 and args.executor != "mpi":
         print(f"error: started by mpiexec on {ranks} ranks: give --executor mpi (else every "
               "rank would run the whole sweep into the same folder)", file=sys.stderr)
         return EXIT_INPUT
     if args.jobs < 1 or (args.threads is not None and args.threads < 1):
-        print("error: --jobs and --threads: at least 1", file=sys.stderr)
-        return EXIT_INPUT
+        return _input_error("--jobs and --threads: at least 1")
+    if args.command == "study" and not all(
+            s.strip().isdigit() for given in (args.seeds or ["1"]) for s in given.split(",")):
+        return _input_error(f"--seeds: integers >= 0 separated by commas, got {args.seeds}")
     try:
         with make_executor(args.executor, args.jobs, args.scheduler) as executor:
             return _run(args, executor)
     except _core.InputError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return EXIT_INPUT
-    except _core.RunError as e:
+        return _input_error(e)
+    except ImportError as e:
+        return _input_error(f"--executor {args.executor} needs the Python module '{e.name}' "
+                            "(Debian: python3-mpi4py and openmpi-bin for mpi, "
+                            "python3-distributed for dask)")
+    except (_core.RunError, OSError) as e:  # OSError: the program not found, a folder
         print(f"run stopped: {e}", file=sys.stderr)
         return EXIT_FAILED
     except KeyboardInterrupt as e:
         print(str(e) or "interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except ValueError as e:  # a seed that is not an integer
-        print(f"error: {e}", file=sys.stderr)
-        return EXIT_INPUT
 
 
 if __name__ == "__main__":

@@ -18,17 +18,14 @@ import os
 import signal
 import socket
 import subprocess
-import threading
 import time
 
 EXECUTORS = ("local", "mpi", "dask")
 # After a stop request the running runs have this long to stop by themselves (Ctrl-C at the
 # terminal reached them too; a second signal would end them at once, without their outputs)
-# before they are sent SIGTERM (as the program's own calibrations and studies do).
-STOP_GRACE_S = 10.0
+# before they are sent SIGTERM (as the program's own calibrations and studies do, kStopGrace).
+STOP_GRACE_S = float(os.environ.get("THERMODEM_STOP_GRACE_S", "10"))
 
-_children = set()  # the runs this process is waiting for (a local executor's threads)
-_children_lock = threading.Lock()
 
 
 def make_executor(name, jobs=2, scheduler=None):
@@ -108,115 +105,147 @@ def _may_resume(out_dir, status_file, digest):
     return same and os.path.exists(os.path.join(out_dir, "checkpoint.h5"))
 
 
-def run_child(job):
-    """Runs one job on this worker: `thermodem run` as a child process, waited for.
-
-    job: program, scenario, out_dir, log (paths, relative to cwd when not absolute), cwd (or
-    None), threads, figures; and optionally status_file and digest (the scenario's): the status
-    file gets the digest as the run starts, and the result as it ends, so a result survives
-    the client that asked for it; resume (True: continue from the run folder's checkpoint when
-    the status file says it is of this digest, else start afresh). Returns a dict: exit_code,
-    error (the run's error line when exit_code != 0), wall_s, host, resumed."""
-    cwd = job.get("cwd")
-    here = (lambda p: os.path.join(cwd, p)) if cwd else (lambda p: p)
-    status_file = here(job["status_file"]) if job.get("status_file") else None
-    resumed = bool(job.get("resume")) and status_file is not None and \
-        _may_resume(here(job["out_dir"]), status_file, job.get("digest"))
-    if status_file:
-        _write_status(status_file, {"digest": job.get("digest", ""), "exit_code": None,
-                                    "host": socket.gethostname(), "resumed": resumed})
+def _start_run(job, here, resumed):
+    """Starts the job's `thermodem run` (its output in the log); the Popen, or None with the
+    reason written to the log."""
     args = [job["program"], "run", job["scenario"], "-o", job["out_dir"],
             "--threads", str(job.get("threads", 1)), "--quiet"]
     args.append("--resume" if resumed else "--overwrite")
     if not job.get("figures", False):
         args.append("--no-figures")
-    start = time.monotonic()
     os.makedirs(os.path.dirname(here(job["log"])) or ".", exist_ok=True)
-    with open(here(job["log"]), "w") as log:
+    log = open(here(job["log"]), "w")
+    try:
+        return subprocess.Popen(args, cwd=job.get("cwd"), stdout=log, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL)
+    except OSError as e:
+        log.write(f"error: cannot start {job['program']}: {e}\n")
+        return None
+    finally:
+        log.close()
+
+
+def _wait(child, stop_file, poll_s=0.2):
+    """Waits for the run; once `stop_file` exists the run has STOP_GRACE_S to stop by itself (a
+    Ctrl-C at the terminal reached it too), then it is sent SIGTERM, once. Returns its exit
+    code (128 + N for signal N) and whether a stop was asked."""
+    asked_at = None
+    while True:
         try:
-            child = subprocess.Popen(args, cwd=cwd, stdout=log, stderr=subprocess.STDOUT,
-                                     stdin=subprocess.DEVNULL)
-            with _children_lock:
-                _children.add(child)
-            try:
-                exit_code = child.wait()
-            finally:
-                with _children_lock:
-                    _children.discard(child)
-        except OSError as e:
-            log.write(f"error: cannot start {job['program']}: {e}\n")
-            exit_code = 1
-    if exit_code < 0:  # ended by a signal: as a shell reports it
-        exit_code = 128 - exit_code
-    result = {"exit_code": exit_code,
-              "error": _last_error_line(here(job["log"])) if exit_code != 0 else "",
-              "wall_s": time.monotonic() - start, "host": socket.gethostname(),
-              "resumed": resumed}
+            code = child.wait(timeout=poll_s)
+            return (128 - code if code < 0 else code), asked_at is not None
+        except subprocess.TimeoutExpired:
+            pass
+        if asked_at is None and stop_file and os.path.exists(stop_file):
+            asked_at = time.monotonic()
+        if asked_at is not None and time.monotonic() - asked_at > STOP_GRACE_S:
+            with contextlib.suppress(OSError):
+                child.send_signal(signal.SIGTERM)
+            asked_at = float("inf")  # sent: no second signal
+
+
+def run_child(job):
+    """Runs one job on this worker: `thermodem run` as a child process, waited for.
+
+    job: program, scenario, out_dir, log (paths, relative to cwd when not absolute), cwd (or
+    None), threads, figures; optionally status_file and digest (the scenario's): the status
+    file gets the digest as the run starts and the result as it ends, so a result survives the
+    client that asked for it; resume (True: continue from the run folder's checkpoint when the
+    status file says it is of this digest, else start afresh, a checkpoint of another scenario
+    removed first); stop_file (the client's stop request: a job not yet started returns at once
+    with exit_code None, a running one is asked to stop). Returns a dict: exit_code, error (the
+    run's error line when exit_code != 0), wall_s, host, resumed, stopped."""
+    cwd = job.get("cwd")
+    here = (lambda p: os.path.join(cwd, p)) if cwd else (lambda p: p)
+    stop_file = here(job["stop_file"]) if job.get("stop_file") else None
+    result = {"exit_code": None, "error": "", "wall_s": 0.0, "host": socket.gethostname(),
+              "resumed": False, "stopped": True}
+    if stop_file and os.path.exists(stop_file):
+        return result  # asked to stop before it started: not run
+    status_file = here(job["status_file"]) if job.get("status_file") else None
+    out_dir = here(job["out_dir"])
+    resumed = bool(job.get("resume")) and status_file is not None and \
+        _may_resume(out_dir, status_file, job.get("digest"))
+    if not resumed:  # a checkpoint of another scenario must not be resumed later
+        with contextlib.suppress(FileNotFoundError):
+            os.remove(os.path.join(out_dir, "checkpoint.h5"))
+    if status_file:
+        _write_status(status_file, dict(result, digest=job.get("digest", ""), resumed=resumed,
+                                        stopped=False))
+    start = time.monotonic()
+    child = _start_run(job, here, resumed)
+    exit_code, stopped = _wait(child, stop_file) if child else (1, False)
+    result.update(exit_code=exit_code, wall_s=time.monotonic() - start, resumed=resumed,
+                  stopped=stopped,
+                  error=_last_error_line(here(job["log"])) if exit_code != 0 else "")
     if status_file:
         _write_status(status_file, dict(result, digest=job.get("digest", "")))
     return result
 
 
-def stop_local_children():
-    """Asks the runs this process started to stop (SIGTERM: each writes its checkpoint and
-    exits with code 4), as Ctrl-C in the terminal does (the runs share its process group)."""
-    with _children_lock:
-        for child in _children:
-            with contextlib.suppress(OSError):
-                child.send_signal(signal.SIGTERM)
+def run_all(jobs, executor, stop_file, *, interrupted=None, on_done=None, poll_s=0.2):
+    """Submits every job to `executor` as run_child(job) and waits for all of them; their
+    results in the order of `jobs` (exit_code None: not started).
 
-
-def run_all(jobs, executor, *, interrupted=None, on_done=None, poll_s=0.2):
-    """Submits every job to `executor` as run_child(job) and waits for them; their results in
-    the order of `jobs` (None for a job that did not run).
-
-    interrupted: a function that says a stop was asked (the C++ side's Ctrl-C flag while a
-    calibration runs); then the jobs not yet started are cancelled and the running ones waited
-    for (the local ones sent SIGTERM if they have not stopped within STOP_GRACE_S). on_done(index,
-    result) is called as each job finishes. Ctrl-C in Python (KeyboardInterrupt) does the same
-    and is raised again once the running jobs have ended."""
-    futures = [executor.submit(run_child, job) for job in jobs]
-    index = {f: i for i, f in enumerate(futures)}
+    A stop (interrupted() true: the C++ side's Ctrl-C flag while a calibration runs; or Ctrl-C
+    / SIGTERM in Python, KeyboardInterrupt) creates `stop_file` (on a file system the workers
+    see): jobs not yet started return at once, running ones are asked to stop (run_child), and
+    all are waited for; a KeyboardInterrupt is raised again then. An executor's own failure for
+    a job (a lost worker, an exception in run_child) is that job's result, exit code 1, with
+    the error. on_done(index, result) is called as each job finishes."""
+    with contextlib.suppress(FileNotFoundError):
+        os.remove(stop_file)  # of an earlier batch
+    jobs = [dict(job, stop_file=stop_file) for job in jobs]
     results = [None] * len(jobs)
-    pending = set(futures)
+    index, pending = {}, set()
 
     def collect(done):
         for f in done:
-            if f.cancelled():
-                continue
-            results[index[f]] = f.result()
+            try:
+                results[index[f]] = f.result()
+            except Exception as e:  # noqa: BLE001 - the executor's failure: this job's result
+                results[index[f]] = {"exit_code": 1, "error": f"executor: {e!r}", "wall_s": 0.0,
+                                     "host": "", "resumed": False, "stopped": False}
             if on_done:
                 on_done(index[f], results[index[f]])
 
     def stop():
-        nonlocal pending
-        for f in pending:
-            f.cancel()
-        done, pending = concurrent.futures.wait(pending, timeout=STOP_GRACE_S)
-        collect(done)
-        stop_local_children()
-        collect(concurrent.futures.wait(pending)[0])
+        open(stop_file, "w").close()
+        try:
+            collect(concurrent.futures.wait(pending)[0])
+        finally:
+            os.remove(stop_file)
 
     try:
+        for i, job in enumerate(jobs):
+            f = executor.submit(run_child, job)
+            index[f] = i
+            pending.add(f)
         while pending:
             done, pending = concurrent.futures.wait(pending, timeout=poll_s)
             collect(done)
             if interrupted and interrupted():
+                stop()
                 break
     except KeyboardInterrupt:
         stop()
         raise
-    stop()
-    return results
+    return [r if r is not None else {"exit_code": None, "error": "", "stopped": True}
+            for r in results]
 
 
 def launcher(executor, program):
     """A calibration's or a study's run launcher (thermodem._core): runs its batch of child
-    runs on `executor` and returns their exit codes (-1: not started, after a stop request)."""
+    runs on `executor` and returns their exit codes (-1: not started, after a stop request).
+    Paths are made absolute (the workers' folders may differ from the client's); the stop
+    file is beside the first run's folder."""
     from . import _core
 
     def launch(runs):
-        jobs = [dict(r, program=program, cwd=None, resume=False) for r in runs]
-        results = run_all(jobs, executor, interrupted=_core.interrupt_requested)
-        return [-1 if r is None else r["exit_code"] for r in results]
+        absolute = ("scenario", "out_dir", "log")
+        jobs = [dict(r, program=program, cwd=None, resume=False,
+                     **{k: os.path.abspath(r[k]) for k in absolute}) for r in runs]
+        stop_file = os.path.join(os.path.dirname(jobs[0]["out_dir"]), ".stop") if jobs else ""
+        results = run_all(jobs, executor, stop_file, interrupted=_core.interrupt_requested)
+        return [-1 if r["exit_code"] is None else r["exit_code"] for r in results]
     return launch

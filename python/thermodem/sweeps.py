@@ -18,12 +18,15 @@ Running a sweep again in the same folder skips the runs that finished with the s
 A failed run is a row of the table with its error; it does not stop the others.
 docs/sweep.md documents the sweep file.
 """
+import contextlib
 import csv
+import fcntl
 import hashlib
 import itertools
 import json
 import os
 import re
+import socket
 import tempfile
 import tomllib
 
@@ -37,7 +40,10 @@ SWEEP_KEYS = ("base", "combine", "seeds", "threads", "run_figures", "parameters"
 FIGURE_KEYS = ("x", "y")
 # summary.json keys that measure the machine, not the run: left out of the table
 TIMING_KEYS = ("wall_time_s", "wall_time_thermal_s", "us_per_grain_step", "mlups")
-STATUS = {0: "finished", 4: "interrupted"}
+# exit codes of `thermodem run`: 0 done, 4 interrupted (its checkpoint written), 130 and 143
+# ended by a second signal or SIGTERM after a stop request (its last checkpoint kept)
+STATUS = {0: "finished", 4: "interrupted", 130: "interrupted", 143: "interrupted"}
+MAX_NAME = 120  # characters of a run's name; a longer one is cut and given a hash
 
 
 class Sweep:
@@ -53,11 +59,12 @@ class Sweep:
                  run_figures=False, figure=None, origin="sweep"):
         self.origin = str(origin)
         self.base = base if isinstance(base, Scenario) else Scenario.from_file(base)
-        self.parameters = {str(k): list(v) for k, v in dict(parameters).items()}
+        self._check_types(parameters, combine, seeds, threads, run_figures, figure)
+        self.parameters = {k: list(v) for k, v in parameters.items()}
         self.combine = combine
-        self.seeds = None if seeds is None else [int(s) for s in seeds]
-        self.threads = int(threads)
-        self.run_figures = bool(run_figures)
+        self.seeds = None if seeds is None else list(seeds)
+        self.threads = threads
+        self.run_figures = run_figures
         self.figure = dict(figure) if figure else None
         self._check()
 
@@ -100,6 +107,29 @@ class Sweep:
     def _fail(self, key, what):
         raise _core.InputError(f"{self.origin}: [sweep] {key}: {what}")
 
+    def _check_types(self, parameters, combine, seeds, threads, run_figures, figure):
+        def integer(v):
+            return isinstance(v, int) and not isinstance(v, bool)
+        if not isinstance(parameters, dict):
+            self._fail("parameters", "a table of \"KEY\" = [values]")
+        for key, values in parameters.items():
+            if not isinstance(values, (list, tuple)):
+                self._fail(f"parameters.\"{key}\"", f"a list of values, got {values!r}")
+            if "." not in key:
+                self._fail(f"parameters.\"{key}\"", "a key inside a table, TABLE.KEY "
+                           "(e.g. \"test.strain_rate_per_s\")")
+        if not isinstance(combine, str):
+            self._fail("combine", f"one of {', '.join(COMBINE)}")
+        if seeds is not None and (not isinstance(seeds, (list, tuple)) or
+                                  not all(integer(s) and s >= 0 for s in seeds)):
+            self._fail("seeds", f"a list of different integers >= 0, got {seeds!r}")
+        if not integer(threads) or threads < 1:
+            self._fail("threads", f"an integer >= 1, got {threads!r}")
+        if not isinstance(run_figures, bool):
+            self._fail("run_figures", f"true or false, got {run_figures!r}")
+        if figure is not None and not isinstance(figure, dict):
+            self._fail("figure", "a table with x and y")
+
     def _check(self):
         if self.combine not in COMBINE:
             self._fail("combine", f"'{self.combine}' is not one of {', '.join(COMBINE)}")
@@ -110,8 +140,8 @@ class Sweep:
                 self._fail(f"parameters.\"{key}\"", "needs at least one value")
             if key == "run.seed":
                 self._fail(f"parameters.\"{key}\"", "give the seeds as [sweep] seeds")
-            try:  # the key's table must exist in the base (its last part may be new)
-                self.base.copy()[key] = values[0]
+            try:  # an array of tables needs the named element (a missing table is made; the
+                self.base.copy()[key] = values[0]  # first run's check refuses a wrong one)
             except KeyError as e:
                 self._fail(f"parameters.\"{key}\"", f"not a key of the base scenario ({e})")
         lengths = {len(v) for v in self.parameters.values()}
@@ -119,15 +149,14 @@ class Sweep:
             self._fail("parameters", "with combine = \"list\" every key needs as many values "
                        f"(lengths: {', '.join(str(len(v)) for v in self.parameters.values())})")
         if self.seeds is not None and (not self.seeds or len(set(self.seeds)) != len(self.seeds)):
-            self._fail("seeds", "a list of different integers")
-        if self.threads < 1:
-            self._fail("threads", "at least 1")
+            self._fail("seeds", "a list of different integers >= 0")
         if self.figure is not None:
             for key in self.figure:
                 if key not in FIGURE_KEYS:
                     self._fail(f"figure.{key}", f"unknown key (allowed: {', '.join(FIGURE_KEYS)})")
-            if self.figure.get("x") not in self.parameters and self.figure.get("x") != "seed":
-                self._fail("figure.x", "one of the swept keys (or seed)")
+            x = self.figure.get("x")
+            if x not in self.parameters and not (x == "seed" and self.seeds):
+                self._fail("figure.x", "one of the swept keys (or seed, with seeds)")
             if not isinstance(self.figure.get("y"), str):
                 self._fail("figure.y", "required, a figure of the runs' summary.json")
 
@@ -145,7 +174,7 @@ class Sweep:
                 parts = [f"{labels[k]}={_value_label(v)}" for k, v in zip(keys, combo)]
                 if seed is not None:
                     parts.append(f"seed={seed}")
-                name = base = "__".join(parts)
+                name = base = _short("__".join(parts))
                 n = 2
                 while name in names:  # two values with the same label
                     name, n = f"{base}__{n}", n + 1
@@ -174,14 +203,22 @@ def _labels(keys):
     return {k: (s if last.count(s) == 1 else k) for k, s in zip(keys, last)}
 
 
+def _short(name):
+    if len(name) <= MAX_NAME:
+        return name
+    return name[:MAX_NAME - 13] + "__" + hashlib.sha256(name.encode()).hexdigest()[:11]
+
+
 def _value_label(v):
+    if isinstance(v, dict):
+        return "-".join(f"{_value_label(k)}-{_value_label(x)}" for k, x in v.items())
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, float):
         return format(v, ".12g")
     if isinstance(v, (list, tuple)):
         return "-".join(_value_label(x) for x in v)
-    return re.sub(r"[^A-Za-z0-9.+-]", "_", str(v))
+    return re.sub(r"[^A-Za-z0-9.+-]", "_", str(v)).replace("__", "_")
 
 
 def _flatten(summary, prefix=""):
@@ -201,7 +238,7 @@ def _flatten(summary, prefix=""):
 def _cell(v):
     if isinstance(v, float):
         return repr(v)
-    if isinstance(v, (list, tuple)):
+    if isinstance(v, (list, tuple, dict)):
         return json.dumps(v)
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -235,8 +272,19 @@ class SweepResult:
         return f"SweepResult({self.out!r}, {len(self.rows)} runs, {len(self.failed)} failed)"
 
 
-def _digest(text):
-    return hashlib.sha256((_core.version + "\n" + text).encode()).hexdigest()
+def _digest(sc, text):
+    """SHA-256 of the program's version, the scenario text and the files it reads (a mesh, a
+    checkpoint to start from): what a run's results depend on."""
+    h = hashlib.sha256((_core.version + "\n" + text).encode())
+    specimen = sc.data.get("specimen", {})
+    for key in ("path", "from_checkpoint"):
+        if isinstance(specimen.get(key), str):
+            try:
+                with open(specimen[key], "rb") as f:
+                    h.update(hashlib.sha256(f.read()).digest())
+            except OSError:
+                h.update(b"missing")  # the run reports it
+    return h.hexdigest()
 
 
 def _read_json(path):
@@ -269,17 +317,14 @@ def _prepare(sw, out, points, threads):
         os.makedirs(os.path.join(out, sub), exist_ok=True)
     program = program_path()
     rows, jobs_to_run = [], []
-    for i, (name, values, seed, text) in enumerate(points):
+    for i, (name, values, seed, text, digest) in enumerate(points):
         scenario_file = os.path.join(out, "scenarios", name + ".toml")
         if not os.path.exists(scenario_file) or open(scenario_file).read() != text:
             with open(scenario_file + ".partial", "w") as f:
                 f.write(text)
             os.replace(scenario_file + ".partial", scenario_file)
-        digest = _digest(text)
         status = _read_json(os.path.join(out, "runs", name + ".status.json"))
-        row = {"run": name, **values}
-        if seed is not None:
-            row["seed"] = seed
+        row = {"run": name, "values": values, "seed": seed}
         rows.append(row)
         if status and status.get("digest") == digest and status.get("exit_code") == 0:
             row["_result"] = status  # finished with this very scenario: skipped
@@ -299,9 +344,39 @@ def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True, threa
     (each writes its checkpoint), writes the table so far and raises KeyboardInterrupt."""
     sw = spec if isinstance(spec, Sweep) else Sweep.from_file(spec)
     out = os.path.abspath(str(out))
-    points = [(name, values, seed, sw.scenario(values, seed).to_toml())
-              for name, values, seed in sw.points()]
+    points = []
+    for name, values, seed in sw.points():
+        sc = sw.scenario(values, seed)
+        text = sc.to_toml()
+        points.append((name, values, seed, text, _digest(sc, text)))
     _check_scenario(sw, points[0][0], points[0][3])  # before anything is written
+    os.makedirs(out, exist_ok=True)
+    with _lock(out):
+        return _run_sweep(sw, out, points, executor, jobs, verbose, figure, threads)
+
+
+@contextlib.contextmanager
+def _lock(out):
+    """One sweep at a time in a folder (a second client would run the same runs into it)."""
+    path = os.path.join(out, ".sweep.lock")
+    with open(path, "a+") as f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            f.seek(0)
+            raise _core.InputError(f"{out}: another sweep is running in this folder "
+                                   f"({f.read().strip() or 'its lock is held'})") from None
+        f.seek(0)
+        f.truncate()
+        f.write(f"pid {os.getpid()} on {socket.gethostname()}\n")
+        f.flush()
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
+def _run_sweep(sw, out, points, executor, jobs, verbose, figure, threads):
     rows, jobs_to_run = _prepare(sw, out, points, threads or sw.threads)
     if verbose:
         print(f"sweep: {len(points)} runs, {len(points) - len(jobs_to_run)} finished before, "
@@ -316,11 +391,12 @@ def sweep(spec, out, *, executor=None, jobs=2, verbose=False, figure=True, threa
 
     interrupted = False
     try:
+        stop_file = os.path.join(out, ".stop")
         if executor is None:
             with make_executor("local", jobs) as ex:
-                run_all([j for _, j in jobs_to_run], ex, on_done=on_done)
+                run_all([j for _, j in jobs_to_run], ex, stop_file, on_done=on_done)
         else:
-            run_all([j for _, j in jobs_to_run], executor, on_done=on_done)
+            run_all([j for _, j in jobs_to_run], executor, stop_file, on_done=on_done)
     except KeyboardInterrupt:
         interrupted = True
     table = _write_table(sw, out, rows)
@@ -340,8 +416,10 @@ def _write_table(sw, out, rows):
     figures, table = [], []
     for row in rows:
         result = row.pop("_result", None)
-        entry = {"run": row["run"], **{k: row[k] for k in keys}}
-        if result is None:
+        entry = {"run": row["run"], **row["values"]}
+        if sw.seeds:
+            entry["seed"] = row["seed"]
+        if result is None or result.get("exit_code") is None:
             entry.update(status="not_run", exit_code="", error="")
         else:
             code = result["exit_code"]
@@ -351,6 +429,8 @@ def _write_table(sw, out, rows):
         if summary and entry["status"] == "finished":
             flat = _flatten(summary)
             flat.pop("scenario", None)  # the run's scenario file: the run column says it
+            for k in ("run", "status", "exit_code", "error"):  # the table's own columns
+                flat.pop(k, None)
             for k in flat:
                 if k not in figures:
                     figures.append(k)

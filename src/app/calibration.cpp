@@ -457,9 +457,11 @@ int run_calibration(const CalibrationSpec& spec, const CalibrationOptions& optio
         },
         &context);
     cal.log(fmt::format("thermodem {} calibrate {} -> {}: {} parameters, {} algorithm, at most {} "
-                        "evaluations, {} runs at once",
+                        "evaluations, runs {}",
                         THERMODEM_VERSION, spec.file, options.out_dir, n, spec.algorithm,
-                        spec.max_evaluations, options.jobs));
+                        spec.max_evaluations,
+                        options.launcher ? std::string("on the given executor")
+                                         : fmt::format("{} at once", options.jobs)));
     std::string stop;
     double best = 0.0;
     try {

@@ -4,6 +4,7 @@
 #include "common/errors.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
@@ -59,11 +60,15 @@ pid_t spawn_run(const std::string& scenario, const std::string& out, const std::
     return pid;
 }
 
+int exit_code_of(int wait_status) {
+    return WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 128 + WTERMSIG(wait_status);
+}
+
 int wait_for(pid_t pid) {
     int status = 0;
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR) return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return exit_code_of(status);
 }
 
 namespace {
@@ -97,8 +102,10 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
     return pointers;
 }
 
-/// Debian's interpreter has the python3-* modules the scripts use; else the one on PATH.
-const char* python_interpreter() {
+/// $THERMODEM_PYTHON (a site's interpreter with its mpi4py or Dask); else Debian's, which has
+/// the python3-* modules the scripts use; else the one on PATH.
+std::string python_interpreter() {
+    if (const char* chosen = std::getenv("THERMODEM_PYTHON"); chosen && *chosen) return chosen;
     return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 }
 
@@ -110,7 +117,8 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
     std::vector<std::string> env = python_environment();
     std::vector<char*> argv = c_strings(args), envp = c_strings(env);
     pid_t pid = 0;
-    if (posix_spawnp(&pid, python_interpreter(), nullptr, nullptr, argv.data(), envp.data()) != 0)
+    if (posix_spawnp(&pid, python_interpreter().c_str(), nullptr, nullptr, argv.data(),
+                     envp.data()) != 0)
         return 1;
     const int status = wait_for(pid);
     return status < 0 ? 1 : status;
@@ -125,7 +133,7 @@ void exec_python_cli(const std::vector<std::string>& arguments, bool under_mpi) 
     args.insert(args.end(), arguments.begin(), arguments.end());
     std::vector<std::string> env = python_environment();
     std::vector<char*> argv = c_strings(args), envp = c_strings(env);
-    execvpe(python_interpreter(), argv.data(), envp.data());
+    execvpe(python_interpreter().c_str(), argv.data(), envp.data());
     throw RunError(fmt::format("cannot start {} -m thermodem ({})", python_interpreter(),
                                std::strerror(errno)));
 }

@@ -24,6 +24,9 @@ void write_scenario_copy(const std::string& base_file, toml::table scenario, con
 pid_t spawn_run(const std::string& scenario, const std::string& out, const std::string& log,
                 int threads = 1, bool figures = false);
 
+/// A waitpid status as an exit code: the child's, or 128 + the signal that ended it.
+int exit_code_of(int wait_status);
+
 /// Waits for a child; its exit code, or 128 + the signal that ended it.
 int wait_for(pid_t pid);
 

@@ -11,10 +11,25 @@
 #include "thermodem/simulation.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 
 using namespace thermodem;
+
+namespace {
+
+/// How many ranks an MPI launcher (mpiexec, srun) started this program on (1: none).
+long mpi_ranks() {
+    long ranks = 1;
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_STEP_NUM_TASKS"})
+        if (const char* value = std::getenv(name))
+            ranks = std::max(ranks, std::strtol(value, nullptr, 10));
+    return ranks;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     CLI::App cli{"thermodem: thermo-mechanically coupled DEM of sphero-polygon grains"};
@@ -137,6 +152,11 @@ int main(int argc, char** argv) {
         if (!scheduler.empty() && executor != "dask")
             throw InputError("--scheduler is the address of a Dask scheduler: it needs "
                              "--executor dask");
+        if ((*sweep || *calibrate || *borehole) && executor != "mpi" && mpi_ranks() > 1)
+            throw InputError(fmt::format("started by an MPI launcher on {} ranks: give "
+                                         "--executor mpi (else every rank would run all of it "
+                                         "into the same folder)",
+                                         mpi_ranks()));
         if (*sweep || executor != "local") // the package's command line takes it from here
             app::exec_python_cli(std::vector<std::string>(argv + 1, argv + argc),
                                  executor == "mpi");

@@ -21,12 +21,36 @@ struct Running {
     std::chrono::steady_clock::time_point start;
 };
 
+/// Reaps the runs of `running` that have ended (their own pids only: other children of this
+/// process, a Python caller's, are not touched), records their exit codes and calls `ended`.
+template <class Ended>
+void reap_ended(std::vector<Running>& running, std::vector<int>& exit_codes, Ended ended) {
+    for (std::size_t i = 0; i < running.size();) {
+        int status = 0;
+        if (waitpid(running[i].pid, &status, WNOHANG) != running[i].pid) {
+            ++i;
+            continue;
+        }
+        exit_codes[running[i].index] = exit_code_of(status);
+        ended(running[i]);
+        running.erase(running.begin() + static_cast<long>(i));
+    }
+}
+
+constexpr useconds_t kPollMicroseconds = 20000;
+
 } // namespace
 
 std::vector<int> LocalRunLauncher::run(const std::vector<ChildRun>& runs) {
     std::vector<int> exit_codes(runs.size(), kRunNotStarted);
     std::vector<Running> running;
-    const bool progress = !progress_label_.empty();
+    const auto report = [&](const Running& r) {
+        if (progress_label_.empty()) return;
+        fmt::print(
+            stderr, "{}: {} finished (exit {}) in {:.0f} s\n", progress_label_, runs[r.index].name,
+            exit_codes[r.index],
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start).count());
+    };
     // No run outlives its batch. After a stop request the runs have `grace` to stop by
     // themselves (Ctrl-C at the terminal reached them too: a second signal would end them at
     // once, without their outputs); those still running are sent SIGTERM, each writes what it
@@ -34,14 +58,8 @@ std::vector<int> LocalRunLauncher::run(const std::vector<ChildRun>& runs) {
     const auto stop_all = [&](std::chrono::duration<double> grace) {
         const auto deadline = std::chrono::steady_clock::now() + grace;
         while (!running.empty() && std::chrono::steady_clock::now() < deadline) {
-            for (std::size_t i = 0; i < running.size(); ++i) {
-                int status = 0;
-                if (waitpid(running[i].pid, &status, WNOHANG) != running[i].pid) continue;
-                exit_codes[running[i].index] =
-                    WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-                running.erase(running.begin() + static_cast<long>(i--));
-            }
-            if (!running.empty()) usleep(20000);
+            reap_ended(running, exit_codes, report);
+            if (!running.empty()) usleep(kPollMicroseconds);
         }
         for (const Running& r : running) {
             kill(r.pid, SIGTERM);
@@ -51,39 +69,18 @@ std::vector<int> LocalRunLauncher::run(const std::vector<ChildRun>& runs) {
     };
     std::size_t next = 0;
     try {
-        while (next < runs.size() || !running.empty()) {
-            while (next < runs.size() && static_cast<int>(running.size()) < jobs_ &&
-                   !interrupt_requested()) {
+        while ((next < runs.size() || !running.empty()) && !interrupt_requested()) {
+            while (next < runs.size() && static_cast<int>(running.size()) < jobs_) {
                 const ChildRun& r = runs[next];
                 running.push_back({next,
                                    spawn_run(r.scenario, r.out_dir, r.log, r.threads, r.figures),
                                    std::chrono::steady_clock::now()});
-                if (progress) fmt::print(stderr, "{}: started {}\n", progress_label_, r.name);
+                if (!progress_label_.empty())
+                    fmt::print(stderr, "{}: started {}\n", progress_label_, r.name);
                 ++next;
             }
-            if (running.empty()) break; // interrupted before the next start
-            int status = 0;
-            const pid_t done = waitpid(-1, &status, 0);
-            if (done < 0) {
-                if (errno != EINTR) throw RunError("lost track of the child runs");
-                if (interrupt_requested()) break;
-                continue;
-            }
-            for (std::size_t i = 0; i < running.size(); ++i) {
-                if (running[i].pid != done) continue;
-                const Running r = running[i];
-                exit_codes[r.index] =
-                    WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-                if (progress)
-                    fmt::print(
-                        stderr, "{}: {} finished (exit {}) in {:.0f} s\n", progress_label_,
-                        runs[r.index].name, exit_codes[r.index],
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start)
-                            .count());
-                running.erase(running.begin() + static_cast<long>(i));
-                break;
-            }
-            if (interrupt_requested()) break;
+            reap_ended(running, exit_codes, report);
+            usleep(kPollMicroseconds);
         }
     } catch (...) {
         stop_all(std::chrono::seconds(0));

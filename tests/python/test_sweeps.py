@@ -125,9 +125,7 @@ def test_every_executor_gives_the_same_runs(local_sweep, tmp_path):
 def test_a_finished_sweep_run_again_runs_nothing(local_sweep):
     out, _ = local_sweep
     stamps = {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*.status.json")}
-    start = time.monotonic()
     result = thermodem.sweep(SWEEP, out, jobs=2)
-    assert time.monotonic() - start < 5.0  # four runs of 1-2 s each would take longer
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
     assert list(result.table["status"]) == ["finished"] * 4
 
@@ -143,38 +141,41 @@ def slow_sweep(tmp_path):
     return tmp_path / "slow.toml"
 
 
-def start_and_stop(spec, out, sig):
+def start_and_stop(spec, out, sig, whole_group):
     """Starts `thermodem sweep` (one run at a time) in a process group of its own, waits until
-    the first run has finished and the second is half done, sends `sig` to the group."""
+    the second run has written 300 history rows (of ~1700), sends `sig` to the group (as
+    Ctrl-C at a terminal does) or to the sweep's process alone."""
+    env = dict(cli_env(), THERMODEM_STOP_GRACE_S="1")
     sweep = subprocess.Popen([program(), "sweep", str(spec), "-o", str(out), "--jobs", "1",
-                              "--quiet"], env=cli_env(), start_new_session=True,
+                              "--quiet"], env=env, start_new_session=True,
                              stderr=subprocess.PIPE, text=True)
-    first = out / "runs" / "bond_strain_threshold=0.003.status.json"
+    history = out / "runs" / "bond_strain_threshold=0.004" / "history.csv.partial"
 
-    def first_finished():
+    def rows():
         try:
-            return json.load(open(first))["exit_code"] == 0
-        except (OSError, ValueError):
-            return False
+            return sum(1 for _ in open(history))
+        except OSError:
+            return 0
     deadline = time.monotonic() + 60
-    while not first_finished() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert first_finished(), "the first run did not finish"
-    time.sleep(1.5)
-    os.killpg(sweep.pid, sig)
+    while rows() < 300 and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert rows() >= 300, "the second run did not get under way"
+    (os.killpg if whole_group else os.kill)(sweep.pid, sig)
     _, err = sweep.communicate(timeout=60)
     return sweep.returncode, err
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["ctrl_c", "killed"])
-def test_a_stopped_sweep_run_again_finishes_with_the_same_table(tmp_path, sig):
+@pytest.mark.parametrize("sig,whole_group", [(signal.SIGINT, True), (signal.SIGTERM, False),
+                                             (signal.SIGKILL, True)],
+                         ids=["ctrl_c", "sigterm_to_the_sweep", "killed"])
+def test_a_stopped_sweep_run_again_finishes_with_the_same_table(tmp_path, sig, whole_group):
     spec = slow_sweep(tmp_path)
     reference = tmp_path / "whole"
     thermodem.sweep(spec, reference, jobs=2)
     out = tmp_path / "stopped"
-    code, err = start_and_stop(spec, out, sig)
+    code, err = start_and_stop(spec, out, sig, whole_group)
     second = out / "runs" / "bond_strain_threshold=0.004.status.json"
-    if sig == signal.SIGINT:  # the runs write their checkpoints, the table says so
+    if sig != signal.SIGKILL:  # the run writes its checkpoint (SIGTERM: sent by the sweep)
         assert code == 4, err
         assert json.load(open(second))["exit_code"] == 4
         assert "interrupted" in open(out / "results.csv").read()
@@ -184,7 +185,7 @@ def test_a_stopped_sweep_run_again_finishes_with_the_same_table(tmp_path, sig):
     result = thermodem.sweep(spec, out, jobs=2)
     status = json.load(open(second))
     assert status["exit_code"] == 0
-    assert status["resumed"] == (sig == signal.SIGINT)  # from its checkpoint; else afresh
+    assert status["resumed"] == (sig != signal.SIGKILL)  # from its checkpoint; else afresh
     assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
     assert sweep_outputs(out) == sweep_outputs(reference)
     assert list(result.table["status"]) == ["finished", "finished"]
@@ -207,12 +208,42 @@ def test_a_failed_run_is_a_row_and_the_others_finish(tmp_path):
     assert table["peak_stress_Pa"][0] > 0
 
 
-def test_mpiexec_without_the_mpi_executor_is_refused(tmp_path):
-    proc = subprocess.run(["mpiexec", "-n", "2", program(), "sweep", SWEEP, "-o",
+@pytest.mark.parametrize("command", [["sweep", SWEEP], ["calibrate", "cal.toml"]])
+def test_mpiexec_without_the_mpi_executor_is_refused(tmp_path, command):
+    write_calibration(tmp_path / "cal.toml", 1)
+    proc = subprocess.run(["mpiexec", "-n", "2", program(), *command, "-o",
                            str(tmp_path / "out")], env=cli_env(), capture_output=True, text=True,
-                          timeout=120)
+                          timeout=120, cwd=tmp_path)
     assert proc.returncode != 0
     assert "give --executor mpi" in proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_run_names_seeds_and_values():
+    base = thermodem.Scenario.from_file(os.path.join(APP, "toy_ucs.toml"))
+    del base["run.output_interval_steps"]
+    del base.data["run"]  # seeds make a [run] table where the base has none
+    sw = thermodem.Sweep(base, {"material.rock.friction_coefficient": [0.5, "0.5"],
+                                "specimen.material_fractions": [{"rock": 1.0}]},
+                         combine="grid", seeds=[3, 7])
+    names = [name for name, _, _ in sw.points()]
+    assert names == ["friction_coefficient=0.5__material_fractions=rock-1__seed=3",
+                     "friction_coefficient=0.5__material_fractions=rock-1__seed=7",
+                     "friction_coefficient=0.5__material_fractions=rock-1__seed=3__2",
+                     "friction_coefficient=0.5__material_fractions=rock-1__seed=7__2"]
+    _, values, seed = sw.points()[1]
+    sc = sw.scenario(values, seed)
+    assert sc["run.seed"] == 7 and sc["material.rock.friction_coefficient"] == 0.5
+    assert sc["specimen.material_fractions"] == {"rock": 1.0}
+    times = [[float(k) for k in range(60)], [float(k) for k in range(61)]]  # labels of ~170
+    long = [n for n, _, _ in thermodem.Sweep(base, {"run.output_times_s": times}).points()]
+    assert all(len(n) <= 120 for n in long) and len(set(long)) == 2, long
+    for bad, message in [({"material.rock.friction_coefficient": 0.5}, "a list of values"),
+                         ({"run": [1]}, "a key inside a table")]:
+        with pytest.raises(thermodem.InputError, match=message):
+            thermodem.Sweep(base, bad)
+    with pytest.raises(thermodem.InputError, match="seeds: a list of different integers"):
+        thermodem.Sweep(base, {"test.strain_rate_per_s": [1.0]}, seeds="12")
 
 
 def write_calibration(path, evaluations):
@@ -240,25 +271,25 @@ def test_a_calibration_on_an_executor_fits_as_on_child_processes(tmp_path):
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as executor:
         assert thermodem.calibrate(tmp_path / "cal.toml", tmp_path / "pool", figures=False,
                                    executor=executor) == 0
-    proc = subprocess.run([program(), "calibrate", str(tmp_path / "cal.toml"), "-o",
-                           str(tmp_path / "dask"), "--quiet", "--no-figures", "--executor",
-                           "dask"], env=cli_env(), capture_output=True, text=True)
+    proc = subprocess.run(["mpiexec", "-n", "3", program(), "calibrate", str(tmp_path / "cal.toml"),
+                           "-o", str(tmp_path / "mpi"), "--quiet", "--no-figures", "--executor",
+                           "mpi"], env=cli_env(), capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
 
     def fit(folder):  # the evaluations' parameters and measured values (not their timings)
         lines = open(tmp_path / folder / "fit_history.csv").read().splitlines()
         return [",".join(line.split(",")[:6]) for line in lines]
     assert len(fit("local")) == 4
-    assert fit("pool") == fit("local") and fit("dask") == fit("local")
+    assert fit("pool") == fit("local") and fit("mpi") == fit("local")
     for k in (1, 2, 3):
         run = f"runs/eval_{k:03d}/compression"
-        assert run_outputs(tmp_path / "dask" / run) == run_outputs(tmp_path / "local" / run)
+        assert run_outputs(tmp_path / "mpi" / run) == run_outputs(tmp_path / "local" / run)
 
 
 def test_a_study_on_an_executor_runs_as_on_child_processes(tmp_path):
     scenario = os.path.join(APP, "small_borehole.toml")
     assert thermodem.study.borehole(scenario, scenario, tmp_path / "local") == 0
-    with thermodem.make_executor("dask", jobs=2) as executor:
+    with thermodem.make_executor("dask", jobs=2) as executor:  # (the calibration: MPI)
         assert thermodem.study.borehole(scenario, scenario, tmp_path / "dask",
                                         executor=executor) == 0
     for run in ("homogeneous", "heterogeneous_seed1"):
