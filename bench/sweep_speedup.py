@@ -7,16 +7,18 @@
 bench/sweep8.toml: the toy compression test (tests/app/toy_ucs.toml, 112 grains, ~1.8 s a
 run), 4 bond strengths x 2 friction coefficients. Each repetition times, in this order on the
 same machine:
-  serial   the sweep's 8 scenarios as `thermodem run --threads 1`, one after another
   local    thermodem.sweep on the local executor, 2 runs at once
   mpi      `mpiexec -n 3 thermodem sweep --executor mpi` (a client and 2 worker ranks; the
            time includes starting MPI and the three interpreters, which `mpi start` measures
            alone: `mpiexec -n 3 python3 -m mpi4py.futures -c "import thermodem"`)
   dask     thermodem.sweep on a Dask LocalCluster of 2 single-threaded workers (the cluster
            started before the clock)
-and prints each time over the serial one, and the executor overhead per run: (workers x sweep
-time - the sum of the runs' own wall times, as their workers measured them) / runs, i.e. the
-worker time not spent in a `thermodem run`, per run.
+and a serial run (the sweep's 8 scenarios as `thermodem run --threads 1`, one after another)
+comes before the first repetition and after each one. It prints each time over
+the mean of the two serial times around it (the machine is shared and its speed drifts: only
+ratios of neighbouring runs compare), their medians over the repetitions, and the executor
+overhead per run: (workers x sweep time - the sum of the runs' own wall times, as their
+workers measured them) / runs, i.e. the worker time not spent in a `thermodem run`, per run.
 """
 import argparse
 import json
@@ -97,33 +99,43 @@ def main():
     names = [name for name, _, _ in sweep.points()]
     results = {k: [] for k in ("serial", "local", "mpi", "mpi_start", "dask")}
     overheads = {k: [] for k in ("local", "mpi", "dask")}
-    for rep in range(args.repeat):
-        with tempfile.TemporaryDirectory() as work:
+    with tempfile.TemporaryDirectory() as top:
+        def timed(kind, fn, rep):
+            work = os.path.join(top, f"{kind}_{rep}")
             os.makedirs(os.path.join(work, "scenarios_source"))
             for name, values, seed in sweep.points():
                 with open(os.path.join(work, "scenarios_source", name + ".toml"), "w") as f:
                     f.write(sweep.scenario(values, seed).to_toml())
-            for kind, fn in (("serial", serial), ("local", local), ("mpi", mpi),
-                             ("mpi_start", mpi_start), ("dask", dask)):
-                wall, walls = fn(work, names)
-                results[kind].append(wall)
-                line = f"rep {rep + 1} {kind:6s} {wall:6.2f} s"
-                if walls is not None:
-                    assert len(walls) == len(names), walls
-                    overhead = (WORKERS * wall - sum(walls)) / len(names)
-                    overheads[kind].append(overhead)
-                    line += f"  ratio {wall / results['serial'][-1]:.3f}  overhead/run " \
-                            f"{overhead:.3f} s"
-                print(line, flush=True)
-    base = statistics.median(results["serial"])
-    print(f"\n{len(names)} runs, {WORKERS} workers, median of {args.repeat}: serial {base:.2f} s")
+            wall, walls = fn(work, names)
+            results[kind].append(wall)
+            line = f"rep {rep} {kind:9s} {wall:6.2f} s"
+            if walls is not None:
+                assert len(walls) == len(names), walls
+                overheads[kind].append((WORKERS * wall - sum(walls)) / len(names))
+                line += f"  overhead/run {overheads[kind][-1]:.3f} s"
+            print(line, flush=True)
+            shutil.rmtree(work)
+
+        timed("serial", serial, 0)
+        for rep in range(1, args.repeat + 1):  # each repetition between two serial runs
+            for kind, fn in (("local", local), ("mpi", mpi), ("mpi_start", mpi_start),
+                             ("dask", dask)):
+                timed(kind, fn, rep)
+            timed("serial", serial, rep)
+    bases = [(a + b) / 2 for a, b in zip(results["serial"], results["serial"][1:])]
+
+    def ratios(times):
+        return [t / b for t, b in zip(times, bases)]
+    print(f"\n{len(names)} runs, {WORKERS} workers, {args.repeat} repetitions; serial "
+          f"{', '.join(f'{t:.2f}' for t in results['serial'])} s")
     for kind in ("local", "mpi", "dask"):
-        m = statistics.median(results[kind])
-        print(f"{kind:6s} {m:6.2f} s  ratio {m / base:.3f}  overhead per run "
+        r = ratios(results[kind])
+        print(f"{kind:6s} time / serial {', '.join(f'{x:.3f}' for x in r)}: median "
+              f"{statistics.median(r):.3f}; overhead per run median "
               f"{statistics.median(overheads[kind]):.3f} s")
-    start = statistics.median(results["mpi_start"])
-    m = statistics.median([a - b for a, b in zip(results["mpi"], results["mpi_start"])])
-    print(f"mpi start alone {start:.2f} s; mpi less its start {m:.2f} s  ratio {m / base:.3f}")
+    r = ratios([a - b for a, b in zip(results["mpi"], results["mpi_start"])])
+    print(f"mpi start alone median {statistics.median(results['mpi_start']):.2f} s; mpi less its "
+          f"start: median {statistics.median(r):.3f}")
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ EXECUTORS = ("local", "mpi", "dask")
 # After a stop request the running runs have this long to stop by themselves (Ctrl-C at the
 # terminal reached them too; a second signal would end them at once, without their outputs)
 # before they are sent SIGTERM (as the program's own calibrations and studies do, kStopGrace).
+MPI_POLL_S = 0.02
 STOP_GRACE_S = float(os.environ.get("THERMODEM_STOP_GRACE_S", "10"))
 
 
@@ -42,9 +43,11 @@ def make_executor(name, jobs=2, scheduler=None):
     if name == "mpi":
         from mpi4py import MPI
         from mpi4py.futures import MPIPoolExecutor
+        # runs take seconds: the pool's ranks poll for work and results every 20 ms at most
+        # (mpi4py's default, 1 ms, keeps the idle ranks busy on the cores the runs need)
         if MPI.COMM_WORLD.Get_size() > 1:  # started by mpiexec: the pool is the other ranks
-            return MPIPoolExecutor()
-        return MPIPoolExecutor(max_workers=jobs)
+            return MPIPoolExecutor(backoff=MPI_POLL_S)
+        return MPIPoolExecutor(max_workers=jobs, backoff=MPI_POLL_S)
     if name == "dask":
         return _dask_executor(jobs, scheduler)
     raise ValueError(f"executor '{name}': allowed are {', '.join(EXECUTORS)}")
