@@ -46,11 +46,23 @@ def make_executor(name, jobs=2, scheduler=None):
         # runs take seconds: the pool's ranks poll for work and results every 20 ms at most
         # (mpi4py's default, 1 ms, keeps the idle ranks busy on the cores the runs need)
         if MPI.COMM_WORLD.Get_size() > 1:  # started by mpiexec: the pool is the other ranks
+            _check_shared_pool()
             return MPIPoolExecutor(backoff=MPI_POLL_S)
         return MPIPoolExecutor(max_workers=jobs, backoff=MPI_POLL_S)
     if name == "dask":
         return _dask_executor(jobs, scheduler)
     raise ValueError(f"executor '{name}': allowed are {', '.join(EXECUTORS)}")
+
+
+def _check_shared_pool():
+    """Under mpiexec the other ranks are the pool only when `python3 -m mpi4py.futures` runs
+    this program (thermodem's command line does); otherwise every rank would be a client."""
+    from mpi4py.futures import _lib
+    if getattr(_lib, "SharedPool", "unknown") is None:
+        from . import _core
+        raise _core.InputError(
+            "--executor mpi under mpiexec: start `python3 -m mpi4py.futures -m thermodem ...` "
+            "(or `thermodem ...`, which does), else every rank runs all of it")
 
 
 @contextlib.contextmanager

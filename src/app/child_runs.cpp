@@ -29,9 +29,10 @@ std::string resolve_relative_to(const std::string& file, const std::string& path
 void write_scenario_copy(const std::string& base_file, toml::table scenario, const std::string& out,
                          const std::string& origin) {
     if (toml::table* sp = scenario["specimen"].as_table())
-        if (auto path = (*sp)["path"].value<std::string>())
-            sp->insert_or_assign("path",
-                                 fs::absolute(resolve_relative_to(base_file, *path)).string());
+        for (const char* key : {"path", "from_checkpoint"})
+            if (auto path = (*sp)[key].value<std::string>())
+                sp->insert_or_assign(key,
+                                     fs::absolute(resolve_relative_to(base_file, *path)).string());
     if (toml::table* out_table = scenario["output"].as_table()) out_table->erase("figures");
     std::ofstream f(out);
     f << "# written by " << origin << " from " << base_file << "\n" << scenario << "\n";

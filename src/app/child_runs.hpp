@@ -13,7 +13,8 @@ namespace thermodem::app {
 /// `path` relative to the folder of `file` (absolute paths unchanged).
 std::string resolve_relative_to(const std::string& file, const std::string& path);
 
-/// Writes `scenario` (read from `base_file`) to `out` with its [specimen] path made absolute
+/// Writes `scenario` (read from `base_file`) to `out` with its [specimen] path and
+/// from_checkpoint made absolute
 /// (so the copy runs from any folder) and [output] figures removed; `origin` goes into the
 /// first comment line. Throws RunError when the file cannot be written.
 void write_scenario_copy(const std::string& base_file, toml::table scenario, const std::string& out,

@@ -219,6 +219,15 @@ def test_mpiexec_without_the_mpi_executor_is_refused(tmp_path, command):
     assert not (tmp_path / "out").exists()
 
 
+def test_mpiexec_of_the_package_without_mpi4py_futures_is_refused(tmp_path):
+    proc = subprocess.run(["mpiexec", "-n", "2", PYTHON, "-m", "thermodem", "sweep", SWEEP, "-o",
+                           str(tmp_path / "out"), "--executor", "mpi"], env=cli_env(),
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode != 0
+    assert "python3 -m mpi4py.futures -m thermodem" in proc.stderr, proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_run_names_seeds_and_values():
     base = thermodem.Scenario.from_file(os.path.join(APP, "toy_ucs.toml"))
     del base["run.output_interval_steps"]
