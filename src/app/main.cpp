@@ -65,21 +65,17 @@ int main(int argc, char** argv) {
     CLI::App* figures = cli.add_subcommand("figures", "make the PNG figures of a run folder");
     figures->add_option("output", figures_dir, "run folder")->required();
 
-    std::string calibration_path;
-    int jobs = 2;
-    CLI::App* calibrate = cli.add_subcommand(
-        "calibrate", "search micro-parameters that reproduce target E, σc, σt (and ν)");
-    calibrate->add_option("calibration", calibration_path, "calibration TOML file")->required();
-    calibrate->add_option("-o,--output", out_dir, "output folder")->required();
-    calibrate->add_option("--jobs", jobs, "runs at once on this machine (default 2)")
-        ->check(CLI::Range(1, 1024));
-    int run_threads = 1;
-    calibrate->add_option("--threads", run_threads, "each run's OpenMP threads (default 1)")
-        ->check(CLI::Range(1, 1024));
-    calibrate->add_flag("--quiet", quiet, "no progress lines");
-    calibrate->add_flag("--no-figures", no_figures, "do not make the PNG figures");
+    // the options of the commands that run many runs: calibrate, study, sweep
+    int jobs = 2, run_threads = 1;
     std::string executor = "local", scheduler;
-    const auto add_executor_options = [&](CLI::App* command) {
+    const auto add_many_runs_options = [&](CLI::App* command, const std::string& threads_default) {
+        command->add_option("--jobs", jobs, "runs at once on this machine (default 2)")
+            ->check(CLI::Range(1, 1024));
+        command
+            ->add_option("--threads", run_threads,
+                         fmt::format("each run's OpenMP threads (default {})", threads_default))
+            ->check(CLI::Range(1, 1024));
+        command->add_flag("--quiet", quiet, "no progress lines");
         command
             ->add_option("--executor", executor,
                          "where the runs run: local (child processes, --jobs at once), mpi "
@@ -87,9 +83,16 @@ int main(int argc, char** argv) {
                          "--scheduler, or a local one of --jobs workers)")
             ->check(CLI::IsMember({"local", "mpi", "dask"}));
         command->add_option("--scheduler", scheduler,
-                            "the Dask scheduler's address (with --executor dask)");
+                            "the Dask scheduler's address or file (with --executor dask)");
     };
-    add_executor_options(calibrate);
+
+    std::string calibration_path;
+    CLI::App* calibrate = cli.add_subcommand(
+        "calibrate", "search micro-parameters that reproduce target E, σc, σt (and ν)");
+    calibrate->add_option("calibration", calibration_path, "calibration TOML file")->required();
+    calibrate->add_option("-o,--output", out_dir, "output folder")->required();
+    calibrate->add_flag("--no-figures", no_figures, "do not make the PNG figures");
+    add_many_runs_options(calibrate, "1");
 
     app::BoreholeStudyOptions study_options;
     CLI::App* study = cli.add_subcommand("study", "run one of the paper's studies");
@@ -107,29 +110,15 @@ int main(int argc, char** argv) {
                      "[run] seeds of the heterogeneous runs (default 1)")
         ->delimiter(',')
         ->check(CLI::Range(0L, 2'000'000'000L));
-    borehole->add_option("--jobs", study_options.jobs, "runs at once on this machine (default 2)")
-        ->check(CLI::Range(1, 1024));
-    borehole
-        ->add_option("--threads", study_options.run_threads,
-                     "each run's OpenMP threads (default 1)")
-        ->check(CLI::Range(1, 1024));
-    borehole->add_flag("--quiet", quiet, "no progress lines");
-    add_executor_options(borehole);
+    add_many_runs_options(borehole, "1");
 
     std::string sweep_path;
     CLI::App* sweep = cli.add_subcommand(
         "sweep", "run a base scenario over a grid or list of key values and seeds (docs/sweep.md)");
     sweep->add_option("sweep", sweep_path, "sweep TOML file")->required();
     sweep->add_option("-o,--output", out_dir, "output folder")->required();
-    sweep->add_option("--jobs", jobs, "runs at once on this machine (default 2)")
-        ->check(CLI::Range(1, 1024));
-    sweep
-        ->add_option("--threads", run_threads,
-                     "each run's OpenMP threads (default: [sweep] threads, else 1)")
-        ->check(CLI::Range(1, 1024));
-    sweep->add_flag("--quiet", quiet, "no progress lines");
     sweep->add_flag("--no-figures", no_figures, "do not make the sweep's figure");
-    add_executor_options(sweep);
+    add_many_runs_options(sweep, "[sweep] threads, else 1");
 
     try {
         cli.parse(argc, argv);
@@ -167,6 +156,8 @@ int main(int argc, char** argv) {
         }
         if (*borehole) {
             study_options.progress = !quiet;
+            study_options.jobs = jobs;
+            study_options.run_threads = run_threads;
             return app::run_borehole_study(study_options);
         }
         if (*calibrate)
