@@ -21,12 +21,14 @@ import subprocess
 import time
 
 EXECUTORS = ("local", "mpi", "dask")
+# How often mpi4py's pool polls for work and results (its default: 1 ms). Runs take seconds:
+# 20 ms of latency is nothing, and the idle ranks wake 20 times less often (on this 2-core
+# machine the two measured the same: docs/performance.md).
+MPI_POLL_S = 0.02
 # After a stop request the running runs have this long to stop by themselves (Ctrl-C at the
 # terminal reached them too; a second signal would end them at once, without their outputs)
 # before they are sent SIGTERM (as the program's own calibrations and studies do, kStopGrace).
-MPI_POLL_S = 0.02
 STOP_GRACE_S = float(os.environ.get("THERMODEM_STOP_GRACE_S", "10"))
-
 
 
 def make_executor(name, jobs=2, scheduler=None):
@@ -43,8 +45,6 @@ def make_executor(name, jobs=2, scheduler=None):
     if name == "mpi":
         from mpi4py import MPI
         from mpi4py.futures import MPIPoolExecutor
-        # runs take seconds: the pool's ranks poll for work and results every 20 ms at most
-        # (mpi4py's default, 1 ms, keeps the idle ranks busy on the cores the runs need)
         if MPI.COMM_WORLD.Get_size() > 1:  # started by mpiexec: the pool is the other ranks
             _check_shared_pool()
             return MPIPoolExecutor(backoff=MPI_POLL_S)
@@ -101,12 +101,16 @@ def _last_error_line(log):
     return lines[-1] if lines else ""
 
 
+def write_file_atomic(path, text):
+    """Writes `text` to PATH.partial, then renames it: a reader sees the old file or the new
+    one, never half of one."""
+    with open(path + ".partial", "w") as f:
+        f.write(text)
+    os.replace(path + ".partial", path)
+
+
 def _write_status(path, record):
-    tmp = path + ".partial"
-    with open(tmp, "w") as f:
-        json.dump(record, f, indent=2, sort_keys=True)
-        f.write("\n")
-    os.replace(tmp, path)
+    write_file_atomic(path, json.dumps(record, indent=2, sort_keys=True) + "\n")
 
 
 def _may_resume(out_dir, status_file, digest):

@@ -22,6 +22,7 @@ import contextlib
 import csv
 import fcntl
 import hashlib
+import io
 import itertools
 import json
 import os
@@ -31,7 +32,7 @@ import tempfile
 import tomllib
 
 from . import _core
-from .executors import make_executor, run_all
+from .executors import make_executor, run_all, write_file_atomic
 from .scenario import Scenario
 from .studies import program_path
 
@@ -320,9 +321,7 @@ def _prepare(sw, out, points, threads):
     for i, (name, values, seed, text, digest) in enumerate(points):
         scenario_file = os.path.join(out, "scenarios", name + ".toml")
         if not os.path.exists(scenario_file) or open(scenario_file).read() != text:
-            with open(scenario_file + ".partial", "w") as f:
-                f.write(text)
-            os.replace(scenario_file + ".partial", scenario_file)
+            write_file_atomic(scenario_file, text)
         status = _read_json(os.path.join(out, "runs", name + ".status.json"))
         row = {"run": name, "values": values, "seed": seed}
         rows.append(row)
@@ -438,13 +437,12 @@ def _write_table(sw, out, rows):
         table.append(entry)
     columns = ["run"] + keys + ["status", "exit_code", "error"] + \
         [f for f in figures if f not in keys]
-    tmp = os.path.join(out, "results.csv.partial")
-    with open(tmp, "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(columns)
-        for entry in table:
-            w.writerow([_cell(entry.get(c)) for c in columns])
-    os.replace(tmp, os.path.join(out, "results.csv"))
+    text = io.StringIO()
+    w = csv.writer(text, lineterminator="\n")
+    w.writerow(columns)
+    for entry in table:
+        w.writerow([_cell(entry.get(c)) for c in columns])
+    write_file_atomic(os.path.join(out, "results.csv"), text.getvalue())
     return table
 
 
