@@ -204,7 +204,7 @@ def run_child(job):
 
 def run_all(jobs, executor, stop_file, *, interrupted=None, on_done=None, poll_s=0.2):
     """Submits every job to `executor` as run_child(job) and waits for all of them; their
-    results in the order of `jobs` (exit_code None: not started).
+    results in the order of `jobs` (exit_code None: not started, after a stop).
 
     A stop (interrupted() true: the C++ side's Ctrl-C flag while a calibration runs; or Ctrl-C
     / SIGTERM in Python, KeyboardInterrupt) creates `stop_file` (on a file system the workers
@@ -249,8 +249,7 @@ def run_all(jobs, executor, stop_file, *, interrupted=None, on_done=None, poll_s
     except KeyboardInterrupt:
         stop()
         raise
-    return [r if r is not None else {"exit_code": None, "error": "", "stopped": True}
-            for r in results]
+    return results  # every future collected: by the loop, or by stop()
 
 
 def launcher(executor, program):
