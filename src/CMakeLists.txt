@@ -27,6 +27,7 @@ add_library(thermodem_core
   lbm/heat_lattice.cpp
   coupling/thermal_expansion.cpp
   coupling/grain_lattice_map.cpp
+  coupling/crack_conduction.cpp
   coupling/relaxation.cpp
   coupling/increment_halving.cpp
   run/simulation.cpp

@@ -392,6 +392,16 @@ ThermalSpec read_thermal(Section s, bool coupled) {
         p.finish();
         t.probes.push_back(probe);
     }
+    if (auto c = s.optional_table("cracks")) {
+        if (!coupled)
+            s.fail("cracks", "a heat-only run has no grains and so no cracks; [thermal.cracks] "
+                             "belongs to a coupled scenario");
+        t.cracks.gap = c->choice("conduction", {"gap", "intact"}, "gap") == "gap";
+        t.cracks.gap_conductivity = c->number("gap_conductivity_W_mK", 0.026, Bounds::positive());
+        t.cracks.contact_conductance =
+            c->optional_number("contact_conductance_W_m2K", Bounds::positive());
+        c->finish();
+    }
     t.report_flux = s.strings("report_flux");
     for (const std::string& side : t.report_flux)
         if (std::find(sides.begin(), sides.end(), side) == sides.end())

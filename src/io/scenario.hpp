@@ -140,6 +140,13 @@ struct ThermalProbeSpec {
     std::array<double, 3> position{0, 0, 0};
 };
 
+/// [thermal.cracks]: heat across open cracks (coupling/crack_conduction.hpp).
+struct CrackConductionSpec {
+    bool gap = true; ///< "gap": broken bonds resist conduction; "intact": they do not
+    double gap_conductivity = 0.026;           ///< k_gap (W/mK), air
+    std::optional<double> contact_conductance; ///< h_c (W/m²K) of a closed crack; absent: intact
+};
+
 struct ThermalSpec {
     int dimension = 2;
     std::array<double, 3> size{0, 0, 0}; ///< zeros in a coupled scenario: the specimen's box
@@ -157,6 +164,7 @@ struct ThermalSpec {
     std::vector<ThermalRegionSpec> regions;
     std::vector<ThermalProbeSpec> probes;
     std::vector<std::string> report_flux; ///< side names
+    CrackConductionSpec cracks;           ///< coupled runs only
 };
 
 /// [heating]: a prescribed uniform temperature of every grain, changing linearly from the

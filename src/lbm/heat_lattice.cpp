@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 namespace thermodem::lbm {
 
@@ -158,6 +159,7 @@ template <class Desc> void HeatLattice<Desc>::step() {
     collide_and_stream();
     time_ += dt_;
     ++steps_;
+    apply_interfaces();
     apply_boundaries();
     for (int q = 0; q < Q; ++q)
         std::swap(f_[q], f_next_[q]);
@@ -236,6 +238,61 @@ void HeatLattice<Desc>::stream_rows() {
             for (int q = 1; q < Q; ++q)
                 out[q][i] = in[q][i] + om * (Desc::w[q] * t - in[q][i]);
         }
+    }
+}
+
+template <class Desc>
+void HeatLattice<Desc>::set_interfaces(const std::vector<InterfaceLink>& links) {
+    if (!finalized_) finalize();
+    std::vector<Interface> faces;
+    faces.reserve(links.size());
+    for (const InterfaceLink& link : links) {
+        if (link.q < 1 || link.q >= Q || link.cell < 0 || link.cell >= cell_count())
+            throw std::invalid_argument("interface: no such cell or direction");
+        const int idx[3] = {link.cell % n_[0], (link.cell / n_[0]) % n_[1],
+                            link.cell / (n_[0] * n_[1])};
+        int nb[3];
+        for (int d = 0; d < 3; ++d) {
+            nb[d] = idx[d] + Desc::c[link.q][d];
+            if (nb[d] < 0 || nb[d] >= n_[d])
+                throw std::invalid_argument("interface: the face is on the lattice's boundary");
+        }
+        const int other = cell(nb[0], nb[1], nb[2]);
+        if (void_[link.cell] || void_[other])
+            throw std::invalid_argument("interface: a void cell is on one side of the face");
+        if (!(link.conductance >= 0.0))
+            throw std::invalid_argument("interface: the conductance must be >= 0");
+        if (std::isinf(link.conductance)) continue; // an intact face
+        // t = 1/(1 + β), β = w_q C0 δx/(h δt); the reflected fraction 1 − t = β/(1 + β)
+        const double reflected =
+            link.conductance > 0.0
+                ? 1.0 / (1.0 + link.conductance * dt_ / (Desc::w[link.q] * c0_ * dx_))
+                : 1.0;
+        if (1.0 - reflected == 1.0) continue; // t = 1 in floating point: an intact face
+        // each face once: stored from the side whose direction is positive (q odd)
+        const bool positive = link.q % 2 == 1;
+        const std::int64_t pa = padded(link.cell), pb = padded(other);
+        faces.push_back(positive ? Interface{pa, pb, link.q, reflected}
+                                 : Interface{pb, pa, Desc::opposite[link.q], reflected});
+    }
+    std::sort(faces.begin(), faces.end(), [](const Interface& x, const Interface& y) {
+        return x.a != y.a ? x.a < y.a : x.q < y.q;
+    });
+    for (std::size_t i = 1; i < faces.size(); ++i)
+        if (faces[i].a == faces[i - 1].a && faces[i].q == faces[i - 1].q)
+            throw std::invalid_argument("interface: a face is listed twice");
+    interfaces_ = std::move(faces);
+}
+
+/// The partial bounce-back of the interfaces (see the header): of the two populations that
+/// crossed a face in this step, the fraction 1 − t of each goes back where it came from.
+template <class Desc> void HeatLattice<Desc>::apply_interfaces() {
+    for (const Interface& face : interfaces_) {
+        double& forward = f_next_[face.q][face.b];                  // g_q*(a), now at b
+        double& backward = f_next_[Desc::opposite[face.q]][face.a]; // g_q̄*(b), now at a
+        const double exchange = face.reflected * (forward - backward);
+        forward -= exchange;
+        backward += exchange;
     }
 }
 

@@ -19,6 +19,16 @@
 // Walls lie half-way between the last node and the ghost node, i.e. on the faces of the
 // domain [origin, origin + n δx], which makes the conditions second-order accurate.
 // Heater cells are held at a prescribed temperature (equilibrium populations).
+//
+// Interfaces (cracks): a face between two material cells a → b (direction q) may carry an
+// interface conductance h (W/m²K). After streaming, the two populations that crossed it are
+// partly reflected (partial bounce-back):
+//   g_q(b) = t g_q*(a) + (1 − t) g_q̄*(b),   g_q̄(a) = t g_q̄*(b) + (1 − t) g_q*(a),
+//   t = 1 / (1 + w_q C0 δx / (h δt)).
+// The pair's sum is unchanged (heat is conserved exactly, to round-off), the net flux across
+// the face is t times that of free streaming, and in steady conduction the temperature jumps
+// by ΔT = q/h across the face, exactly for any τ and material on either side (docs/model.md,
+// "Heat across cracks", has the derivation). t = 1 is the intact face; h = 0 insulates it.
 #pragma once
 
 #include "common/state_io.hpp"
@@ -38,6 +48,13 @@ struct BoundaryCondition {
     BoundaryKind kind = BoundaryKind::insulated;
     TimeFunction value = TimeFunction::constant(0.0); ///< T_w (°C) or q_w (W/m²)
     std::string name;
+};
+
+/// A face between two material cells with a finite interface conductance (a crack).
+struct InterfaceLink {
+    int cell = 0;             ///< interior index of the cell on one side
+    int q = 1;                ///< direction from it to the cell on the other side (1 … Q−1)
+    double conductance = 0.0; ///< h (W/m²K) per unit area of the face, >= 0
 };
 
 /// Sides of the lattice box: x−, x+, y−, y+, z−, z+.
@@ -71,6 +88,15 @@ template <class Desc> class HeatLattice {
     /// boundary links. Throws InputError when no material cell remains. Called by the first
     /// step() if not called before; materials cannot change afterwards.
     void finalize();
+
+    // --- interfaces (after finalize; they may change between steps) ------------------------
+    /// Replaces the interfaces: each face at most once (from either side), between two
+    /// material cells. A conductance so large that t rounds to 1 (infinite, or a crack
+    /// closed to rounding) is no interface. Throws std::invalid_argument
+    /// for a face off the lattice, at a void cell, listed twice, or h < 0 or NaN.
+    void set_interfaces(const std::vector<InterfaceLink>& links);
+    /// Faces with an interface (finite h) now.
+    int interface_count() const { return static_cast<int>(interfaces_.size()); }
 
     // --- checkpoints (after finalize) -------------------------------------------------------
     /// The populations and the clock: everything later steps depend on.
@@ -113,8 +139,16 @@ template <class Desc> class HeatLattice {
         int q;                  ///< direction leaving the material cell
         int condition;
     };
+    /// A face with an interface: the padded cells on its two sides, the direction a → b and
+    /// the reflected fraction 1 − t.
+    struct Interface {
+        std::int64_t a, b;
+        int q;
+        double reflected;
+    };
     std::int64_t padded(int cell) const;
     void collide_and_stream();
+    void apply_interfaces();
     enum class CellData { uniform, indexed, per_cell };
     template <CellData Mode> void stream_rows();
     void index_materials();
@@ -147,7 +181,8 @@ template <class Desc> class HeatLattice {
     std::vector<BoundaryCondition> conditions_;
     std::vector<std::pair<std::int64_t, int>> fixed_; ///< heater cells (padded index, condition)
     std::vector<Link> links_;
-    std::vector<double> flux_sum_; ///< per condition, last step (W/m² summed over links)
+    std::vector<Interface> interfaces_; ///< sorted by (a, q)
+    std::vector<double> flux_sum_;      ///< per condition, last step (W/m² summed over links)
     std::vector<int> flux_links_;
     bool finalized_ = false;
     bool uniform_ = false; ///< one material everywhere, no void: the kernel reads no per-cell data

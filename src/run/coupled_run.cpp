@@ -1,6 +1,7 @@
 #include "run/coupled_run.hpp"
 
 #include "common/errors.hpp"
+#include "coupling/crack_conduction.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/increment_halving.hpp"
 #include "coupling/relaxation.hpp"
@@ -65,8 +66,10 @@ void lattice_box(const io::Scenario& sc, const PreparedWorld& p, std::array<doub
 /// The coupled lattice: each cell takes the material of the grain it lies in (cells outside
 /// the specimen are void, insulated), then the [thermal] sides and regions. With
 /// `dem_time_step` (dynamic mode) the thermal step is rounded to a whole number of DEM steps.
+/// `owners`, when given, receives the grain of each cell (coupling::cell_owners).
 std::unique_ptr<Lattice2D> build_coupled_lattice(const io::Scenario& sc, const PreparedWorld& p,
-                                                 std::optional<double> dem_time_step) {
+                                                 std::optional<double> dem_time_step,
+                                                 std::vector<int>* owners = nullptr) {
     const io::ThermalSpec& t = *sc.thermal;
     std::array<double, 3> origin;
     std::array<int, 3> cells;
@@ -102,6 +105,7 @@ std::unique_ptr<Lattice2D> build_coupled_lattice(const io::Scenario& sc, const P
     }
     apply_sides_and_regions(sc, *lat);
     lat->finalize();
+    if (owners) *owners = owner;
     return lat;
 }
 
@@ -111,7 +115,16 @@ class TemperatureDriver {
     TemperatureDriver(const io::Scenario& sc, const PreparedWorld& p,
                       std::optional<double> dem_time_step)
         : sc_(sc), reference_(p.reference_temperature.value_or(initial_temperature())) {
-        if (sc.thermal) lattice_ = build_coupled_lattice(sc, p, dem_time_step);
+        if (!sc.thermal) return;
+        std::vector<int> owners;
+        lattice_ = build_coupled_lattice(sc, p, dem_time_step, &owners);
+        const io::CrackConductionSpec& cracks = sc.thermal->cracks;
+        if (cracks.gap) {
+            crack_faces_.emplace(p.world->bonds(), owners, *lattice_);
+            crack_law_.gap_conductivity = cracks.gap_conductivity;
+            if (cracks.contact_conductance)
+                crack_law_.contact_conductance = *cracks.contact_conductance;
+        }
     }
 
     Lattice2D* lattice() const { return lattice_.get(); }
@@ -141,10 +154,15 @@ class TemperatureDriver {
         time_ = s.time;
     }
 
-    /// Advances the field to time t (the lattice by whole steps, to the step nearest t) and
-    /// writes every grain's temperature.
-    void advance_to(double t, dem::Grains& grains) {
+    /// Advances the field to time t (the lattice by whole steps, to the step nearest t, its
+    /// faces across the broken bonds resisting as the cracks are open now) and writes every
+    /// grain's temperature.
+    void advance_to(double t, dem::World& world) {
+        dem::Grains& grains = world.grains();
         if (lattice_) {
+            if (crack_faces_)
+                lattice_->set_interfaces(
+                    crack_faces_->interfaces(grains, world.bonds(), crack_law_));
             const long target = std::lround(t / lattice_->time_step());
             while (lattice_->steps() < target)
                 lattice_->step();
@@ -164,6 +182,8 @@ class TemperatureDriver {
     const io::Scenario& sc_;
     double reference_;
     std::unique_ptr<Lattice2D> lattice_;
+    std::optional<coupling::CrackFaces> crack_faces_; ///< [thermal.cracks] conduction = "gap"
+    coupling::CrackConductance crack_law_;
     double time_ = 0.0;
 };
 
@@ -294,7 +314,7 @@ class CoupledRun final : public GrainRun {
         if (options_.resume) {
             resume_from_checkpoint();
         } else {
-            driver_.advance_to(0.0, world_.grains());
+            driver_.advance_to(0.0, world_);
             coupling::apply_thermal_expansion(world_, driver_.reference_temperature(),
                                               sc_.coupling->expansion);
             world_.step(); // fills the contact lists and the forces of the reference state
@@ -439,7 +459,17 @@ class CoupledRun final : public GrainRun {
                             scaling_->inertia_factor_mean));
         log(fmt::format("DEM time step {:.4g} s (critical {:.4g} s); {} threads",
                         world_.config().time_step, critical_step(), omp_get_max_threads()));
-        if (driver_.lattice()) log(describe_lattice(*driver_.lattice()));
+        if (driver_.lattice()) {
+            log(describe_lattice(*driver_.lattice()));
+            const io::CrackConductionSpec& c = sc_.thermal->cracks;
+            log(c.gap ? fmt::format("cracks resist heat: open gap k_gap = {:g} W/mK, closed {}",
+                                    c.gap_conductivity,
+                                    c.contact_conductance
+                                        ? fmt::format("h_c = {:g} W/m2K", *c.contact_conductance)
+                                        : std::string("as intact rock"))
+                      : std::string("cracks conduct heat as intact rock ([thermal.cracks] "
+                                    "conduction = \"intact\")"));
+        }
     }
 
     /// Mean position of a group's grains along an axis (m).
@@ -701,7 +731,7 @@ class CoupledRun final : public GrainRun {
         std::optional<IncrementStart> before;
         if (splittable) before = IncrementStart{world_, driver_.state()};
         const auto thermal_start = clock_type::now();
-        driver_.advance_to(end, world_.grains());
+        driver_.advance_to(end, world_);
         const dem::GrainShapes target =
             coupling::thermal_shapes(world_.grains(), world_.materials(),
                                      driver_.reference_temperature(), sc_.coupling->expansion);
@@ -794,7 +824,7 @@ class CoupledRun final : public GrainRun {
                                    borehole_->temperature(world_.time()));
         if (step % dynamic_.every == 0) {
             const auto thermal_start = clock_type::now();
-            driver_.advance_to(step * dt, world_.grains());
+            driver_.advance_to(step * dt, world_);
             coupling::apply_thermal_expansion(world_, driver_.reference_temperature(),
                                               sc_.coupling->expansion);
             thermal_wall_ += seconds_since(thermal_start);
@@ -916,7 +946,8 @@ class CoupledRun final : public GrainRun {
                             {"heat_capacity_per_volume_J_m3K", capacity_},
                             {"length_m", length_},
                             {"initial_temperature_C", sc_.thermal->initial_temperature},
-                            {"sides", sides}};
+                            {"sides", sides},
+                            {"cracks", crack_conduction_json()}};
         } else {
             j["heating"] = {{"initial_temperature_C", sc_.heating->initial_temperature},
                             {"final_temperature_C", sc_.heating->final_temperature},
@@ -926,6 +957,18 @@ class CoupledRun final : public GrainRun {
     }
 
     /// The results where the run stands: profiles, section forces, VTK, summary.json.
+    /// [thermal.cracks] as applied, with the lattice faces that resisted in the last lattice
+    /// advance.
+    nlohmann::json crack_conduction_json() const {
+        const io::CrackConductionSpec& c = sc_.thermal->cracks;
+        nlohmann::json contact = nlohmann::json();
+        if (c.contact_conductance) contact = *c.contact_conductance;
+        return {{"conduction", c.gap ? "gap" : "intact"},
+                {"gap_conductivity_W_mK", c.gap_conductivity},
+                {"contact_conductance_W_m2K", contact},
+                {"resisting_faces", driver_.lattice()->interface_count()}};
+    }
+
     void end() override {
         if (stop_reason_ == StopReason::running) stop_here();
         if (stop_reason_ == StopReason::steps)

@@ -1,6 +1,7 @@
 // Coupling pieces alone: Eq. 8, grain–lattice projection, material draws, the best-fit
 // strain and the equilibrium measure.
 #include "common/errors.hpp"
+#include "coupling/crack_conduction.hpp"
 #include "coupling/grain_lattice_map.hpp"
 #include "coupling/relaxation.hpp"
 #include "coupling/thermal_expansion.hpp"
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -303,4 +305,98 @@ TEST(DensityScaling, RaisesTheCriticalStepToTheMedianAndKeepsTheEquilibrium) {
         }
     EXPECT_GT(largest, 1e-4); // the hot centre does strain the bonds
     EXPECT_LT(difference, 1e-3 * largest) << difference / largest;
+}
+
+namespace {
+
+/// Steady conduction along x through a bonded square grid (20 × 3 squares of 5 mm) on a
+/// lattice of `per_grain` cells per grain side, 100 °C at x = 0 and 20 °C at x = 0.1 m, with
+/// the bonds between columns 9 and 10 broken and columns 10… moved by `aperture` along x.
+struct CrackedGrid {
+    static constexpr double h = 0.005, k = 3.5, rho_cp = 2650.0 * 1015.0;
+    int n;
+    coupling::Lattice2D lat;
+    int hot;
+    dem::Grains grains;
+    dem::Bonds bonds;
+    int broken = 0, faces = 0;
+
+    CrackedGrid(int per_grain, double aperture, const coupling::CrackConductance& law)
+        : n(20 * per_grain),
+          lat({n, 3 * per_grain, 1}, h / per_grain, {0, 0, 0},
+              lbm::time_step_for_tau<lbm::D2Q5>(1.0, k / rho_cp, h / per_grain), 20.0) {
+        const dem::World w = grid_world(20, 3, h, 5e-5, thermodem::testing::test_material());
+        lat.set_uniform_material(k / rho_cp, rho_cp);
+        hot = lat.add_condition(
+            {lbm::BoundaryKind::fixed_temperature, lbm::TimeFunction::constant(100.0), "hot"});
+        lat.set_side(lbm::Side::left, hot);
+        lat.set_side(lbm::Side::right,
+                     lat.add_condition({lbm::BoundaryKind::fixed_temperature,
+                                        lbm::TimeFunction::constant(20.0), "cold"}));
+        lat.finalize();
+        const std::vector<int> owner = coupling::cell_owners(w.grains(), lat, 0.5 * h / per_grain);
+        const coupling::CrackFaces crack_faces(w.bonds(), owner, lat);
+        grains = w.grains();
+        bonds = w.bonds();
+        for (int b = 0; b < bonds.size(); ++b) {
+            const double xa = grains.position[bonds.grain_a[b]].x();
+            const double xb = grains.position[bonds.grain_b[b]].x();
+            if (std::min(xa, xb) < 10 * h && std::max(xa, xb) > 10 * h) {
+                bonds.broken[b] = 1;
+                ++broken;
+                faces += crack_faces.faces_of(b);
+            }
+        }
+        for (int g = 0; g < grains.size(); ++g)
+            if (grains.position[g].x() > 10 * h) grains.position[g].x() += aperture;
+        lat.set_interfaces(crack_faces.interfaces(grains, bonds, law));
+        for (long s = 0; s < 40000L * per_grain * per_grain; ++s)
+            lat.step();
+    }
+    double temperature(int i) const { return lat.temperature(lat.cell(i, lat.cells()[1] / 2)); }
+    double jump() const {
+        const int m = n / 2;
+        return temperature(m - 1) + 0.5 * (temperature(m - 1) - temperature(m - 2)) -
+               (temperature(m) - 0.5 * (temperature(m + 1) - temperature(m)));
+    }
+};
+
+} // namespace
+
+// A crack opened by moving the grains: its aperture measured from them, the lattice faces
+// between the two columns found from the cell owners, the jump q w / k_gap (2%).
+TEST(CrackConduction, OpenCrackBetweenGrainsGivesTheGapJump) {
+    const coupling::CrackConductance air;
+    for (int per_grain : {2, 4}) {
+        const double w = 40e-6;
+        const CrackedGrid grid(per_grain, w, air);
+        EXPECT_EQ(grid.broken, 3);
+        EXPECT_EQ(grid.faces, 3 * per_grain); // a face per lattice row
+        EXPECT_EQ(grid.lat.interface_count(), 3 * per_grain);
+        const double expected = grid.lat.mean_flux(grid.hot) * w / air.gap_conductivity;
+        std::printf("[ measured ] %d cells per grain: jump %.5f K, q w/k_gap %.5f K\n", per_grain,
+                    grid.jump(), expected);
+        EXPECT_NEAR(grid.jump(), expected, 0.02 * expected);
+        EXPECT_GT(expected, 3.0);
+    }
+}
+
+TEST(CrackConduction, ClosedCrackConductsAsIntactRockOrByItsContactConductance) {
+    const coupling::CrackConductance air;
+    // the faces where the bonds left them (w = 3e-18 m, rounding): an interface of h ~ 1e16
+    // W/m²K, which changes nothing a kelvin can tell
+    const CrackedGrid intact(2, 0.0, air);
+    const CrackedGrid pressed(2, -2e-6, air); // faces pressed 2 µm into each other: no interface
+    EXPECT_EQ(pressed.lat.interface_count(), 0);
+    for (int i = 0; i < intact.n; ++i)
+        EXPECT_NEAR(pressed.temperature(i), intact.temperature(i), 1e-9);
+    EXPECT_NEAR(intact.jump(), 0.0, 1e-9);
+    coupling::CrackConductance contact = air;
+    contact.contact_conductance = 2e4; // W/m²K
+    const CrackedGrid closed(2, -2e-6, contact);
+    const double expected = closed.lat.mean_flux(closed.hot) / 2e4;
+    EXPECT_NEAR(closed.jump(), expected, 0.02 * expected);
+    // an open crack's k_gap/w is capped by h_c: w = 0.1 µm gives 2.6e5 > 2e4
+    const CrackedGrid narrow(2, 1e-7, contact);
+    EXPECT_NEAR(narrow.jump(), narrow.lat.mean_flux(narrow.hot) / 2e4, 0.02 * expected);
 }
