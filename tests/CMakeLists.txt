@@ -77,6 +77,7 @@ thermodem_cli_test(coupled_outputs coupled_outputs.sh ${APP}/small_coupled.toml 
 thermodem_cli_test(guard_stops_unstable guard_stops_unstable.sh ${APP}/unstable.toml "cli;unit")
 thermodem_cli_test(resume resume.sh ${APP}/small_ucs_checkpoints.toml cli)
 thermodem_cli_test(coupled_resume coupled_resume.sh ${APP}/small_coupled.toml cli)
+thermodem_cli_test(crack_conduction crack_conduction.sh ${APP}/small_coupled.toml cli)
 thermodem_cli_test(borehole_resume coupled_resume.sh ${APP}/small_borehole.toml cli)
 # restart at several interrupt points, for every kind of run
 foreach(kind toy_ucs toy_brazilian small_coupled small_borehole small_dynamic small_staged)

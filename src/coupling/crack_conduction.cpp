@@ -1,7 +1,5 @@
 #include "coupling/crack_conduction.hpp"
 
-#include "dem/kernels.hpp"
-
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -16,10 +14,24 @@ std::uint64_t pair_key(int a, int b) {
     return (static_cast<std::uint64_t>(lo) << 32) | hi;
 }
 
-/// World position of bond k's anchor on grain g at Gauss point q.
+/// A body-frame vector of grain g in the world frame, from its angle now (not
+/// Grains::rotation, which the step computed before it integrated the angle: a resumed run,
+/// whose rotations are recomputed from the angles, would see other values).
+Vec2 to_world(const dem::Grains& grains, int g, const Vec2& v) {
+    return rotate(v, std::cos(grains.angle[g]), std::sin(grains.angle[g]));
+}
+
+/// World position of an anchor (body frame of grain g).
 Vec2 anchor_point(const dem::Grains& grains, int g, const Vec2& anchor) {
-    const Vec2& r = grains.rotation[g];
-    return grains.position[g] + rotate(anchor, r.x(), r.y());
+    return grains.position[g] + to_world(grains, g, anchor);
+}
+
+/// The bond's normal from a to b: the mean of the two rotated face normals (as the bond
+/// kernel's, dem::bond_normal, with the current angles).
+Vec2 normal_of(const dem::Grains& grains, const dem::Bonds& bonds, int k) {
+    return (to_world(grains, bonds.grain_a[k], bonds.normal_a[k]) -
+            to_world(grains, bonds.grain_b[k], bonds.normal_b[k]))
+        .normalized();
 }
 
 } // namespace
@@ -54,7 +66,7 @@ CrackFaces::CrackFaces(const dem::Bonds& bonds, const std::vector<int>& owner,
 
 std::array<double, 2> bond_apertures(const dem::Grains& grains, const dem::Bonds& bonds, int k) {
     const int ga = bonds.grain_a[k], gb = bonds.grain_b[k];
-    const Vec2 normal = dem::bond_normal(grains, bonds, k);
+    const Vec2 normal = normal_of(grains, bonds, k);
     const double rest_gap = grains.radius[ga] + grains.radius[gb];
     std::array<double, 2> w;
     for (int q = 0; q < 2; ++q) {
@@ -75,7 +87,7 @@ std::vector<lbm::InterfaceLink> CrackFaces::interfaces(const dem::Grains& grains
     for (int k = 0; k < bonds.size(); ++k) {
         if (!bonds.broken[k] || faces_of(k) == 0) continue;
         const int ga = bonds.grain_a[k], gb = bonds.grain_b[k];
-        const Vec2 normal = dem::bond_normal(grains, bonds, k);
+        const Vec2 normal = normal_of(grains, bonds, k);
         const std::array<double, 2> w = bond_apertures(grains, bonds, k);
         std::array<Vec2, 2> middle;
         for (int q = 0; q < 2; ++q)
