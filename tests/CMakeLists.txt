@@ -106,6 +106,13 @@ if(TARGET thermodem_python)
                    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweeps.py)
   set_tests_properties(python.sweeps PROPERTIES LABELS "python" PROCESSORS 2
                        ENVIRONMENT "THERMODEM_BUILD=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
+  # the thermal-shock example through `thermodem sweep` and its report (two runs side by side)
+  add_test(NAME cli.thermal_shock
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/thermal_shock.sh $<TARGET_FILE:thermodem>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/app/thermal_shock_sweep.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/thermal_shock)
+  set_tests_properties(cli.thermal_shock PROPERTIES LABELS "cli;python" PROCESSORS 2
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
   # cmake --install into a fresh prefix: the program, the Python package (found relative to
   # it) and a C++ program built against the installed CMake package
   add_test(NAME cli.install

@@ -11,13 +11,14 @@ Reads the runs of `thermodem sweep examples/thermal_shock/sweep.toml -o SWEEPDIR
                              conduction), and the crack maps of every run
 Definitions (docs/validation.md, "Thermal shock"):
   - ΔT = the plate's initial temperature − the quenched edge's temperature;
-  - a crack cluster: broken bonds whose face midpoints are within 1.5 mean grain diameters of
-    one another (joined transitively);
-  - an edge crack: a cluster with a broken bond within 1.5 mean grain diameters of the quenched
-    edge; its depth is how far below the edge its deepest broken bond lies, its position the x
-    of its bond nearest the edge;
-  - spacing: the plate's width divided by the number of edge cracks (the mean distance between
-    neighbouring edge cracks, the two ends counting as half a spacing each).
+  - the skin: the layer within 1.5 mean grain diameters d of the quenched edge; skin damage =
+    broken bonds in it per cm of edge;
+  - an edge crack: the broken bonds deeper than the skin, joined when their face midpoints are
+    within 1.5 d of one another (transitively), that reach up to the skin (their shallowest
+    bond within 3 d of the edge): a crack that runs into the plate from the cracked skin; its
+    depth is how far below the edge its deepest broken bond lies, its position the x of its
+    shallowest one;
+  - spacing: the plate's width divided by the number of edge cracks.
 """
 
 import csv
@@ -32,7 +33,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-LINK = 1.5  # grain diameters
+LINK = 1.5  # grain diameters: bonds of one crack
+SKIN = 1.5  # grain diameters: the skin below the quenched edge
+REACH = 3.0  # grain diameters: an edge crack starts this close to the edge
 
 
 def read_rows(path):
@@ -67,15 +70,21 @@ def clusters(points, link):
 
 
 def edge_cracks(points, top, d):
-    """The edge cracks (x at the edge, depth) of the crack points below the edge y = top."""
+    """The edge cracks (x, depth, bonds) of the crack points below the edge y = top."""
+    deep = [p for p in points if top - p[1] > SKIN * d]
     found = []
-    for group in clusters(points, LINK * d):
-        ys = [points[i][1] for i in group]
-        if top - max(ys) > LINK * d:
-            continue
-        nearest = max(group, key=lambda i: points[i][1])
-        found.append({"x_m": points[nearest][0], "depth_m": top - min(ys), "bonds": len(group)})
+    for group in clusters(deep, LINK * d):
+        ys = [deep[i][1] for i in group]
+        if top - max(ys) > REACH * d:
+            continue  # a crack inside the plate, not one from the edge
+        shallowest = max(group, key=lambda i: deep[i][1])
+        found.append({"x_m": deep[shallowest][0], "depth_m": top - min(ys), "bonds": len(group)})
     return sorted(found, key=lambda c: c["x_m"])
+
+
+def skin_damage(points, top, d, width):
+    """Broken bonds within the skin per cm of edge."""
+    return sum(1 for p in points if top - p[1] <= SKIN * d) / (100 * width)
 
 
 class Run:
@@ -101,7 +110,9 @@ class Run:
         depths = [c["depth_m"] for c in self.edge]
         n = len(self.edge)
         return {"run": self.name, "delta_T_C": self.delta_t, "crack_conduction": self.conduction,
-                "broken_bonds": len(self.points), "edge_cracks": n,
+                "broken_bonds": len(self.points),
+                "skin_damage_per_cm": skin_damage(self.points, self.top, self.d, self.width),
+                "edge_cracks": n,
                 "spacing_m": self.width / n if n else float("nan"),
                 "mean_depth_m": sum(depths) / n if n else 0.0,
                 "max_depth_m": max(depths) if n else 0.0,
@@ -177,7 +188,7 @@ def main():
     plot(out, runs)
     for n in numbers:
         print(f"ΔT {n['delta_T_C']:5.0f} °C {n['crack_conduction']:6s}: {n['broken_bonds']:4d} "
-              f"bonds, {n['edge_cracks']:2d} edge cracks, spacing {1e3 * n['spacing_m']:.1f} mm, "
+              f"bonds, skin {n['skin_damage_per_cm']:.2f}/cm, {n['edge_cracks']:2d} edge cracks, spacing {1e3 * n['spacing_m']:.1f} mm, "
               f"depth mean {1e3 * n['mean_depth_m']:.1f} max {1e3 * n['max_depth_m']:.1f} mm")
     print(f"written: {out}/edge_cracks.csv, {out}/thermal_shock.png")
 

@@ -350,7 +350,7 @@ struct CrackedGrid {
         for (int g = 0; g < grains.size(); ++g)
             if (grains.position[g].x() > 10 * h) grains.position[g].x() += aperture;
         lat.set_interfaces(crack_faces.interfaces(grains, bonds, law));
-        for (long s = 0; s < 40000L * per_grain * per_grain; ++s)
+        for (long s = 0; s < 10000L * per_grain * per_grain; ++s) // 4 L²/κ
             lat.step();
     }
     double temperature(int i) const { return lat.temperature(lat.cell(i, lat.cells()[1] / 2)); }
