@@ -33,6 +33,8 @@ from thermodem.vtk_xml import read_vtk  # noqa: E402
 def last_vti(run):
     files = [d.get("file") for d in ET.parse(os.path.join(run, "series.pvd")).getroot().iter("DataSet")
              if d.get("file", "").endswith(".vti")]
+    if not files:
+        sys.exit(f"{run}/series.pvd lists no lattice snapshot (.vti)")
     return os.path.join(run, files[-1])
 
 
@@ -66,7 +68,6 @@ def summary_numbers(run):
             "first_macro_edge_fraction": m.get("initiation_edge_fraction"),
             "first_macro_bonds": m.get("cracks"),
             "first_macro_reaches_borehole": m.get("reaches_borehole"),
-            "resisting_faces": s["thermal"].get("cracks", {}).get("resisting_faces"),
             "centre": s["borehole"]["centre_m"], "bore_radius": s["borehole"]["radius_m"],
             "macro": m}
 
@@ -100,6 +101,8 @@ def compare(name, gap_run, intact_run):
     g, i = summary_numbers(gap_run), summary_numbers(intact_run)
     xg, yg, tg = lattice(gap_run)
     _, _, ti = lattice(intact_run)
+    if tg.shape != ti.shape:
+        sys.exit(f"{name}: the two runs' lattices differ ({tg.shape} against {ti.shape})")
     diff = tg - ti
     finite = np.isfinite(diff)
     k = np.nanargmax(np.abs(np.where(finite, diff, 0.0)))
@@ -115,7 +118,7 @@ def main():
         sys.exit("usage: python3 -m thermodem.crack_heat_comparison GAP_STUDY INTACT_STUDY OUTDIR")
     gap_dir, intact_dir, out = sys.argv[1:]
     names = sorted(n for n in os.listdir(os.path.join(gap_dir, "runs"))
-                   if os.path.isdir(os.path.join(gap_dir, "runs", n)) and
+                   if os.path.isfile(os.path.join(gap_dir, "runs", n, "summary.json")) and
                    os.path.isfile(os.path.join(intact_dir, "runs", n, "summary.json")))
     if not names:
         sys.exit(f"{gap_dir}/runs and {intact_dir}/runs have no finished run in common")
@@ -128,8 +131,7 @@ def main():
         rows.append((name, g, i, d))
         panels.append((name, g, i, fields, cracks(gap_run)))
     keys = ["critical_T_C", "broken_bonds", "tensile", "shear", "macro_cracks",
-            "first_macro_edge_fraction", "first_macro_bonds", "first_macro_reaches_borehole",
-            "resisting_faces"]
+            "first_macro_edge_fraction", "first_macro_bonds", "first_macro_reaches_borehole"]
     with open(os.path.join(out, "comparison.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["run", "conduction"] + keys + ["max_abs_dT_K", "max_abs_dT_x_m",
@@ -141,9 +143,9 @@ def main():
                             if mode == "gap" else ["", "", "", ""]))
     with open(os.path.join(out, "comparison.md"), "w") as f:
         f.write("| run | critical T (°C), gap / intact | broken bonds at the end, gap / intact | "
-                "first macro-crack: edge fraction, bonds, gap / intact | lattice faces resisting "
-                "at the end | largest |T_gap − T_intact| at the end (K), where (m) | mean (K) |\n")
-        f.write("| --- | --- | --- | --- | ---: | --- | ---: |\n")
+                "first macro-crack: edge fraction, bonds, gap / intact | largest |T_gap − T_intact| "
+                "at the end (K), where (m) | mean (K) |\n")
+        f.write("| --- | --- | --- | --- | --- | ---: |\n")
         for name, g, i, d in rows:
             def macro(s):
                 if s["first_macro_edge_fraction"] is None:
@@ -152,7 +154,7 @@ def main():
             crit = " / ".join("—" if s["critical_T_C"] is None else f"{s['critical_T_C']:.1f}"
                               for s in (g, i))
             f.write(f"| {name} | {crit} | {g['broken_bonds']} / {i['broken_bonds']} | "
-                    f"{macro(g)} / {macro(i)} | {g['resisting_faces']} | "
+                    f"{macro(g)} / {macro(i)} | "
                     f"{d['max_abs_dT_K']:.3f} at ({d['max_abs_dT_at_m'][0]:.3f}, "
                     f"{d['max_abs_dT_at_m'][1]:.3f}) | {d['mean_abs_dT_K']:.4f} |\n")
     fig, axes = plt.subplots(len(panels), 2, figsize=(11, 4.2 * len(panels)), squeeze=False)

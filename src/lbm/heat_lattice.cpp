@@ -262,13 +262,11 @@ void HeatLattice<Desc>::set_interfaces(const std::vector<InterfaceLink>& links) 
             throw std::invalid_argument("interface: a void cell is on one side of the face");
         if (!(link.conductance >= 0.0))
             throw std::invalid_argument("interface: the conductance must be >= 0");
-        if (std::isinf(link.conductance)) continue; // an intact face
         // t = 1/(1 + β), β = w_q C0 δx/(h δt); the reflected fraction 1 − t = β/(1 + β)
         const double reflected =
             link.conductance > 0.0
                 ? 1.0 / (1.0 + link.conductance * dt_ / (Desc::w[link.q] * c0_ * dx_))
                 : 1.0;
-        if (1.0 - reflected == 1.0) continue; // t = 1 in floating point: an intact face
         // each face once: stored from the side whose direction is positive (q odd)
         const bool positive = link.q % 2 == 1;
         const std::int64_t pa = padded(link.cell), pb = padded(other);
@@ -281,6 +279,8 @@ void HeatLattice<Desc>::set_interfaces(const std::vector<InterfaceLink>& links) 
     for (std::size_t i = 1; i < faces.size(); ++i)
         if (faces[i].a == faces[i - 1].a && faces[i].q == faces[i - 1].q)
             throw std::invalid_argument("interface: a face is listed twice");
+    // t = 1 in floating point (h infinite, or a crack closed to rounding): an intact face
+    std::erase_if(faces, [](const Interface& f) { return 1.0 - f.reflected == 1.0; });
     interfaces_ = std::move(faces);
 }
 

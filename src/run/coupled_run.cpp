@@ -178,6 +178,14 @@ class TemperatureDriver {
                                       s * (h.final_temperature - h.initial_temperature));
     }
 
+    /// Lattice faces across the cracks that resist heat in this world's state (0 without the
+    /// gap model): what the next lattice advance would use.
+    int resisting_faces(const dem::World& world) const {
+        if (!crack_faces_) return 0;
+        return static_cast<int>(
+            crack_faces_->interfaces(world.grains(), world.bonds(), crack_law_).size());
+    }
+
   private:
     const io::Scenario& sc_;
     double reference_;
@@ -957,8 +965,8 @@ class CoupledRun final : public GrainRun {
     }
 
     /// The results where the run stands: profiles, section forces, VTK, summary.json.
-    /// [thermal.cracks] as applied, with the lattice faces that resisted in the last lattice
-    /// advance.
+    /// [thermal.cracks] as applied, with the lattice faces that resist heat at the end (those
+    /// of finite conductance, from the final state of the cracks).
     nlohmann::json crack_conduction_json() const {
         const io::CrackConductionSpec& c = sc_.thermal->cracks;
         nlohmann::json contact = nlohmann::json();
@@ -966,7 +974,7 @@ class CoupledRun final : public GrainRun {
         return {{"conduction", c.gap ? "gap" : "intact"},
                 {"gap_conductivity_W_mK", c.gap_conductivity},
                 {"contact_conductance_W_m2K", contact},
-                {"resisting_faces", driver_.lattice()->interface_count()}};
+                {"resisting_faces", driver_.resisting_faces(world_)}};
     }
 
     void end() override {

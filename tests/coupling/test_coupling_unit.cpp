@@ -400,3 +400,38 @@ TEST(CrackConduction, ClosedCrackConductsAsIntactRockOrByItsContactConductance) 
     const CrackedGrid narrow(2, 1e-7, contact);
     EXPECT_NEAR(narrow.jump(), narrow.lat.mean_flux(narrow.hot) / 2e4, 0.02 * expected);
 }
+
+// A crack opened as a wedge: the right grain of two bonded squares turned by θ about the lower
+// end of their shared face. Each lattice face across it sees the aperture at its height,
+// w(y) = y sin θ (linear between the bond's Gauss points, computed from the grains' angles,
+// not from Grains::rotation, left stale here), and the factor |n·c_x| = cos(θ/2) of the
+// turned normal: h = cos(θ/2) k_gap / (y θ) to O(θ).
+TEST(CrackConduction, WedgeOpeningGivesEachFaceItsAperture) {
+    const double h = 0.005, theta = 1e-3;
+    const dem::World w = grid_world(2, 1, h, 5e-5, thermodem::testing::test_material());
+    coupling::Lattice2D lat({16, 8, 1}, h / 8, {0, 0, 0}, 1.0, 20.0);
+    lat.set_uniform_material(1e-6, 2e6);
+    lat.finalize();
+    const std::vector<int> owner = coupling::cell_owners(w.grains(), lat, 0.5 * h / 8);
+    const coupling::CrackFaces faces(w.bonds(), owner, lat);
+    ASSERT_EQ(w.bonds().size(), 1);
+    EXPECT_EQ(faces.faces_of(0), 8);
+    dem::Grains g = w.grains();
+    dem::Bonds b = w.bonds();
+    b.broken[0] = 1;
+    const int right = g.position[0].x() > h ? 0 : 1;
+    const Vec2 hinge(h, 0.0);
+    g.angle[right] = -theta; // clockwise: the top of the face opens
+    g.position[right] =
+        hinge + rotate(g.position[right] - hinge, std::cos(theta), -std::sin(theta));
+    const coupling::CrackConductance air;
+    const std::vector<lbm::InterfaceLink> links = faces.interfaces(g, b, air);
+    ASSERT_EQ(links.size(), 8u);
+    for (const lbm::InterfaceLink& link : links) {
+        const double y = lat.centre(link.cell)[1];
+        const double expected =
+            std::cos(0.5 * theta) * air.gap_conductivity / (y * std::sin(theta));
+        EXPECT_EQ(link.q, 1);
+        EXPECT_NEAR(link.conductance, expected, 3e-3 * expected) << "face at y = " << y;
+    }
+}

@@ -28,10 +28,16 @@ template <class Desc> struct CrackedSlab {
     HeatLattice<Desc> lat;
     int hot_side;
 
-    explicit CrackedSlab(int cells, double tau = 1.0)
+    /// `other_k`, `other_rho_cp`: a second material in the right half (x > L/2), e.g. mica
+    /// behind quartz: another τ and ρ c_p on the far side of the crack.
+    explicit CrackedSlab(int cells, double tau = 1.0, double other_k = k_rock,
+                         double other_rho_cp = rho_cp)
         : n(cells), lat({cells, 3, 3}, slab / cells, {0, 0, 0},
                         time_step_for_tau<Desc>(tau, kappa, slab / cells), t_cold) {
         lat.set_uniform_material(kappa, rho_cp);
+        for (int c = 0; c < lat.cell_count(); ++c)
+            if (c % cells >= cells / 2)
+                lat.set_cell_material(c, other_k / other_rho_cp, other_rho_cp);
         hot_side = lat.add_condition(
             {BoundaryKind::fixed_temperature, TimeFunction::constant(t_hot), "hot"});
         lat.set_side(Side::left, hot_side);
@@ -111,8 +117,30 @@ TEST(CrackInterfaces, JumpDoesNotDependOnTau) {
         s.crack(k_gap / 20e-6);
         s.run_to_steady();
         const double expected = s.flux() * 20e-6 / k_gap;
+        std::printf("[ measured ] tau %g: jump / (q w/k_gap) - 1 = %.2e\n", tau,
+                    s.jump() / expected - 1.0);
         EXPECT_NEAR(s.jump(), expected, 0.02 * expected) << "tau " << tau;
     }
+}
+
+// Another material behind the crack (k = 1.5 W/mK, ρ c_p = 1.2e6 J/m³K: another τ and
+// C0/C on that side): the jump is still q w / k_gap, the flux that of the three resistances.
+template <class Desc> void check_two_materials() {
+    const double k2 = 1.5, c2 = 1.2e6, w = 30e-6;
+    CrackedSlab<Desc> s(20, 1.0, k2, c2);
+    s.crack(k_gap / w);
+    s.run_to_steady();
+    const double expected = s.flux() * w / k_gap;
+    std::printf("[ measured ] %s, two materials: jump %.6f K, q w/k_gap %.6f K (%.2e)\n",
+                Desc::name, s.jump(), expected, s.jump() / expected - 1.0);
+    EXPECT_NEAR(s.jump(), expected, 0.02 * expected);
+    const double series = (t_hot - t_cold) / (0.5 * slab / k_rock + 0.5 * slab / k2 + w / k_gap);
+    EXPECT_NEAR(s.flux(), series, 0.02 * series);
+}
+
+TEST(CrackInterfaces, JumpHoldsBetweenTwoMaterials) {
+    check_two_materials<D2Q5>();
+    check_two_materials<D3Q7>();
 }
 
 TEST(CrackInterfaces, ClosedCrackRestoresTheIntactProfile) {
@@ -185,6 +213,11 @@ TEST(CrackInterfaces, BadFacesAreRefused) {
     EXPECT_THROW(lat.set_interfaces({{lat.cell(0, 0), 0, 1.0}}), std::invalid_argument);
     EXPECT_THROW(lat.set_interfaces({{lat.cell(0, 0), 1, 1.0}, {lat.cell(1, 0), 2, 2.0}}),
                  std::invalid_argument);
-    lat.set_interfaces({{lat.cell(0, 0), 1, 1.0}, {lat.cell(0, 0), 3, 2.0}});
+    const double intact = std::numeric_limits<double>::infinity();
+    EXPECT_THROW(lat.set_interfaces({{lat.cell(0, 0), 1, intact}, {lat.cell(1, 0), 2, 2.0}}),
+                 std::invalid_argument);
+    EXPECT_THROW(lat.set_interfaces({{lat.cell(0, 0), 1, std::nan("")}}), std::invalid_argument);
+    lat.set_interfaces(
+        {{lat.cell(0, 0), 1, 1.0}, {lat.cell(0, 0), 3, 2.0}, {lat.cell(1, 0), 3, intact}});
     EXPECT_EQ(lat.interface_count(), 2);
 }
