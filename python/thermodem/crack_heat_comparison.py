@@ -8,7 +8,9 @@ with [thermal.cracks] conduction = "gap" and "intact". For every run both have (
 heterogeneous_seedN) it compares the summaries (critical borehole temperature, broken bonds,
 first macro-crack) and the final lattice temperatures, and writes to OUTDIR:
   comparison.csv   one row per run and model, and the temperature differences
-  comparison.md    the same as a table
+  comparison.md    the same as a table; the temperature step across the first macro-crack is
+                   the largest difference between points a lattice spacing either side on the
+                   circle through its middle, within ±15° of its direction
   crack_heat.png   per run: T_gap − T_intact on the lattice at the end with the gap run's
                    cracks, and the temperature around the circle (centred on the borehole)
                    through the middle of the first macro-crack, both models
@@ -97,6 +99,20 @@ def macro_middle(centre, bore_radius, macro):
     return radius, math.degrees(math.atan2(iy - centre[1], ix - centre[0]))
 
 
+def jump_across_macro(x, y, t, centre, mid, window=15.0):
+    """The largest temperature step (K) between points one lattice spacing either side of each
+    other around the circle through the macro-crack's middle, within ±window° of its
+    direction: the jump across the crack (and twice a spacing's worth of the gradient)."""
+    if not mid:
+        return None
+    radius, angle = mid
+    a, v = circle_profile(x, y, t, centre, radius, samples=int(round(360 / 0.25)))
+    near = np.abs(((a - angle + 180) % 360) - 180) <= window
+    k = max(1, int(round(math.degrees((x[1] - x[0]) / radius) / 0.25)))
+    jumps = np.abs(np.roll(v, -k) - np.roll(v, k))
+    return float(np.nanmax(jumps[near]))
+
+
 def compare(name, gap_run, intact_run):
     g, i = summary_numbers(gap_run), summary_numbers(intact_run)
     xg, yg, tg = lattice(gap_run)
@@ -107,10 +123,18 @@ def compare(name, gap_run, intact_run):
     finite = np.isfinite(diff)
     k = np.nanargmax(np.abs(np.where(finite, diff, 0.0)))
     jj, ii = np.unravel_index(k, diff.shape)
+    mid = macro_middle(g["centre"], g["bore_radius"], g["macro"])
     row = {"run": name, "max_abs_dT_K": float(np.abs(diff[finite]).max()),
            "max_abs_dT_at_m": (float(xg[ii]), float(yg[jj])),
-           "mean_abs_dT_K": float(np.abs(diff[finite]).mean())}
+           "mean_abs_dT_K": float(np.abs(diff[finite]).mean()),
+           "macro_radius_m": mid[0] if mid else None,
+           "jump_gap_K": jump_across_macro(xg, yg, tg, g["centre"], mid),
+           "jump_intact_K": jump_across_macro(xg, yg, ti, g["centre"], mid)}
     return g, i, row, (xg, yg, tg, ti, diff)
+
+
+def fmt_jump(value):
+    return "—" if value is None else f"{value:.2f}"
 
 
 def main():
@@ -135,17 +159,20 @@ def main():
     with open(os.path.join(out, "comparison.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["run", "conduction"] + keys + ["max_abs_dT_K", "max_abs_dT_x_m",
-                                                   "max_abs_dT_y_m", "mean_abs_dT_K"])
+                                                   "max_abs_dT_y_m", "mean_abs_dT_K",
+                                                   "jump_across_macro_crack_K"])
         for name, g, i, d in rows:
             for mode, s in (("gap", g), ("intact", i)):
                 w.writerow([name, mode] + [s[k] for k in keys] +
                            ([d["max_abs_dT_K"], *d["max_abs_dT_at_m"], d["mean_abs_dT_K"]]
-                            if mode == "gap" else ["", "", "", ""]))
+                            if mode == "gap" else ["", "", "", ""]) +
+                           [d["jump_gap_K"] if mode == "gap" else d["jump_intact_K"]])
     with open(os.path.join(out, "comparison.md"), "w") as f:
         f.write("| run | critical T (°C), gap / intact | broken bonds at the end, gap / intact | "
                 "first macro-crack: edge fraction, bonds, gap / intact | largest |T_gap − T_intact| "
-                "at the end (K), where (m) | mean (K) |\n")
-        f.write("| --- | --- | --- | --- | --- | ---: |\n")
+                "at the end (K), where (m) | mean (K) | temperature step across the macro-crack "
+                "at mid-length (K), gap / intact |\n")
+        f.write("| --- | --- | --- | --- | --- | ---: | --- |\n")
         for name, g, i, d in rows:
             def macro(s):
                 if s["first_macro_edge_fraction"] is None:
@@ -156,7 +183,8 @@ def main():
             f.write(f"| {name} | {crit} | {g['broken_bonds']} / {i['broken_bonds']} | "
                     f"{macro(g)} / {macro(i)} | "
                     f"{d['max_abs_dT_K']:.3f} at ({d['max_abs_dT_at_m'][0]:.3f}, "
-                    f"{d['max_abs_dT_at_m'][1]:.3f}) | {d['mean_abs_dT_K']:.4f} |\n")
+                    f"{d['max_abs_dT_at_m'][1]:.3f}) | {d['mean_abs_dT_K']:.4f} | "
+                    f"{fmt_jump(d['jump_gap_K'])} / {fmt_jump(d['jump_intact_K'])} |\n")
     fig, axes = plt.subplots(len(panels), 2, figsize=(11, 4.2 * len(panels)), squeeze=False)
     for row, (name, g, i, (x, y, tg, ti, diff), pts) in enumerate(panels):
         ax = axes[row][0]
