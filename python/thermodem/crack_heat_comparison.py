@@ -201,7 +201,9 @@ def main():
             radius, angle = mid
             for t, label, style in ((tg, "gap", "C0-"), (ti, "intact", "C3--")):
                 a, v = circle_profile(x, y, t, g["centre"], radius)
-                ax.plot(a, v, style, label=label)
+                rel = ((a - angle + 180.0) % 360.0) - 180.0  # no wrap at ±180° near the crack
+                order = np.argsort(rel)
+                ax.plot(angle + rel[order], v[order], style, label=label)
             ax.axvline(angle, color="k", lw=0.8, alpha=0.5)
             ax.set(title=f"around r = {100 * radius:.1f} cm (line: the macro-crack)",
                    xlabel="angle (°)", ylabel="T (°C)", xlim=(angle - 40, angle + 40))
