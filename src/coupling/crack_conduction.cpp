@@ -64,17 +64,18 @@ CrackFaces::CrackFaces(const dem::Bonds& bonds, const std::vector<int>& owner,
     });
 }
 
-std::array<double, 2> bond_apertures(const dem::Grains& grains, const dem::Bonds& bonds, int k) {
+BondOpening bond_opening(const dem::Grains& grains, const dem::Bonds& bonds, int k) {
     const int ga = bonds.grain_a[k], gb = bonds.grain_b[k];
-    const Vec2 normal = normal_of(grains, bonds, k);
+    BondOpening o;
+    o.normal = normal_of(grains, bonds, k);
     const double rest_gap = grains.radius[ga] + grains.radius[gb];
-    std::array<double, 2> w;
     for (int q = 0; q < 2; ++q) {
-        const Vec2 gap = anchor_point(grains, gb, bonds.anchor_b[k][q]) -
-                         anchor_point(grains, ga, bonds.anchor_a[k][q]);
-        w[q] = gap.dot(normal) - rest_gap;
+        const Vec2 pa = anchor_point(grains, ga, bonds.anchor_a[k][q]);
+        const Vec2 pb = anchor_point(grains, gb, bonds.anchor_b[k][q]);
+        o.aperture[q] = (pb - pa).dot(o.normal) - rest_gap;
+        o.point[q] = 0.5 * (pa + pb);
     }
-    return w;
+    return o;
 }
 
 std::vector<lbm::InterfaceLink> CrackFaces::interfaces(const dem::Grains& grains,
@@ -86,24 +87,18 @@ std::vector<lbm::InterfaceLink> CrackFaces::interfaces(const dem::Grains& grains
     std::vector<lbm::InterfaceLink> links;
     for (int k = 0; k < bonds.size(); ++k) {
         if (!bonds.broken[k] || faces_of(k) == 0) continue;
-        const int ga = bonds.grain_a[k], gb = bonds.grain_b[k];
-        const Vec2 normal = normal_of(grains, bonds, k);
-        const std::array<double, 2> w = bond_apertures(grains, bonds, k);
-        std::array<Vec2, 2> middle;
-        for (int q = 0; q < 2; ++q)
-            middle[q] = 0.5 * (anchor_point(grains, ga, bonds.anchor_a[k][q]) +
-                               anchor_point(grains, gb, bonds.anchor_b[k][q]));
-        const Vec2 along = middle[1] - middle[0];
+        const BondOpening o = bond_opening(grains, bonds, k);
+        const Vec2 along = o.point[1] - o.point[0];
         const double length2 = along.squaredNorm();
         for (int f = faces_.begin[k]; f < faces_.begin[k + 1]; ++f) {
             const Face& face = face_[faces_.index[f]];
             const double s = length2 > 0.0
-                                 ? std::clamp((face.point - middle[0]).dot(along) / length2,
+                                 ? std::clamp((face.point - o.point[0]).dot(along) / length2,
                                               0.5 - half_face, 0.5 + half_face)
                                  : 0.5;
-            const double h = law.conductance(w[0] + s * (w[1] - w[0]));
+            const double h = law.conductance(o.aperture[0] + s * (o.aperture[1] - o.aperture[0]));
             if (std::isinf(h)) continue;
-            const double cosine = std::abs(face.q == 1 ? normal.x() : normal.y());
+            const double cosine = std::abs(face.q == 1 ? o.normal.x() : o.normal.y());
             links.push_back({face.cell, face.q, h * cosine});
         }
     }

@@ -66,7 +66,12 @@ class CrackFaces {
     std::vector<Face> face_;
 };
 
-/// The opening (m) of bond k's faces at its two Gauss points, g·n − (r_a + r_b): > 0 open.
-std::array<double, 2> bond_apertures(const dem::Grains& grains, const dem::Bonds& bonds, int k);
+/// Bond k's faces now, at its two Gauss points.
+struct BondOpening {
+    std::array<double, 2> aperture; ///< g·n − (r_a + r_b) (m): > 0 open
+    std::array<Vec2, 2> point;      ///< midway between the two anchors (m)
+    Vec2 normal;                    ///< from grain a to grain b
+};
+BondOpening bond_opening(const dem::Grains& grains, const dem::Bonds& bonds, int k);
 
 } // namespace thermodem::coupling
