@@ -29,7 +29,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from thermodem.vtk_xml import read_vtk  # noqa: E402
+from thermodem.borehole_report import read_rows  # noqa: E402
+from thermodem.figures import read_vti_grid  # noqa: E402
 
 
 def last_vti(run):
@@ -42,21 +43,12 @@ def last_vti(run):
 
 def lattice(run):
     """Cell-centre coordinates and temperatures (NaN in void cells) of the last snapshot."""
-    root, arrays = read_vtk(last_vti(run))
-    image = root.find("ImageData")
-    ext = list(map(int, image.get("WholeExtent").split()))
-    origin = list(map(float, image.get("Origin").split()))
-    h = float(image.get("Spacing").split()[0])
-    nx, ny = ext[1] + 1, ext[3] + 1
-    t = np.asarray(arrays["temperature_C"], dtype=float)[: nx * ny].reshape(ny, nx)
-    x = origin[0] + h * np.arange(nx)
-    y = origin[1] + h * np.arange(ny)
-    return x, y, t
+    x, y, t = read_vti_grid(last_vti(run))
+    return np.asarray(x), np.asarray(y), np.asarray(t, dtype=float)
 
 
 def cracks(run):
-    with open(os.path.join(run, "cracks.csv"), newline="") as f:
-        return [(float(r["x_m"]), float(r["y_m"])) for r in csv.DictReader(f)]
+    return [(float(r["x_m"]), float(r["y_m"])) for r in read_rows(os.path.join(run, "cracks.csv"))]
 
 
 def summary_numbers(run):

@@ -169,19 +169,25 @@ def plot_cracks(out, cracks):
     plt.close(fig)
 
 
-def read_vti_row(path):
-    """x positions and temperatures along the middle row (y) of a thermodem .vti file."""
+def read_vti_grid(path):
+    """The node positions along x and y and the temperatures (NaN in void cells) of the
+    middle z-layer of a thermodem .vti file: x, y (lists, m) and T[j][i] (numpy, °C)."""
     root, arrays = read_vtk(path)
     image = root.find("ImageData")
     ext = list(map(int, image.get("WholeExtent").split()))
     origin = list(map(float, image.get("Origin").split()))
     spacing = float(image.get("Spacing").split()[0])
-    nx, ny = ext[1] + 1, ext[3] + 1
-    nz = ext[5] + 1
-    temps = [float(v) for v in arrays["temperature_C"]]
-    j, k = ny // 2, nz // 2
-    row = temps[(k * ny + j) * nx:(k * ny + j) * nx + nx]
-    return [origin[0] + i * spacing for i in range(nx)], row
+    nx, ny, nz = ext[1] + 1, ext[3] + 1, ext[5] + 1
+    k = nz // 2
+    temps = np.asarray(arrays["temperature_C"])[k * nx * ny:(k + 1) * nx * ny].reshape(ny, nx)
+    return ([origin[0] + i * spacing for i in range(nx)],
+            [origin[1] + j * spacing for j in range(ny)], temps)
+
+
+def read_vti_row(path):
+    """x positions and temperatures along the middle row (y) of a thermodem .vti file."""
+    x, y, temps = read_vti_grid(path)
+    return x, [float(v) for v in temps[len(y) // 2]]
 
 
 def slab_theta(X, fo):

@@ -33,14 +33,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from thermodem.borehole_report import read_rows  # noqa: E402
+
 LINK = 1.5  # grain diameters: bonds of one crack
 SKIN = 1.5  # grain diameters: the skin below the quenched edge
 REACH = 3.0  # grain diameters: an edge crack starts this close to the edge
-
-
-def read_rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def clusters(points, link):
