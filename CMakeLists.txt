@@ -53,6 +53,9 @@ find_package(NLopt REQUIRED)
 find_package(ZLIB REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+# voro++ (Debian's voro++-dev) has no CMake package: its library and headers by path.
+find_library(VORO_LIBRARY voro++ REQUIRED)
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
 
 include(GNUInstallDirs)
 # The Python package's folder under the install prefix; the program finds it relative to

@@ -3,6 +3,7 @@
 # signals or stdout, and is position-independent so that the Python module can link it.
 add_library(thermodem_core
   geometry/sphero_polygon.cpp
+  geometry/sphero_polyhedron.cpp
   specimen/tessellation.cpp
   specimen/square_grid.cpp
   specimen/gmsh_mesher.cpp
@@ -48,7 +49,8 @@ target_include_directories(thermodem_core PUBLIC
   ${GMSH_INCLUDE_DIR})
 target_link_libraries(thermodem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
   nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX HDF5::HDF5 ${GMSH_LIBRARY} CGAL::CGAL
-  ZLIB::ZLIB)
+  ZLIB::ZLIB ${VORO_LIBRARY})
+target_include_directories(thermodem_core PRIVATE ${VORO_INCLUDE_DIR})
 target_compile_definitions(thermodem_core PUBLIC THERMODEM_VERSION="${PROJECT_VERSION}")
 target_compile_options(thermodem_core INTERFACE ${THERMODEM_INTERFACE_FLAGS})
 

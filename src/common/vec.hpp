@@ -1,4 +1,4 @@
-// Small fixed-size vectors. 2D is first-class now; generic code takes Vec<D>.
+// Small fixed-size vectors and matrices; generic code takes Vec<D>.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,6 +8,8 @@ namespace thermodem {
 template <int D> using Vec = Eigen::Matrix<double, D, 1>;
 using Vec2 = Vec<2>;
 using Mat2 = Eigen::Matrix2d;
+using Vec3 = Vec<3>;
+using Mat3 = Eigen::Matrix3d;
 
 /// z-component of the 2D cross product a × b.
 inline double cross(const Vec2& a, const Vec2& b) {
