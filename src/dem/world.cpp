@@ -1,7 +1,7 @@
 #include "dem/world.hpp"
 
 #include "common/errors.hpp"
-#include "dem/laws/local_damping.hpp"
+#include "dem/rigid_motion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -287,23 +287,15 @@ void World::gather_forces(int g) {
 
 // Local non-viscous damping and semi-implicit Euler (velocity first, then position).
 void World::damp_and_integrate(int g) {
+    static_assert(translation_bit(0) == kPrescribeX && translation_bit(1) == kPrescribeY &&
+                  kRotationBit == kPrescribeRotation);
     const double dt = config_.time_step;
     const double eta = config_.local_damping;
     const std::uint8_t mask = grains_.dof_mask[g];
-    Vec2& v = grains_.velocity[g];
-    for (int d = 0; d < 2; ++d) {
-        if (mask & (1 << d))
-            v[d] = grains_.prescribed_velocity[g][d];
-        else
-            v[d] += dt * locally_damped(grains_.force[g][d], v[d], eta) / grains_.mass[g];
-    }
-    grains_.position[g] += dt * v;
-    double& w = grains_.angular_velocity[g];
-    if (mask & kPrescribeRotation)
-        w = grains_.prescribed_angular_velocity[g];
-    else
-        w += dt * locally_damped(grains_.torque[g], w, eta) / grains_.inertia[g];
-    grains_.angle[g] += dt * w;
+    advance_translation<Space2>(grains_.position[g], grains_.velocity[g], grains_.force[g],
+                                grains_.mass[g], grains_.prescribed_velocity[g], mask, dt, eta);
+    advance_rotation(Space2{}, grains_.angle[g], grains_.angular_velocity[g], grains_.torque[g],
+                     grains_.inertia[g], grains_.prescribed_angular_velocity[g], mask, dt, eta);
 }
 
 void World::move_platens() {

@@ -1,13 +1,15 @@
 // What one interaction applies to one grain in one step: the unit the gather sums.
 #pragma once
 
-#include "common/vec.hpp"
+#include "dem/space.hpp"
 
 namespace thermodem::dem {
 
-struct Wrench {
-    Vec2 force = Vec2::Zero(); ///< force on the grain (N)
-    double torque = 0.0;       ///< torque about the grain's mass centre (N m)
+template <class S> struct WrenchIn {
+    typename S::Vector force = S::Vector::Zero();   ///< force on the grain (N)
+    typename S::Angular torque = S::zero_angular(); ///< torque about its mass centre (N m)
 };
+using Wrench = WrenchIn<Space2>;
+using Wrench3 = WrenchIn<Space3>;
 
 } // namespace thermodem::dem
