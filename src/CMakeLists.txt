@@ -12,6 +12,7 @@ add_library(thermodem_core
   specimen/grain_groups.cpp
   specimen/material_assignment.cpp
   dem/world.cpp
+  dem/polyhedron_contact.cpp
   dem/guard.cpp
   dem/laws/law_table.cpp
   dem/broad_phase.cpp

@@ -5,6 +5,8 @@
 
 #include "common/vec.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -1,0 +1,75 @@
+// Contact between two sphero-polyhedra (3D): the touching feature pairs of their cores and how
+// their forces make one contact.
+//
+// Feature pairs. Two convex cores A and B at distance d apart touch, as sphero-polyhedra, where
+// d < r_a + r_b. As in 2D, every core vertex of either grain finds the closest point of the
+// other core (the nearest of: its projection onto a face it lies in front of and inside,
+// the closest interior point of an edge, a vertex): a vertex–face, vertex–edge or
+// vertex–vertex pair (face–vertex, edge–vertex from b's vertices; vertex–vertex from a's only,
+// as b's vertex would find the same pair). Between the vertices of a patch, edges cross: every
+// two edges whose closest points are interior to both and nearer than r_a + r_b are an
+// edge–edge pair. The normal n points from B toward A (the face normal, or
+// (c_a − c_b)/|c_a − c_b|) and the overlap is δ = r_a + r_b − d. A vertex inside the other core
+// gives no pair (the guard stops such a run).
+//
+// One contact per grain pair. Two convex sphero-polyhedra overlap in one convex patch, and the
+// feature pairs only sample it: a cube flat on a face touches by 4 vertex–face pairs when
+// aligned with a larger face and by 4 face–vertex plus 8 edge–edge pairs when turned 45° on an
+// equal face. Summing the law's force of every pair (MechSys) makes the contact stiffness
+// depend on that count. Here each pair's force (the contact law at its own overlap δ_k, with its
+// own tangential spring) is weighted by w_k = δ_k/Σ_j δ_j, so the pair's total normal force is
+// K_n Σδ_k²/Σδ_k: K_n δ for a flat patch whatever the number of pairs (a uniform δ), K_n δ for a
+// single corner, continuous when a pair starts or stops touching (it enters with δ = 0), and
+// applied nearer the deeper pairs, so a tilted face feels a restoring moment.
+#pragma once
+
+#include "common/vec.hpp"
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace thermodem::dem {
+
+/// One grain's core as the 3D contact search reads it: world-frame vertices, faces (CSR of
+/// local vertex indices, counter-clockwise seen from outside) with unit outward normals, edges.
+struct CoreView3 {
+    const Vec3* vertex;
+    int vertex_count;
+    const int* face_begin; ///< size face_count + 1
+    const int* face_vertex;
+    const Vec3* face_normal;
+    int face_count;
+    const std::array<int, 2>* edge;
+    int edge_count;
+    double radius; ///< sweep radius r (m)
+};
+
+enum class FeaturePair : std::uint8_t {
+    vertex_face,
+    face_vertex,
+    edge_edge,
+    vertex_edge,
+    edge_vertex,
+    vertex_vertex
+};
+
+struct FeatureContact {
+    FeaturePair kind;
+    int feature_a;  ///< vertex, edge or face index of grain a (local)
+    int feature_b;  ///< of grain b
+    Vec3 point;     ///< midway between the two sphero-surfaces along the normal (m)
+    Vec3 normal;    ///< unit, from b toward a: the direction of the force on a
+    double overlap; ///< δ = r_a + r_b − d > 0 (m)
+};
+
+/// Appends the touching feature pairs of a and b to `out`, in a fixed order (a's vertices, b's
+/// vertices, then edge pairs by index).
+void touching_features(const CoreView3& a, const CoreView3& b, std::vector<FeatureContact>& out);
+
+/// The weights w_k = δ_k/Σ_j δ_j of the feature pairs of one grain pair (see above).
+void feature_weights(const std::vector<FeatureContact>& features, std::vector<double>& weights);
+
+} // namespace thermodem::dem

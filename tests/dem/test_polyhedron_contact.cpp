@@ -1,0 +1,312 @@
+// Contacts between sphero-polyhedra (dem/polyhedron_contact.hpp): the feature pairs against
+// analytic vertex–face and edge–edge configurations, a flat face contact whose stiffness does
+// not depend on how many feature pairs sample it, and an undamped collision of two grains that
+// keeps energy and momentum.
+#include "dem/laws/linear_spring_contact.hpp"
+#include "dem/polyhedron_contact.hpp"
+#include "dem/rigid_motion.hpp"
+#include "geometry/sphero_polyhedron.hpp"
+
+#include <gtest/gtest.h>
+#include <numbers>
+
+using namespace thermodem;
+using namespace thermodem::dem;
+using geometry::ConvexPolyhedron;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+/// A core with its own arrays, placed in the world by a rotation and a translation.
+struct OwnedCore {
+    std::vector<Vec3> local, world, normal_local, normal;
+    std::vector<int> face_begin{0}, face_vertex;
+    std::vector<std::array<int, 2>> edge;
+    double radius = 0.0;
+
+    OwnedCore(const ConvexPolyhedron& p, double r, const Vec3& centre) : radius(r) {
+        for (const Vec3& v : p.vertices)
+            local.push_back(v - centre);
+        for (std::size_t f = 0; f < p.faces.size(); ++f) {
+            face_vertex.insert(face_vertex.end(), p.faces[f].begin(), p.faces[f].end());
+            face_begin.push_back(static_cast<int>(face_vertex.size()));
+            normal_local.push_back(geometry::face_normal(p, f));
+        }
+        for (const auto& e : geometry::polyhedron_edges(p))
+            edge.push_back({e.a, e.b});
+        place(Eigen::Quaterniond::Identity(), Vec3::Zero());
+    }
+    void place(const Eigen::Quaterniond& q, const Vec3& x) {
+        world.clear();
+        normal.clear();
+        for (const Vec3& v : local)
+            world.push_back(x + q * v);
+        for (const Vec3& n : normal_local)
+            normal.push_back(q * n);
+    }
+    CoreView3 view() const {
+        return {world.data(),
+                static_cast<int>(world.size()),
+                face_begin.data(),
+                face_vertex.data(),
+                normal.data(),
+                static_cast<int>(normal.size()),
+                edge.data(),
+                static_cast<int>(edge.size()),
+                radius};
+    }
+};
+
+ConvexPolyhedron box(const Vec3& lo, const Vec3& hi) {
+    const std::vector<geometry::HalfSpace> planes = {
+        {Vec3::UnitX(), hi.x()},   {-Vec3::UnitX(), -lo.x()}, {Vec3::UnitY(), hi.y()},
+        {-Vec3::UnitY(), -lo.y()}, {Vec3::UnitZ(), hi.z()},   {-Vec3::UnitZ(), -lo.z()}};
+    const Vec3 m = Vec3::Constant(0.1 * (hi - lo).maxCoeff());
+    return geometry::intersect_half_spaces(planes, lo - m, hi + m, "box");
+}
+
+std::vector<FeatureContact> contacts(const OwnedCore& a, const OwnedCore& b) {
+    std::vector<FeatureContact> out;
+    touching_features(a.view(), b.view(), out);
+    return out;
+}
+
+/// Σ w_k K δ_k n_k: the normal force of the grain pair for a contact stiffness K.
+Vec3 weighted_normal_force(const std::vector<FeatureContact>& c, double K) {
+    std::vector<double> w;
+    feature_weights(c, w);
+    Vec3 f = Vec3::Zero();
+    for (std::size_t k = 0; k < c.size(); ++k)
+        f += w[k] * K * c[k].overlap * c[k].normal;
+    return f;
+}
+
+int count_kind(const std::vector<FeatureContact>& c, FeaturePair kind) {
+    return static_cast<int>(
+        std::count_if(c.begin(), c.end(), [&](const FeatureContact& f) { return f.kind == kind; }));
+}
+
+Eigen::Quaterniond about(const Vec3& axis, double angle) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized()));
+}
+
+} // namespace
+
+TEST(PolyhedronContact, CornerOnAFace) {
+    // A unit cube with its (1,1,1) corner turned straight down, above a slab's top face z = 0.
+    const double r = 0.1, h = 0.15;
+    OwnedCore cube(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Constant(0.5));
+    OwnedCore slab(box(Vec3(-3, -3, -1), Vec3(3, 3, 0)), r, Vec3::Zero());
+    const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Vec3::Ones(), -Vec3::UnitZ());
+    const double half_diagonal = 0.5 * std::sqrt(3.0);
+    const Vec3 centre(0.2, -0.3, h + half_diagonal);
+    cube.place(q, centre);
+    const auto c = contacts(cube, slab);
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_EQ(c[0].kind, FeaturePair::vertex_face);
+    EXPECT_NEAR(c[0].overlap, 2.0 * r - h, 1e-14);
+    EXPECT_NEAR((c[0].normal - Vec3::UnitZ()).norm(), 0.0, 1e-14);
+    EXPECT_NEAR((c[0].point - Vec3(0.2, -0.3, 0.5 * h)).norm(), 0.0, 1e-14);
+    // the slab against the cube: the same contact seen from the other side
+    const auto back = contacts(slab, cube);
+    ASSERT_EQ(back.size(), 1u);
+    EXPECT_EQ(back[0].kind, FeaturePair::face_vertex);
+    EXPECT_NEAR((back[0].normal + Vec3::UnitZ()).norm(), 0.0, 1e-14);
+    // lifted beyond r_a + r_b: nothing
+    cube.place(q, centre + Vec3(0, 0, 0.06));
+    EXPECT_TRUE(contacts(cube, slab).empty());
+}
+
+TEST(PolyhedronContact, CrossingEdges) {
+    // Two unit cubes, one with an edge along x pointing down, the other with an edge along y
+    // pointing up, the edges crossing at a gap g: one edge–edge pair along z.
+    const double r = 0.05, g = 0.06;
+    OwnedCore upper(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Constant(0.5));
+    OwnedCore lower(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Constant(0.5));
+    const double half_diagonal = 0.5 * std::sqrt(2.0);
+    upper.place(about(Vec3::UnitX(), pi / 4), Vec3(0.1, 0.05, g + half_diagonal));
+    lower.place(about(Vec3::UnitY(), pi / 4), Vec3(0.1, 0.05, -half_diagonal));
+    const auto c = contacts(upper, lower);
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_EQ(c[0].kind, FeaturePair::edge_edge);
+    EXPECT_NEAR(c[0].overlap, 2.0 * r - g, 1e-13);
+    EXPECT_NEAR((c[0].normal - Vec3::UnitZ()).norm(), 0.0, 1e-13);
+    EXPECT_NEAR((c[0].point - Vec3(0.1, 0.05, 0.5 * g)).norm(), 0.0, 1e-13);
+}
+
+TEST(PolyhedronContact, FlatFaceStiffnessDoesNotDependOnTheFeatureCount) {
+    // A unit cube pressed flat (overlap δ) on a face, turned about the face normal: on a larger
+    // slab (4 vertex–face pairs) and on an equal cube (4 vertex–vertex pairs aligned, the 8
+    // edge crossings of the octagon at 45°), the normal force is K δ each time; the plain sum
+    // of the pairs' forces would be 4 K δ or 8 K δ.
+    const double r = 0.02, delta = 0.004, K = 1e7;
+    OwnedCore cube(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Constant(0.5));
+    OwnedCore slab(box(Vec3(-3, -3, -1), Vec3(3, 3, 0)), r, Vec3::Zero());
+    OwnedCore base(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Constant(0.5));
+    base.place(Eigen::Quaterniond::Identity(), Vec3(0, 0, -0.5));
+    const Vec3 centre(0, 0, 0.5 + 2 * r - delta);
+    std::vector<int> counts;
+    for (double angle : {0.0, 0.2, 0.5, pi / 4}) {
+        cube.place(about(Vec3::UnitZ(), angle), centre);
+        const auto on_slab = contacts(cube, slab);
+        EXPECT_EQ(on_slab.size(), 4u);
+        EXPECT_NEAR((weighted_normal_force(on_slab, K) - K * delta * Vec3::UnitZ()).norm(), 0.0,
+                    1e-9 * K * delta)
+            << "slab, angle " << angle;
+        const auto on_cube = contacts(cube, base);
+        EXPECT_NEAR((weighted_normal_force(on_cube, K) - K * delta * Vec3::UnitZ()).norm(), 0.0,
+                    1e-9 * K * delta)
+            << "cube, angle " << angle;
+        counts.push_back(static_cast<int>(on_cube.size()));
+    }
+    EXPECT_EQ(counts.front(), 4);
+    EXPECT_EQ(counts.back(), 8);
+    cube.place(Eigen::Quaterniond::Identity(), centre);
+    EXPECT_EQ(count_kind(contacts(cube, base), FeaturePair::vertex_vertex), 4);
+    cube.place(about(Vec3::UnitZ(), pi / 4), centre);
+    EXPECT_EQ(count_kind(contacts(cube, base), FeaturePair::edge_edge), 8);
+    // a smaller cube (half size) turned on the unit cube: its 4 corners on the face
+    cube.place(about(Vec3::UnitZ(), 0.3), centre);
+    OwnedCore small(box(Vec3::Zero(), Vec3::Constant(0.5)), r, Vec3::Constant(0.25));
+    small.place(about(Vec3::UnitZ(), 0.3), Vec3(0, 0, 0.25 + 2 * r - delta));
+    const auto on_small = contacts(base, small);
+    EXPECT_EQ(count_kind(on_small, FeaturePair::face_vertex), 4);
+    EXPECT_NEAR((weighted_normal_force(on_small, K) + K * delta * Vec3::UnitZ()).norm(), 0.0,
+                1e-9 * K * delta);
+}
+
+TEST(PolyhedronContact, TiltedFaceFeelsARestoringMoment) {
+    // Tilted by 2 mrad about x on the slab: the pairs on the deeper side weigh more, and the
+    // moment of the contact forces about the cube's centre turns it back (−x).
+    const double r = 0.02, delta = 0.004, K = 1e7;
+    OwnedCore cube(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Constant(0.5));
+    OwnedCore slab(box(Vec3(-3, -3, -1), Vec3(3, 3, 0)), r, Vec3::Zero());
+    const Vec3 centre(0, 0, 0.5 + 2 * r - delta);
+    cube.place(about(Vec3::UnitX(), 0.002), centre);
+    const auto c = contacts(cube, slab);
+    ASSERT_EQ(c.size(), 4u);
+    std::vector<double> w;
+    feature_weights(c, w);
+    Vec3 moment = Vec3::Zero();
+    for (std::size_t k = 0; k < c.size(); ++k)
+        moment += (c[k].point - centre).cross(w[k] * K * c[k].overlap * c[k].normal);
+    EXPECT_LT(moment.x(), 0.0);
+    EXPECT_NEAR(moment.y(), 0.0, 1e-9 * std::abs(moment.x()));
+    EXPECT_NEAR(moment.z(), 0.0, 1e-9 * std::abs(moment.x()));
+}
+
+namespace {
+
+/// A free grain: its core, mass properties (ρ = 2600 kg/m³) and state.
+struct Body {
+    OwnedCore core;
+    double mass;
+    Vec3 moments;
+    Eigen::Quaterniond frame; ///< principal frame in the core's frame
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    Vec3 x = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero();
+
+    Body(const ConvexPolyhedron& p, double r)
+        : core(p, r, geometry::sphero_polyhedron_mass(p, r).centroid) {
+        const auto mp = geometry::sphero_polyhedron_mass(p, r);
+        const auto principal = geometry::principal_inertia(mp.inertia);
+        mass = 2600.0 * mp.volume;
+        moments = 2600.0 * principal.moments;
+        frame = Eigen::Quaterniond(principal.axes);
+        // the core in the principal frame: body-frame vertices
+        for (Vec3& v : core.local)
+            v = frame.inverse() * v;
+        for (Vec3& n : core.normal_local)
+            n = frame.inverse() * n;
+    }
+    void place() { core.place(q, x); }
+    double energy() const {
+        return 0.5 * mass * v.squaredNorm() + rotational_energy(q, w, moments);
+    }
+};
+
+struct CollisionErrors {
+    double momentum, angular_momentum, energy; ///< relative changes over the collision
+    int touching_steps;
+    double struck_speed; ///< of the body that was at rest (m/s)
+};
+
+/// A 1 cm cube, spinning, thrown at a resting irregular polytope (frictionless, no damping),
+/// with Δt = 1/steps_per_period of the contact's period √(m/K).
+CollisionErrors collide(double steps_per_period) {
+    const double r = 5e-4;
+    std::vector<geometry::HalfSpace> planes;
+    const Vec3 dirs[] = {Vec3(1, 0.2, 0.1),  Vec3(-1, 0.1, 0.3), Vec3(0.1, 1, -0.2),
+                         Vec3(0.2, -1, 0.1), Vec3(0.3, 0.1, 1),  Vec3(-0.1, 0.2, -1),
+                         Vec3(1, 1, 1),      Vec3(-1, -1, 1)};
+    for (const Vec3& d : dirs)
+        planes.push_back({d.normalized(), 0.005});
+    const ConvexPolyhedron rock = geometry::intersect_half_spaces(planes, Vec3::Constant(-0.02),
+                                                                  Vec3::Constant(0.02), "rock");
+    Body a(box(Vec3::Zero(), Vec3::Constant(0.01)), r);
+    Body b(rock, r);
+    a.x = Vec3(-0.02, 0.002, 0.001);
+    a.v = Vec3(0.5, 0.0, 0.0);
+    a.w = Vec3(3.0, -2.0, 5.0);
+    a.q = about(Vec3(0.3, 1.0, 0.2), 0.8);
+    LinearSpringContact::Params law;
+    law.normal_stiffness = 1e5;
+    law.tangential_stiffness = 1e5;
+    law.friction = 0.0;
+    const double dt = std::sqrt(std::min(a.mass, b.mass) / law.normal_stiffness) / steps_per_period;
+    const auto momentum = [&]() -> Vec3 { return a.mass * a.v + b.mass * b.v; };
+    const auto angular = [&]() -> Vec3 {
+        return a.x.cross(a.mass * a.v) + angular_momentum(a.q, a.w, a.moments) +
+               b.x.cross(b.mass * b.v) + angular_momentum(b.q, b.w, b.moments);
+    };
+    const double E0 = a.energy() + b.energy();
+    const Vec3 P0 = momentum(), L0 = angular();
+    std::vector<FeatureContact> c;
+    std::vector<double> wts;
+    std::vector<Vec3> springs(64, Vec3::Zero());
+    int touching_steps = 0;
+    bool separated_after_touch = false;
+    for (int step = 0; step < 200000 && !separated_after_touch; ++step) {
+        a.place();
+        b.place();
+        c.clear();
+        touching_features(a.core.view(), b.core.view(), c);
+        feature_weights(c, wts);
+        Vec3 fa = Vec3::Zero(), ta = Vec3::Zero(), tb = Vec3::Zero();
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const Vec3 va = a.v + a.w.cross(c[k].point - a.x);
+            const Vec3 vb = b.v + b.w.cross(c[k].point - b.x);
+            const ContactKinematics<3> kin{c[k].normal, c[k].overlap, va - vb, 0.0, dt};
+            Vec3 spring = Vec3::Zero();
+            const Vec3 f = wts[k] * LinearSpringContact::evaluate<3>(kin, law, spring).force;
+            fa += f;
+            ta += (c[k].point - a.x).cross(f);
+            tb += (c[k].point - b.x).cross(-f);
+        }
+        if (!c.empty()) ++touching_steps;
+        if (touching_steps > 0 && c.empty()) separated_after_touch = true;
+        advance_translation<Space3>(a.x, a.v, fa, a.mass, Vec3::Zero(), 0, dt, 0.0);
+        advance_translation<Space3>(b.x, b.v, -fa, b.mass, Vec3::Zero(), 0, dt, 0.0);
+        advance_rotation(Space3{}, a.q, a.w, ta, a.moments, Vec3::Zero(), 0, dt, 0.0);
+        advance_rotation(Space3{}, b.q, b.w, tb, b.moments, Vec3::Zero(), 0, dt, 0.0);
+    }
+    EXPECT_TRUE(separated_after_touch);
+    return {(momentum() - P0).norm() / P0.norm(), (angular() - L0).norm() / L0.norm(),
+            std::abs(a.energy() + b.energy() - E0) / E0, touching_steps, b.v.norm()};
+}
+
+} // namespace
+
+TEST(PolyhedronContact, UndampedCollisionKeepsEnergyAndMomentum) {
+    // Linear momentum to round-off, angular momentum about the origin to round-off (the two
+    // forces are opposite and act at one point), energy to the time step's accuracy (measured:
+    // 67 steps in contact, 2e-5 at Δt = T/50, 1.5e-7 at T/100; P 4e-17, L 6e-14).
+    const CollisionErrors coarse = collide(50.0), fine = collide(100.0);
+    EXPECT_GT(coarse.touching_steps, 30);
+    EXPECT_GT(coarse.struck_speed, 0.05); // a real collision: the struck body moves
+    EXPECT_LT(coarse.momentum, 1e-14);
+    EXPECT_LT(coarse.angular_momentum, 1e-12);
+    EXPECT_LT(coarse.energy, 1e-4);
+    EXPECT_GT(coarse.energy / fine.energy, 3.0); // converges at least as Δt²
+}
