@@ -4,6 +4,7 @@
 add_library(thermodem_core
   geometry/sphero_polygon.cpp
   geometry/sphero_polyhedron.cpp
+  geometry/face_quadrature.cpp
   specimen/tessellation.cpp
   specimen/square_grid.cpp
   specimen/gmsh_mesher.cpp

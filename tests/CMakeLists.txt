@@ -16,11 +16,12 @@ function(thermodem_unit_test name)
 endfunction()
 
 thermodem_unit_test(test_geometry geometry/test_sphero_polygon.cpp geometry/test_convex_closest_point.cpp
-                    geometry/test_sphero_polyhedron.cpp)
+                    geometry/test_sphero_polyhedron.cpp geometry/test_face_quadrature.cpp)
 thermodem_unit_test(test_specimen specimen/test_specimen.cpp specimen/test_voronoi.cpp)
 thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_law_table.cpp dem/test_contacts.cpp
                     dem/test_bonds.cpp dem/test_broad_phase.cpp dem/test_guard.cpp
-                    dem/test_rigid_motion.cpp dem/test_polyhedron_contact.cpp)
+                    dem/test_rigid_motion.cpp dem/test_polyhedron_contact.cpp
+                    dem/test_face_bond3.cpp)
 thermodem_unit_test(test_io io/test_scenario.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp lbm/test_crack_interfaces.cpp)
 thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp coupling/test_increment_halving.cpp)
