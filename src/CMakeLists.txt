@@ -9,6 +9,9 @@ add_library(thermodem_core
   specimen/square_grid.cpp
   specimen/gmsh_mesher.cpp
   specimen/voronoi.cpp
+  specimen/tessellation3d.cpp
+  specimen/voronoi3d.cpp
+  specimen/gmsh_mesher3d.cpp
   specimen/specimen_builder.cpp
   specimen/grain_groups.cpp
   specimen/material_assignment.cpp

@@ -18,6 +18,7 @@ endfunction()
 thermodem_unit_test(test_geometry geometry/test_sphero_polygon.cpp geometry/test_convex_closest_point.cpp
                     geometry/test_sphero_polyhedron.cpp geometry/test_face_quadrature.cpp)
 thermodem_unit_test(test_specimen specimen/test_specimen.cpp specimen/test_voronoi.cpp)
+thermodem_unit_test(test_specimen3d specimen/test_tessellation3d.cpp)
 thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_law_table.cpp dem/test_contacts.cpp
                     dem/test_bonds.cpp dem/test_broad_phase.cpp dem/test_guard.cpp
                     dem/test_rigid_motion.cpp dem/test_polyhedron_contact.cpp

@@ -157,16 +157,14 @@ Vec3 vertex_mean(const ConvexPolyhedron& p) {
     return c / static_cast<double>(p.vertices.size());
 }
 
-/// Turns every face loop counter-clockwise seen from outside (the vertex mean is inside a
-/// convex polyhedron).
+} // namespace
+
 void orient_faces_outward(ConvexPolyhedron& p) {
     const Vec3 inside = vertex_mean(p);
     for (std::size_t f = 0; f < p.faces.size(); ++f)
         if (face_normal(p, f).dot(face_centroid(p, f) - inside) < 0.0)
             std::reverse(p.faces[f].begin(), p.faces[f].end());
 }
-
-} // namespace
 
 SphericalPolygonIntegrals spherical_polygon_integrals(const std::vector<Vec3>& n) {
     SphericalPolygonIntegrals s;
@@ -192,13 +190,13 @@ SphericalPolygonIntegrals spherical_polygon_integrals(const std::vector<Vec3>& n
 }
 
 Vec3 face_normal(const ConvexPolyhedron& p, std::size_t f) {
+    // Relative to the face's first vertex: absolute positions far from the origin would lose
+    // the normal of a tiny face to rounding (a 1e-18 m² face 2 cm away: 1e-2 off).
     const auto& face = p.faces[f];
+    const Vec3& o = p.vertices[face[0]];
     Vec3 n = Vec3::Zero();
-    for (std::size_t i = 0; i < face.size(); ++i) {
-        const Vec3& a = p.vertices[face[i]];
-        const Vec3& b = p.vertices[face[(i + 1) % face.size()]];
-        n += a.cross(b);
-    }
+    for (std::size_t i = 1; i + 1 < face.size(); ++i)
+        n += (p.vertices[face[i]] - o).cross(p.vertices[face[i + 1]] - o);
     return n.normalized();
 }
 

@@ -40,7 +40,11 @@ struct PolyhedronEdge {
     int left, right;
 };
 
-/// Unit outward normal of face f (Newell's method: robust for nearly degenerate loops).
+/// Turns every face loop counter-clockwise seen from outside (the vertex mean is inside a
+/// convex polyhedron).
+void orient_faces_outward(ConvexPolyhedron& p);
+
+/// Unit outward normal of face f (the sum of its fan's cross products about its first vertex).
 Vec3 face_normal(const ConvexPolyhedron& p, std::size_t f);
 double face_area(const ConvexPolyhedron& p, std::size_t f);
 Vec3 face_centroid(const ConvexPolyhedron& p, std::size_t f);
