@@ -1,28 +1,20 @@
-// The gmsh session, the .msh section check and the reading in a child process are those of
-// gmsh_mesher.cpp (2D), repeated here for the 3D elements.
+// The gmsh session, the elements and physical volumes of a model, the meshing and the .msh
+// reading in a child process are those of the 2D mesher: gmsh_common.hpp.
 #include "specimen/gmsh_mesher3d.hpp"
 
 #include "common/errors.hpp"
+#include "specimen/gmsh_common.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <gmsh.h>
-#include <map>
-#include <omp.h>
 #include <stdexcept>
-#include <sys/wait.h>
-#include <unistd.h>
-#include <unordered_map>
+#include <string>
+#include <vector>
 
 namespace thermodem::specimen {
 
@@ -30,36 +22,6 @@ namespace {
 
 constexpr int kTetrahedron4 = 4; // gmsh element types
 constexpr int kHexahedron8 = 5;
-
-/// One gmsh API session: initialised quietly, errors thrown as exceptions, always finalised.
-/// gmsh sets the OpenMP thread count to its own General.NumThreads (1) when it starts; the
-/// session puts the caller's count back when it ends.
-class GmshSession {
-  public:
-    GmshSession() : threads_(omp_get_max_threads()) {
-        gmsh::initialize(0, nullptr, false);
-        gmsh::option::setNumber("General.Terminal", 0);
-        gmsh::option::setNumber("General.AbortOnError", 2);
-    }
-    ~GmshSession() {
-        gmsh::finalize();
-        omp_set_num_threads(threads_);
-    }
-    GmshSession(const GmshSession&) = delete;
-    GmshSession& operator=(const GmshSession&) = delete;
-
-  private:
-    int threads_;
-};
-
-std::string last_gmsh_error() {
-    std::string error;
-    try {
-        gmsh::logger::getLastError(error);
-    } catch (...) {
-    }
-    return error.empty() ? "unknown gmsh error" : error;
-}
 
 /// The 3D elements of a mesh as gmsh gives them, before any geometry: what crosses the pipe
 /// from the child process that reads a user's file.
@@ -72,87 +34,23 @@ struct RawMesh3D {
     std::vector<std::string> groups;     ///< physical volume names
 };
 
-std::unordered_map<std::size_t, int> node_index_by_tag(const std::vector<std::size_t>& tags) {
-    std::unordered_map<std::size_t, int> index;
-    index.reserve(tags.size());
-    for (std::size_t i = 0; i < tags.size(); ++i)
-        index.emplace(tags[i], static_cast<int>(i));
-    return index;
-}
-
-/// The 3D element types of the current model; InputError for any but linear tets and hexes.
-std::vector<int> element_types(const std::string& source) {
-    std::vector<int> types;
-    gmsh::model::mesh::getElementTypes(types, 3, -1);
-    for (int type : types)
-        if (type != kTetrahedron4 && type != kHexahedron8) {
-            std::string name;
-            int dim = 0, order = 0, nn = 0, np = 0;
-            std::vector<double> lc;
-            gmsh::model::mesh::getElementProperties(type, name, dim, order, nn, lc, np);
-            throw InputError(fmt::format("{}: 3D element type '{}' is not supported; allowed: "
-                                         "4-node tetrahedra and 8-node hexahedra (first order)",
-                                         source, name));
-        }
-    if (types.empty())
-        throw InputError(fmt::format("{}: no 3D elements (tetrahedra or hexahedra) found", source));
-    return types;
-}
-
-/// Physical volumes: gmsh's tag → index into `groups`.
-std::map<int, int> physical_volumes(RawMesh3D& m) {
-    std::map<int, int> group_of_tag;
-    gmsh::vectorpair physicals;
-    gmsh::model::getPhysicalGroups(physicals, 3);
-    for (const auto& [dim, tag] : physicals) {
-        std::string name;
-        gmsh::model::getPhysicalName(dim, tag, name);
-        if (name.empty()) name = fmt::format("physical_{}", tag);
-        group_of_tag[tag] = static_cast<int>(m.groups.size());
-        m.groups.push_back(name);
-    }
-    return group_of_tag;
-}
-
-int group_of_entity(int entity, const std::map<int, int>& group_of_tag) {
-    std::vector<int> phys;
-    gmsh::model::getPhysicalGroupsForEntity(3, entity, phys);
-    const auto found = phys.empty() ? group_of_tag.end() : group_of_tag.find(phys.front());
-    return found == group_of_tag.end() ? -1 : found->second;
-}
-
 /// The 3D mesh of the current gmsh model.
 RawMesh3D current_mesh(const std::string& source) {
     RawMesh3D m;
     std::vector<std::size_t> node_tags;
     std::vector<double> params;
     gmsh::model::mesh::getNodes(node_tags, m.xyz, params, -1, -1, false, false);
-    const std::unordered_map<std::size_t, int> index = node_index_by_tag(node_tags);
-    const std::vector<int> types = element_types(source);
-    const std::map<int, int> group_of_tag = physical_volumes(m);
-    gmsh::vectorpair entities;
-    gmsh::model::getEntities(entities, 3);
-    for (const auto& [dim, entity] : entities) {
-        const int group = group_of_entity(entity, group_of_tag);
-        for (int type : types) {
-            std::vector<std::size_t> tags, nodes;
-            gmsh::model::mesh::getElementsByType(type, tags, nodes, entity);
-            const std::size_t per = type == kTetrahedron4 ? 4 : 8;
-            for (std::size_t e = 0; e < tags.size(); ++e) {
-                for (std::size_t k = 0; k < per; ++k) {
-                    const auto node = index.find(nodes[e * per + k]);
-                    if (node == index.end())
-                        throw InputError(fmt::format("{}: element {} refers to node {}, which the "
-                                                     "file does not define",
-                                                     source, tags[e], nodes[e * per + k]));
-                    m.elem_nodes.push_back(node->second);
-                }
-                m.elem_begin.push_back(static_cast<int>(m.elem_nodes.size()));
-                m.elem_tag.push_back(tags[e]);
-                m.elem_group.push_back(group);
-            }
-        }
-    }
+    const detail::ElementKinds kinds{3,
+                                     {{kTetrahedron4, 4}, {kHexahedron8, 8}},
+                                     "4-node tetrahedra and 8-node hexahedra (first order)",
+                                     "tetrahedra or hexahedra"};
+    detail::read_elements(kinds, node_tags, m.groups, source,
+                          [&](std::size_t tag, const std::vector<int>& nodes, int group) {
+                              m.elem_nodes.insert(m.elem_nodes.end(), nodes.begin(), nodes.end());
+                              m.elem_begin.push_back(static_cast<int>(m.elem_nodes.size()));
+                              m.elem_tag.push_back(tag);
+                              m.elem_group.push_back(group);
+                          });
     return m;
 }
 
@@ -250,19 +148,8 @@ Tessellation3D tessellation_of(const RawMesh3D& m, const std::string& source) {
     return t;
 }
 
-void set_mesh_size(double element_size, const std::string& what) {
-    if (!(element_size > 0.0))
-        throw InputError(fmt::format("{}: element size must be > 0, got {:g}", what, element_size));
-    gmsh::option::setNumber("Mesh.MeshSizeMax", element_size);
-    gmsh::option::setNumber("Mesh.MeshSizeMin", 0.5 * element_size);
-    gmsh::option::setNumber("Mesh.Algorithm", 6);   // Frontal-Delaunay: well-shaped triangles
-    gmsh::option::setNumber("Mesh.Algorithm3D", 1); // Delaunay, sequential: reproducible
-}
-
 Tessellation3D mesh_solid(const std::string& source, double element_size) {
-    set_mesh_size(element_size, source);
-    gmsh::model::occ::synchronize();
-    gmsh::model::mesh::generate(3);
+    detail::generate_mesh(3, element_size, source);
     return tessellation_of(current_mesh(source), source);
 }
 
@@ -279,35 +166,37 @@ void check_cylinder(double radius, double height, const std::string& source) {
         throw InputError(source + ": radius and height must be > 0");
 }
 
+/// The cylinder of radius R along z, z in [0, H], as gmsh model `model` (a cylinder, a disc).
+Tessellation3D mesh_upright_cylinder(const std::string& model, const std::string& source,
+                                     double radius, double height, double element_size) {
+    check_cylinder(radius, height, source);
+    detail::GmshSession session;
+    gmsh::model::add(model);
+    gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, height, radius);
+    return mesh_solid(source, element_size);
+}
+
 } // namespace
 
 Tessellation3D mesh_box3d(double a, double b, double c, double element_size) {
     const std::string source = fmt::format("gmsh box {:g} m x {:g} m x {:g} m", a, b, c);
     if (!(a > 0.0 && b > 0.0 && c > 0.0)) throw InputError(source + ": the sides must be > 0");
-    GmshSession session;
+    detail::GmshSession session;
     gmsh::model::add("box");
     gmsh::model::occ::addBox(0, 0, 0, a, b, c);
     return mesh_solid(source, element_size);
 }
 
 Tessellation3D mesh_cylinder3d(double radius, double height, double element_size) {
-    const std::string source =
-        fmt::format("gmsh cylinder of radius {:g} m, height {:g} m", radius, height);
-    check_cylinder(radius, height, source);
-    GmshSession session;
-    gmsh::model::add("cylinder");
-    gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, height, radius);
-    return mesh_solid(source, element_size);
+    return mesh_upright_cylinder(
+        "cylinder", fmt::format("gmsh cylinder of radius {:g} m, height {:g} m", radius, height),
+        radius, height, element_size);
 }
 
 Tessellation3D mesh_disc3d(double radius, double thickness, double element_size) {
-    const std::string source =
-        fmt::format("gmsh disc of radius {:g} m, thickness {:g} m", radius, thickness);
-    check_cylinder(radius, thickness, source);
-    GmshSession session;
-    gmsh::model::add("disc");
-    gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, thickness, radius);
-    return mesh_solid(source, element_size);
+    return mesh_upright_cylinder(
+        "disc", fmt::format("gmsh disc of radius {:g} m, thickness {:g} m", radius, thickness),
+        radius, thickness, element_size);
 }
 
 Tessellation3D mesh_box_with_borehole3d(double a, double b, double c, double hole_radius,
@@ -317,7 +206,7 @@ Tessellation3D mesh_box_with_borehole3d(double a, double b, double c, double hol
     if (!(a > 0.0 && b > 0.0 && c > 0.0 && hole_radius > 0.0 && 2.0 * hole_radius < std::min(a, b)))
         throw InputError(source + ": need sides > 0 and 0 < borehole radius < the smaller of the "
                                   "horizontal sides / 2");
-    GmshSession session;
+    detail::GmshSession session;
     gmsh::model::add("box_with_borehole");
     cut_borehole(gmsh::model::occ::addBox(-a / 2, -b / 2, 0, a, b, c), hole_radius, c);
     return mesh_solid(source, element_size);
@@ -332,7 +221,7 @@ Tessellation3D mesh_cylinder_with_borehole3d(double radius, double height, doubl
     check_cylinder(radius, height, source);
     if (!(hole_radius > 0.0 && hole_radius < radius))
         throw InputError(source + ": need 0 < borehole radius < radius");
-    GmshSession session;
+    detail::GmshSession session;
     gmsh::model::add("cylinder_with_borehole");
     cut_borehole(gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, height, radius), hole_radius, height);
     return mesh_solid(source, element_size);
@@ -340,114 +229,29 @@ Tessellation3D mesh_cylinder_with_borehole3d(double radius, double height, doubl
 
 namespace {
 
-/// Section structure of a .msh file before gmsh sees it: the file starts with a $MeshFormat
-/// section, and every line starting with '$' opens a section ($Name) or closes the open one
-/// ($EndName). gmsh 4.8 crashes on some files with broken section markers (found by
-/// fuzz/fuzz_msh: an invalid free in GModel's destructor), so those are refused here.
-void check_msh_sections(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::string line, open;
-    long number = 0;
-    bool first = true;
-    while (std::getline(in, line)) {
-        ++number;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (first && line.find_first_not_of(" \t") == std::string::npos) continue;
-        const bool marker = !line.empty() && line[0] == '$';
-        if (first && line != "$MeshFormat")
-            throw InputError(fmt::format("{}:{}: not a gmsh .msh file (it must start with "
-                                         "$MeshFormat)",
-                                         path, number));
-        first = false;
-        if (!marker) continue;
-        const std::string name = line.substr(1);
-        const bool valid_name =
-            !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
-                return std::isalnum(c) || c == '_';
-            });
-        if (!valid_name)
-            throw InputError(fmt::format("{}:{}: malformed section marker '{}'", path, number,
-                                         line.substr(0, 40)));
-        if (open.empty()) {
-            if (name.starts_with("End"))
-                throw InputError(
-                    fmt::format("{}:{}: '{}' closes no open section", path, number, line));
-            open = name;
-        } else if (name == "End" + open) {
-            open.clear();
-        } else {
-            throw InputError(fmt::format("{}:{}: '{}' inside section ${} (expected $End{})", path,
-                                         number, line, open, open));
-        }
-    }
-    if (!open.empty())
-        throw InputError(
-            fmt::format("{}: section ${} is not closed (no $End{})", path, open, open));
-    if (first) throw InputError(fmt::format("{}: the mesh file is empty", path));
-}
-
-/// Reads the mesh with gmsh in this process.
-RawMesh3D read_msh_here(const std::string& path) {
-    GmshSession session;
-    try {
-        gmsh::open(path);
-    } catch (...) {
-        throw InputError(
-            fmt::format("{}: gmsh cannot read this mesh file: {}", path, last_gmsh_error()));
-    }
-    return current_mesh(path);
-}
-
-// --- the raw mesh through a pipe: little-endian host layout, counts first -----------------
-template <class T> void put_vector(std::string& out, const std::vector<T>& v) {
-    const auto n = static_cast<std::uint64_t>(v.size());
-    out.append(reinterpret_cast<const char*>(&n), sizeof n);
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-}
-
-struct Reader {
-    const std::string& in;
-    std::size_t at = 0;
-    std::uint64_t count(std::size_t item) {
-        std::uint64_t n = 0;
-        if (at + sizeof n > in.size()) throw std::runtime_error("truncated mesh message");
-        std::memcpy(&n, in.data() + at, sizeof n);
-        at += sizeof n;
-        if (n > (in.size() - at) / item) throw std::runtime_error("truncated mesh message");
-        return n;
-    }
-    template <class T> std::vector<T> get_vector() {
-        std::vector<T> v(count(sizeof(T)));
-        std::memcpy(v.data(), in.data() + at, v.size() * sizeof(T));
-        at += v.size() * sizeof(T);
-        return v;
-    }
-};
-
+// --- the raw mesh through the pipe from the child process that reads a user's file ------
 std::string serialize(const RawMesh3D& m) {
     std::string out;
-    put_vector(out, m.xyz);
-    put_vector(out, m.elem_tag);
-    put_vector(out, m.elem_begin);
-    put_vector(out, m.elem_nodes);
-    put_vector(out, m.elem_group);
+    detail::put_vector(out, m.xyz);
+    detail::put_vector(out, m.elem_tag);
+    detail::put_vector(out, m.elem_begin);
+    detail::put_vector(out, m.elem_nodes);
+    detail::put_vector(out, m.elem_group);
     for (const std::string& g : m.groups)
-        put_vector(out, std::vector<char>(g.begin(), g.end()));
+        detail::put_string(out, g);
     return out;
 }
 
 RawMesh3D deserialize(const std::string& in) {
-    Reader r{in};
+    detail::Reader r{in};
     RawMesh3D m;
     m.xyz = r.get_vector<double>();
     m.elem_tag = r.get_vector<std::uint64_t>();
     m.elem_begin = r.get_vector<int>();
     m.elem_nodes = r.get_vector<int>();
     m.elem_group = r.get_vector<int>();
-    while (r.at < in.size()) {
-        const std::vector<char> g = r.get_vector<char>();
-        m.groups.emplace_back(g.begin(), g.end());
-    }
+    while (r.at < in.size())
+        m.groups.push_back(r.get_string());
     const std::size_t nodes = m.xyz.size() / 3, elems = m.elem_tag.size();
     const bool consistent = m.elem_begin.size() == elems + 1 && m.elem_group.size() == elems &&
                             m.elem_begin.back() == static_cast<int>(m.elem_nodes.size()) &&
@@ -458,94 +262,12 @@ RawMesh3D deserialize(const std::string& in) {
     return m;
 }
 
-bool write_all(int fd, const std::string& data) {
-    std::size_t done = 0;
-    while (done < data.size()) {
-        const ssize_t n = write(fd, data.data() + done, data.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        done += static_cast<std::size_t>(n);
-    }
-    return true;
-}
-
-std::string read_all(int fd) {
-    std::string data;
-    char buffer[65536];
-    for (;;) {
-        const ssize_t n = read(fd, buffer, sizeof buffer);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) break;
-        data.append(buffer, static_cast<std::size_t>(n));
-    }
-    return data;
-}
-
-/// The child's side: gmsh reads the file, the raw mesh (exit 0) or the error's message
-/// (exit 2: InputError, 3: another exception) goes into the pipe.
-[[noreturn]] void read_in_child(const std::string& path, int fd) {
-    int code = 0;
-    std::string message;
-    try {
-        message = serialize(read_msh_here(path));
-    } catch (const InputError& e) {
-        message = e.what();
-        code = 2;
-    } catch (const std::exception& e) {
-        message = fmt::format("{}: reading the mesh failed: {}", path, e.what());
-        code = 3;
-    }
-    _exit(write_all(fd, message) ? code : 4);
-}
-
-/// gmsh 4.8 can crash (segmentation fault, invalid free) on malformed .msh files (fuzz_msh).
-/// The file is therefore read by gmsh in a child process: the raw mesh comes back through a
-/// pipe, an InputError as its message, and a crash of the child becomes an InputError of the
-/// parent instead of taking the run down. The geometry (and its checks) is the parent's.
-RawMesh3D read_raw_mesh(const std::string& path) {
-    int fds[2];
-    if (pipe(fds) != 0) return read_msh_here(path);
-    std::fflush(nullptr);
-    const pid_t child = fork();
-    if (child < 0) {
-        close(fds[0]);
-        close(fds[1]);
-        return read_msh_here(path);
-    }
-    if (child == 0) {
-        close(fds[0]);
-        read_in_child(path, fds[1]);
-    }
-    close(fds[1]);
-    const std::string message = read_all(fds[0]);
-    close(fds[0]);
-    int status = 0;
-    while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
-    }
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (code == 0) {
-        try {
-            return deserialize(message);
-        } catch (const std::exception& e) {
-            throw InputError(fmt::format("{}: reading the mesh failed: {}", path, e.what()));
-        }
-    }
-    if (code == 2 || code == 3) throw InputError(message);
-    // a signal, or a sanitizer's exit code after one
-    throw InputError(fmt::format("{}: gmsh crashed reading this mesh file ({} {}): the file is "
-                                 "malformed",
-                                 path, code < 0 ? "signal" : "exit status",
-                                 code < 0 ? WTERMSIG(status) : code));
-}
-
 } // namespace
 
+// gmsh reads the file in a child process (gmsh_common.hpp): it may crash on a malformed one.
+// The geometry (and its checks) is the parent's.
 Tessellation3D read_msh3d(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw InputError(fmt::format("{}: mesh file not found (or not a regular file)", path));
-    check_msh_sections(path);
-    return tessellation_of(read_raw_mesh(path), path);
+    return tessellation_of(detail::read_msh_file(path, current_mesh, serialize, deserialize), path);
 }
 
 } // namespace thermodem::specimen

@@ -20,13 +20,6 @@ std::vector<int> faces_toward(const Tessellation3D& t, int c, int other) {
     return found;
 }
 
-std::vector<Vec3> face_polygon(const geometry::ConvexPolyhedron& p, int f) {
-    std::vector<Vec3> poly;
-    for (int v : p.faces[f])
-        poly.push_back(p.vertices[v]);
-    return poly;
-}
-
 /// Largest distance from a point of `from` to the nearest point of `to`.
 double one_sided_distance(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
     double worst = 0.0;
@@ -70,7 +63,7 @@ int matching_face(const Tessellation3D& t, int a, int fa, int b) {
 
 void check_coincident(const Tessellation3D& t, int a, int fa, int b, int fb) {
     const std::vector<Vec3> pa = face_polygon(t.cells[a], fa), pb = face_polygon(t.cells[b], fb);
-    const double gap = std::max(one_sided_distance(pa, pb), one_sided_distance(pb, pa));
+    const double gap = polygon_gap(pa, pb);
     if (gap > pair_tolerance(t, a, b))
         throw InputError(fmt::format("{}: the shared face of cells {} and {} differs between them "
                                      "by {:.3g} m (non-conforming tessellation: neighbouring "
@@ -79,6 +72,17 @@ void check_coincident(const Tessellation3D& t, int a, int fa, int b, int fb) {
 }
 
 } // namespace
+
+std::vector<Vec3> face_polygon(const geometry::ConvexPolyhedron& p, int f) {
+    std::vector<Vec3> poly;
+    for (int v : p.faces[f])
+        poly.push_back(p.vertices[v]);
+    return poly;
+}
+
+double polygon_gap(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return std::max(one_sided_distance(a, b), one_sided_distance(b, a));
+}
 
 void Tessellation3D::add_cell(geometry::ConvexPolyhedron cell, int group) {
     face_neighbor.emplace_back(cell.faces.size(), kOuterBoundary);

@@ -56,6 +56,14 @@ struct SharedFace3D {
 /// than 1e-9 of the cells' size from every vertex of the other).
 std::vector<SharedFace3D> shared_faces(const Tessellation3D& tess);
 
+/// The vertices of face f of p, in the face's order.
+std::vector<Vec3> face_polygon(const geometry::ConvexPolyhedron& p, int f);
+
+/// How far two polygons are from coinciding: the largest distance from a vertex of either to
+/// the nearest vertex of the other (0 for the same vertices in any order). shared_faces refuses
+/// a pair of faces with a gap over 1e-9 of the cells' size.
+double polygon_gap(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
+
 /// Sets `face_neighbor` of a mesh: faces of two cells with the same global nodes are shared.
 /// cell_nodes[c][v] is the global node of vertex v of cells[c]. Throws InputError naming the
 /// nodes when a face belongs to more than two cells (overlapping elements).

@@ -1,8 +1,8 @@
 #include "specimen/voronoi.hpp"
 
 #include "common/errors.hpp"
-#include "common/random.hpp"
 #include "geometry/sphero_polygon.hpp"
+#include "specimen/seed_placement.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -12,7 +12,6 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
-#include <unordered_map>
 
 namespace thermodem::specimen {
 
@@ -53,51 +52,13 @@ double distance_to_boundary(const std::vector<Vec2>& poly, const Vec2& x) {
     return d;
 }
 
-/// Points hashed into square buckets of side `cell`, so that those within `cell` of a query
-/// point lie in its bucket or the 8 around it.
-class PointBuckets {
-  public:
-    PointBuckets(const Vec2& origin, double cell) : origin_(origin), cell_(cell) {}
-
-    /// The first stored index, in bucket then insertion order, for which `near(index)` holds
-    /// among the buckets around p; -1 when none does.
-    template <class Near> int find(const Vec2& p, Near near) const {
-        const auto [ix, iy] = cell_of(p);
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-            for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                const auto it = buckets_.find(key(ix + dx, iy + dy));
-                if (it == buckets_.end()) continue;
-                for (int index : it->second)
-                    if (near(index)) return index;
-            }
-        return -1;
-    }
-
-    void insert(const Vec2& p, int index) {
-        const auto [ix, iy] = cell_of(p);
-        buckets_[key(ix, iy)].push_back(index);
-    }
-
-  private:
-    std::pair<std::int64_t, std::int64_t> cell_of(const Vec2& p) const {
-        return {static_cast<std::int64_t>(std::floor((p.x() - origin_.x()) / cell_)),
-                static_cast<std::int64_t>(std::floor((p.y() - origin_.y()) / cell_))};
-    }
-    static std::int64_t key(std::int64_t ix, std::int64_t iy) { return ix * 2000003 + iy; }
-
-    Vec2 origin_;
-    double cell_;
-    std::unordered_map<std::int64_t, std::vector<int>> buckets_;
-};
-
 double outline_area(const Outline& o) {
     const double hole = o.hole ? std::numbers::pi * o.hole->radius * o.hole->radius : 0.0;
     return polygon_area(o.boundary) - hole;
 }
 
-/// Seeds by random sequential addition: uniform candidates inside the outline, kept when they
-/// are at least spacing × (w_i + w_j)/2 from every kept seed (w a per-seed weight in
-/// [1 − spread, 1 + spread]) and half a spacing from the outline's edges.
+/// Seeds by random sequential addition (seed_placement.hpp) in the outline's bounding box, half
+/// a spacing (times the seed's weight) from the outline's edges and from the hole.
 std::vector<Vec2> throw_seeds(const Outline& o, int count, const VoronoiSettings& s) {
     Vec2 lo = o.boundary.front(), hi = lo;
     for (const Vec2& p : o.boundary)
@@ -105,31 +66,11 @@ std::vector<Vec2> throw_seeds(const Outline& o, int count, const VoronoiSettings
     // 0.65 √(A/N): well below the jamming density of random sequential addition (0.835 √(A/N)),
     // so the seeds fill the outline evenly and the insertion ends quickly.
     const double spacing = 0.65 * std::sqrt(outline_area(o) / count);
-    SplitMix64 rng{s.seed};
-    std::vector<Vec2> seeds;
-    std::vector<double> weight;
-    PointBuckets grid(lo, spacing * (1.0 + s.size_spread)); // the largest exclusion distance
-    const long max_attempts = 2000L * count;
-    for (long attempt = 0; attempt < max_attempts && static_cast<int>(seeds.size()) < count;
-         ++attempt) {
-        const Vec2 p(lo.x() + rng.uniform() * (hi.x() - lo.x()),
-                     lo.y() + rng.uniform() * (hi.y() - lo.y()));
-        const double w = 1.0 + s.size_spread * (2.0 * rng.uniform() - 1.0);
-        if (distance_to_boundary(o.boundary, p) < 0.5 * spacing * w) continue;
-        if (o.hole && (p - o.hole->center).norm() < o.hole->radius + 0.5 * spacing * w) continue;
-        const auto too_close = [&](int j) {
-            return (seeds[j] - p).norm() < 0.5 * spacing * (w + weight[j]);
-        };
-        if (grid.find(p, too_close) >= 0) continue;
-        grid.insert(p, static_cast<int>(seeds.size()));
-        seeds.push_back(p);
-        weight.push_back(w);
-    }
-    if (static_cast<int>(seeds.size()) < count)
-        throw InputError(fmt::format("{}: placed only {} of {} Voronoi seeds; lower size_spread "
-                                     "or the grain size",
-                                     o.name, seeds.size(), count));
-    return seeds;
+    const auto too_near_wall = [&](const Vec2& p, double margin) {
+        return distance_to_boundary(o.boundary, p) < margin ||
+               (o.hole && (p - o.hole->center).norm() < o.hole->radius + margin);
+    };
+    return detail::throw_seeds<2>(lo, hi, spacing, count, s, too_near_wall, o.name);
 }
 
 /// The reflection of a seed across the hole's tangent at the seed's foot point; none for a
@@ -179,7 +120,7 @@ Tessellation weld(const std::vector<std::vector<Vec2>>& cells, double tolerance,
                   std::string source) {
     Tessellation tess;
     tess.source = std::move(source);
-    PointBuckets grid(Vec2::Zero(), tolerance);
+    detail::PointBuckets<2> grid(Vec2::Zero(), tolerance);
     const auto node_of = [&](const Vec2& p) {
         const int near =
             grid.find(p, [&](int n) { return (tess.nodes[n] - p).norm() < tolerance; });

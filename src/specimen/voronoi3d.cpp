@@ -1,14 +1,13 @@
 #include "specimen/voronoi3d.hpp"
 
 #include "common/errors.hpp"
-#include "common/random.hpp"
+#include "specimen/seed_placement.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
-#include <unordered_map>
 #include <voro++/voro++.hh>
 
 namespace thermodem::specimen {
@@ -17,47 +16,6 @@ namespace {
 
 /// voro++ face ids of the domain's planes: −10 − k (−1..−6 are the container's own walls).
 constexpr int kFirstWallId = -10;
-
-/// Points hashed into cubic buckets of side `cell`, so that those within `cell` of a query
-/// point lie in its bucket or the 26 around it.
-class PointBuckets3 {
-  public:
-    PointBuckets3(const Vec3& origin, double cell) : origin_(origin), cell_(cell) {}
-
-    /// Whether `near(index)` holds for a stored index in the buckets around p.
-    template <class Near> bool any(const Vec3& p, Near near) const {
-        const std::array<std::int64_t, 3> c = cell_of(p);
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-            for (std::int64_t dy = -1; dy <= 1; ++dy)
-                for (std::int64_t dz = -1; dz <= 1; ++dz) {
-                    const auto it = buckets_.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
-                    if (it == buckets_.end()) continue;
-                    for (int index : it->second)
-                        if (near(index)) return true;
-                }
-        return false;
-    }
-
-    void insert(const Vec3& p, int index) {
-        const std::array<std::int64_t, 3> c = cell_of(p);
-        buckets_[key(c[0], c[1], c[2])].push_back(index);
-    }
-
-  private:
-    std::array<std::int64_t, 3> cell_of(const Vec3& p) const {
-        const Vec3 q = (p - origin_) / cell_;
-        return {static_cast<std::int64_t>(std::floor(q.x())),
-                static_cast<std::int64_t>(std::floor(q.y())),
-                static_cast<std::int64_t>(std::floor(q.z()))};
-    }
-    static std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
-        return (i * 2000003 + j) * 2000003 + k;
-    }
-
-    Vec3 origin_;
-    double cell_;
-    std::unordered_map<std::int64_t, std::vector<int>> buckets_;
-};
 
 /// Distance from p to the borehole's axis.
 double axis_distance(const Domain3D::Borehole& h, const Vec3& p) {
@@ -73,40 +31,15 @@ double depth(const Domain3D& d, const Vec3& p) {
     return depth;
 }
 
-/// Seeds by random sequential addition: uniform candidates in the bounding box, kept when at
-/// least spacing × (w_i + w_j)/2 from every kept seed (w a per-seed weight in
-/// [1 − spread, 1 + spread]) and half a spacing from the walls.
+/// Seeds by random sequential addition (seed_placement.hpp) in the bounding box, half a spacing
+/// (times the seed's weight) from the walls.
 std::vector<Vec3> throw_seeds(const Domain3D& d, int count, const VoronoiSettings& s) {
     // 0.7 (V/N)^⅓: a sphere fraction of 0.18, well below the jamming fraction of random
     // sequential addition (0.38, i.e. 0.90 (V/N)^⅓), so the seeds fill the domain evenly and the
     // insertion ends quickly.
     const double spacing = 0.7 * std::cbrt(d.volume / count);
-    SplitMix64 rng{s.seed};
-    std::vector<Vec3> seeds;
-    std::vector<double> weight;
-    PointBuckets3 grid(d.lo, spacing * (1.0 + s.size_spread)); // the largest exclusion distance
-    const Vec3 extent = d.hi - d.lo;
-    const long max_attempts = 2000L * count;
-    for (long attempt = 0; attempt < max_attempts && static_cast<int>(seeds.size()) < count;
-         ++attempt) {
-        Vec3 p;
-        for (int k = 0; k < 3; ++k)
-            p[k] = d.lo[k] + rng.uniform() * extent[k];
-        const double w = 1.0 + s.size_spread * (2.0 * rng.uniform() - 1.0);
-        if (depth(d, p) < 0.5 * spacing * w) continue;
-        const auto too_close = [&](int j) {
-            return (seeds[j] - p).norm() < 0.5 * spacing * (w + weight[j]);
-        };
-        if (grid.any(p, too_close)) continue;
-        grid.insert(p, static_cast<int>(seeds.size()));
-        seeds.push_back(p);
-        weight.push_back(w);
-    }
-    if (static_cast<int>(seeds.size()) < count)
-        throw InputError(fmt::format("{}: placed only {} of {} Voronoi seeds; lower size_spread "
-                                     "or the grain size",
-                                     d.name, seeds.size(), count));
-    return seeds;
+    const auto too_near_wall = [&](const Vec3& p, double margin) { return depth(d, p) < margin; };
+    return detail::throw_seeds<3>(d.lo, d.hi, spacing, count, s, too_near_wall, d.name);
 }
 
 /// The reflection of a seed across the plane tangent to the borehole at the seed's foot point;

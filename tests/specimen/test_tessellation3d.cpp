@@ -49,28 +49,6 @@ double volume_spread(const Tessellation3D& t) {
     return std::sqrt(var) / mean;
 }
 
-std::vector<Vec3> polygon_of(const geometry::ConvexPolyhedron& p, int f) {
-    std::vector<Vec3> poly;
-    for (int v : p.faces[f])
-        poly.push_back(p.vertices[v]);
-    return poly;
-}
-
-/// Largest distance from a vertex of one polygon to the nearest vertex of the other, both ways.
-double polygon_gap(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-    const auto one_way = [](const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
-        double worst = 0.0;
-        for (const Vec3& p : from) {
-            double nearest = 1e300;
-            for (const Vec3& q : to)
-                nearest = std::min(nearest, (p - q).norm());
-            worst = std::max(worst, nearest);
-        }
-        return worst;
-    };
-    return std::max(one_way(a, b), one_way(b, a));
-}
-
 /// What the conformity checks measured (the worst over all shared faces).
 struct Conformity {
     std::size_t shared = 0;
@@ -96,8 +74,8 @@ Conformity check_conformity(const Tessellation3D& t, double grain_size) {
         const auto& a = t.cells[s.cell_a];
         const auto& b = t.cells[s.cell_b];
         const double size = std::max(geometry::bounding_size(a), geometry::bounding_size(b));
-        c.gap =
-            std::max(c.gap, polygon_gap(polygon_of(a, s.face_a), polygon_of(b, s.face_b)) / size);
+        c.gap = std::max(c.gap,
+                         polygon_gap(face_polygon(a, s.face_a), face_polygon(b, s.face_b)) / size);
         const Vec3 na = geometry::face_normal(a, s.face_a), nb = geometry::face_normal(b, s.face_b);
         c.normal_sum = std::max(c.normal_sum, (na + nb).norm());
         c.normal_rim = std::max(c.normal_rim, (na + nb).norm() * std::sqrt(s.area) / grain_size);
@@ -294,6 +272,19 @@ TEST(SharedFaces3D, OneFaceFromTheLowerCellAndMismatchesRefused) {
     Tessellation3D twice = two_cubes(Vec3::Zero());
     twice.face_neighbor[0][face_along(twice.cells[0], Vec3::UnitY())] = 1;
     EXPECT_NE(shared_faces_error(twice).find("more than one face"), std::string::npos);
+}
+
+TEST(SharedFaces3D, PolygonGapIsTheFarthestVertexBothWays) {
+    const std::vector<Vec3> square{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    EXPECT_EQ(polygon_gap(square, {square.rbegin(), square.rend()}), 0.0); // any vertex order
+    std::vector<Vec3> moved = square;
+    moved[2].z() = 0.25; // one vertex 0.25 off its counterpart
+    EXPECT_EQ(polygon_gap(square, moved), 0.25);
+    EXPECT_EQ(polygon_gap(moved, square), 0.25);
+    // A missing vertex counts from the side that has it: (0, 1, 0) is 1 from the triangle.
+    const std::vector<Vec3> triangle{square[0], square[1], square[2]};
+    EXPECT_EQ(polygon_gap(square, triangle), 1.0);
+    EXPECT_EQ(polygon_gap(triangle, square), 1.0);
 }
 
 // --- Voronoi ----------------------------------------------------------------------------------
