@@ -13,10 +13,13 @@ add_library(thermodem_core
   specimen/voronoi3d.cpp
   specimen/gmsh_mesher3d.cpp
   specimen/specimen_builder.cpp
+  specimen/specimen_builder3d.cpp
   specimen/grain_groups.cpp
   specimen/material_assignment.cpp
   dem/world.cpp
   dem/polyhedron_contact.cpp
+  dem/world3.cpp
+  dem/broad_phase3.cpp
   dem/guard.cpp
   dem/laws/law_table.cpp
   dem/broad_phase.cpp
@@ -27,6 +30,7 @@ add_library(thermodem_core
   io/scenario.cpp
   io/plausibility.cpp
   io/vtk_writer.cpp
+  io/vtu_writer3.cpp
   io/output.cpp
   io/checkpoint.cpp
   io/vti_writer.cpp

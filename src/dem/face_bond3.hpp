@@ -37,7 +37,8 @@ struct FaceBondResult3 {
     std::array<double, 4> normal_strain;   ///< ε_n
     std::array<Vec3, 4> tangential_strain; ///< ε_t
     double criterion = 0.0;                ///< the largest of the law's criteria
-    Wrench3 on_a, on_b;                    ///< about the grains' mass centres
+    bool tensile = false; ///< opening made at least half the criterion at that point
+    Wrench3 on_a, on_b;   ///< about the grains' mass centres
 };
 
 template <class Law>
@@ -65,7 +66,10 @@ FaceBondResult3 evaluate_face_bond(const FaceBondState3& s, const Vec3& centre_a
         const Vec3& et = r.tangential_strain[q];
         const double et_norm = et.norm();
         const BondTraction t = Law::evaluate(r.normal_strain[q], et_norm, params);
-        r.criterion = std::max(r.criterion, t.criterion);
+        if (t.criterion > r.criterion) {
+            r.criterion = t.criterion;
+            r.tensile = t.opening >= 0.5 * t.criterion;
+        }
         const Vec3 slide = et_norm > 0.0 ? Vec3(et / et_norm) : Vec3::Zero();
         const Vec3 f = -s.weight * (t.normal * s.normal + t.tangential * slide);
         r.force[q] = f;

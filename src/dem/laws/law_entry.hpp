@@ -3,6 +3,7 @@
 #pragma once
 
 #include "dem/kernels.hpp"
+#include "dem/kernels3.hpp"
 #include "dem/laws/law_table.hpp"
 
 #include <type_traits>
@@ -32,6 +33,8 @@ template <class Law> ContactLawEntry contact_law_entry() {
     using Table = std::vector<Params>;
     static_assert(std::is_same_v<typename Law::template History<2>, Vec2>,
                   "the contact lists keep one Vec2 of history per pair (dem/contacts.hpp)");
+    static_assert(std::is_same_v<typename Law::template History<3>, Vec3>,
+                  "the 3D feature lists keep one Vec3 of history per pair (dem/state3.hpp)");
     return {
         Law::keyword,
         [](ParameterSource& s) -> LawParameters { return Law::read(s); },
@@ -55,6 +58,16 @@ template <class Law> ContactLawEntry contact_law_entry() {
         [](const Grains& g, PlatenContactList& c, const std::vector<Platen>& platens,
            const LawParameters& table,
            double dt) { platen_kernel<Law>(g, c, platens, table.get<Table>(), dt); },
+        [](const Grains3& g, ContactCandidates3& c, const FeatureContacts3& previous,
+           FeatureContacts3& current, const LawParameters& pairs, double dt,
+           std::vector<FeatureScratch3>& scratch) {
+            feature_contact_kernel<Law>(g, c, previous, current, pairs.get<Table>(), dt, scratch);
+        },
+        [](const Grains3& g, std::vector<Platen3>& platens, const FeatureContacts3& previous,
+           FeatureContacts3& current, std::vector<Wrench3>& wrench, double dt,
+           std::vector<FeatureScratch3>& scratch) {
+            platen_kernel3<Law>(g, platens, previous, current, wrench, dt, scratch);
+        },
     };
 }
 
@@ -79,6 +92,9 @@ template <class Law> BondLawEntry bond_law_entry() {
         },
         [](const Bonds& b, int bond, const LawParameters& table) {
             return bond_failure<Law>(b, bond, table.get<Table>()[b.pair_params[bond]]);
+        },
+        [](const Grains3& g, Bonds3& b, const LawParameters& table, std::vector<std::uint8_t>& j) {
+            face_bond_kernel<Law>(g, b, table.get<Table>(), j);
         },
     };
 }

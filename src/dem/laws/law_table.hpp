@@ -13,11 +13,15 @@
 #include "dem/laws/strain_bond.hpp"
 #include "dem/material.hpp"
 #include "dem/platen.hpp"
+#include "dem/platen3.hpp"
+#include "dem/state3.hpp"
 
 #include <string>
 #include <vector>
 
 namespace thermodem::dem {
+
+struct FeatureScratch3; // dem/kernels3.hpp
 
 struct ContactLawEntry {
     const char* keyword;
@@ -36,6 +40,15 @@ struct ContactLawEntry {
                     double overlap_limit);
     void (*platens)(const Grains&, PlatenContactList&, const std::vector<Platen>&,
                     const LawParameters& platen_table, double dt);
+    /// 3D: the candidates' wrenches and this step's feature pairs (feature_contact_kernel in
+    /// dem/kernels3.hpp), the springs found in `previous`.
+    void (*contacts3)(const Grains3&, ContactCandidates3&, const FeatureContacts3& previous,
+                      FeatureContacts3& current, const LawParameters& pair_table, double dt,
+                      std::vector<FeatureScratch3>&);
+    /// 3D platens (platen_kernel3): each grain's platen wrench, each platen's reaction.
+    void (*platens3)(const Grains3&, std::vector<Platen3>&, const FeatureContacts3& previous,
+                     FeatureContacts3& current, std::vector<Wrench3>& platen_wrench, double dt,
+                     std::vector<FeatureScratch3>&);
 };
 
 struct BondLawEntry {
@@ -49,6 +62,9 @@ struct BondLawEntry {
     void (*bonds)(const Grains&, Bonds&, const LawParameters& pair_table,
                   std::vector<std::uint8_t>& just_broken);
     BondFailure (*failure)(const Bonds&, int bond, const LawParameters& pair_table);
+    /// 3D bonds at shared faces (face_bond_kernel in dem/kernels3.hpp).
+    void (*bonds3)(const Grains3&, Bonds3&, const LawParameters& pair_table,
+                   std::vector<std::uint8_t>& just_broken);
 };
 
 const std::vector<ContactLawEntry>& contact_laws();

@@ -1,0 +1,206 @@
+// The per-interaction force kernels of one 3D step, templated on the law (the 3D form of
+// dem/kernels.hpp): grain-pair contacts from their touching feature pairs, platen contacts
+// of core vertices, bonds at shared faces.
+//
+// Determinism. A kernel that makes a variable number of feature pairs gives each OpenMP thread
+// one contiguous chunk of its loop (ordered_chunks) and joins the threads' lists in thread
+// order: the joined list is in loop order whatever the thread count. Each result the gather
+// sums sits in a slot of its own (per candidate, per grain, per bond), so the forces on a
+// grain are summed in the same order at 1 or 2 threads: bitwise identical runs.
+#pragma once
+
+#include "dem/face_bond3.hpp"
+#include "dem/laws/linear_spring_contact.hpp"
+#include "dem/platen3.hpp"
+#include "dem/polyhedron_contact.hpp"
+#include "dem/state3.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace thermodem::dem {
+
+/// One thread's working lists for the feature kernels (kept between steps for their capacity).
+struct FeatureScratch3 {
+    FeatureContacts3 out;
+    std::vector<FeatureContact> features;
+    std::vector<double> weights;
+};
+
+/// Runs body(begin, end, scratch) on the chunk [n t/T, n (t+1)/T) of [0, n) of each thread t
+/// of T, then joins the threads' `out` lists into `joined` in thread order.
+template <class Body>
+void ordered_chunks(int n, std::vector<FeatureScratch3>& scratch, FeatureContacts3& joined,
+                    Body body) {
+    scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
+    for (FeatureScratch3& s : scratch)
+        s.out.clear();
+#pragma omp parallel
+    {
+        const long t = omp_get_thread_num(), threads = omp_get_num_threads();
+        body(static_cast<int>(n * t / threads), static_cast<int>(n * (t + 1) / threads),
+             scratch[static_cast<std::size_t>(t)]);
+    }
+    joined.clear();
+    for (const FeatureScratch3& s : scratch)
+        joined.append(s.out);
+}
+
+namespace detail {
+inline bool feature_order(const FeatureContact& x, const FeatureContact& y) {
+    return std::tie(x.kind, x.feature_a, x.feature_b) < std::tie(y.kind, y.feature_a, y.feature_b);
+}
+
+/// The law's force of each feature pair of one grain (or grain pair) weighted by w_k, summed
+/// into the wrenches on a (about x_a) and, when `on_b`, on b; appended to `out` under its key.
+template <class Law, class RelativeVelocity>
+void weighted_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const Vec3& x_a,
+                             const Vec3* x_b, const typename Law::Params& p, double m_eff,
+                             double dt, RelativeVelocity relative_velocity,
+                             const FeatureContacts3& previous, Wrench3& on_a, Wrench3* on_b) {
+    feature_weights(s.features, s.weights);
+    for (std::size_t k = 0; k < s.features.size(); ++k) {
+        const FeatureContact& fc = s.features[k];
+        const FeatureContacts3::Key key{grain_a, grain_b, fc.kind, fc.feature_a, fc.feature_b};
+        Vec3 spring = previous.spring_of(key);
+        const ContactKinematics<3> kin{fc.normal, fc.overlap, relative_velocity(fc.point), m_eff,
+                                       dt};
+        const Vec3 f = s.weights[k] * Law::evaluate(kin, p, spring).force;
+        on_a.force += f;
+        on_a.torque += (fc.point - x_a).cross(f);
+        if (on_b) {
+            on_b->force -= f;
+            on_b->torque += (fc.point - *x_b).cross(-f);
+        }
+        s.out.key.push_back(key);
+        s.out.spring.push_back(spring);
+        s.out.point.push_back(fc.point);
+        s.out.force.push_back(f);
+    }
+}
+} // namespace detail
+
+/// Contacts of the candidate grain pairs: a pair whose bounding spheres overlap is searched
+/// for touching feature pairs (dem/polyhedron_contact.hpp); each pair's force from the law
+/// with its own spring, weighted by w_k = δ_k/Σδ, makes the pair's wrenches.
+template <class Law>
+void feature_contact_kernel(const Grains3& g, ContactCandidates3& candidates,
+                            const FeatureContacts3& previous, FeatureContacts3& current,
+                            const std::vector<typename Law::Params>& params, double dt,
+                            std::vector<FeatureScratch3>& scratch) {
+    ordered_chunks(
+        candidates.size(), scratch, current, [&](int begin, int end, FeatureScratch3& s) {
+            for (int c = begin; c < end; ++c) {
+                const int a = candidates.grain_a[c], b = candidates.grain_b[c];
+                Wrench3 on_a, on_b;
+                const double reach = g.bound_radius[a] + g.bound_radius[b];
+                if ((g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
+                    s.features.clear();
+                    touching_features(g.core(a), g.core(b), s.features);
+                    if (!s.features.empty()) {
+                        std::sort(s.features.begin(), s.features.end(), detail::feature_order);
+                        const typename Law::Params& p = params[candidates.pair_params[c]];
+                        const double m_eff = Law::uses_effective_mass(p)
+                                                 ? g.mass[a] * g.mass[b] / (g.mass[a] + g.mass[b])
+                                                 : 0.0;
+                        const auto relative = [&](const Vec3& x) {
+                            return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
+                        };
+                        detail::weighted_feature_forces<Law>(s, a, b, g.position[a], &g.position[b],
+                                                             p, m_eff, dt, relative, previous, on_a,
+                                                             &on_b);
+                    }
+                }
+                candidates.wrench[2 * c] = on_a;
+                candidates.wrench[2 * c + 1] = on_b;
+            }
+        });
+}
+
+/// Platen contacts: every core vertex closer to a platen than the grain's sweep radius r is a
+/// vertex–face pair (δ = r − d, normal the platen's, point on the platen surface), weighted
+/// per grain and platen like the grain pairs. Writes each grain's platen wrench and each
+/// platen's reaction (the sum of the forces on the grains, negated, in list order).
+template <class Law>
+void platen_kernel3(const Grains3& g, std::vector<Platen3>& platens,
+                    const FeatureContacts3& previous, FeatureContacts3& current,
+                    std::vector<Wrench3>& platen_wrench, double dt,
+                    std::vector<FeatureScratch3>& scratch) {
+    using Params = typename Law::Params;
+    const int np = static_cast<int>(platens.size());
+    ordered_chunks(g.size(), scratch, current, [&](int begin, int end, FeatureScratch3& s) {
+        for (int i = begin; i < end; ++i) {
+            Wrench3 on;
+            for (int p = 0; p < np; ++p) {
+                const Platen3& platen = platens[p];
+                if (platen.distance(g.position[i]) >= g.bound_radius[i]) continue;
+                s.features.clear();
+                const int v0 = g.vertex_begin[i];
+                for (int v = v0; v < g.vertex_begin[i + 1]; ++v) {
+                    const double d = platen.distance(g.world_vertex[v]);
+                    if (d < g.radius[i])
+                        s.features.push_back({FeaturePair::vertex_face, v - v0, 0,
+                                              g.world_vertex[v] - d * platen.normal, platen.normal,
+                                              g.radius[i] - d});
+                }
+                if (s.features.empty()) continue;
+                const Params& params = platen.contact.get<Params>();
+                const auto relative = [&](const Vec3& x) {
+                    return Vec3(g.point_velocity(i, x) - platen.velocity);
+                };
+                detail::weighted_feature_forces<Law>(s, i, p, g.position[i], nullptr, params,
+                                                     g.mass[i], dt, relative, previous, on,
+                                                     nullptr);
+            }
+            platen_wrench[i] = on;
+        }
+    });
+    for (Platen3& platen : platens)
+        platen.reaction = Vec3::Zero();
+    for (int k = 0; k < current.size(); ++k)
+        platens[current.key[k].grain_b].reaction -= current.force[k];
+}
+
+/// Bonds at shared faces: the bond law at the face's four quadrature points
+/// (dem/face_bond3.hpp). `just_broken[b]` is set to 1 for a bond that breaks in this step (its
+/// wrenches are zero); Bonds3::tensile says how it broke.
+template <class Law>
+void face_bond_kernel(const Grains3& g, Bonds3& b, const std::vector<typename Law::Params>& params,
+                      std::vector<std::uint8_t>& just_broken) {
+    const int n = b.size();
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < n; ++k) {
+        just_broken[k] = 0;
+        if (b.broken[k]) continue;
+        const int ia = b.grain_a[k], ib = b.grain_b[k];
+        const Mat3& ra = g.rotation[ia];
+        const Mat3& rb = g.rotation[ib];
+        FaceBondState3 s;
+        for (int q = 0; q < 4; ++q) {
+            s.anchor_a[q] = g.position[ia] + ra * b.anchor_a[k][q];
+            s.anchor_b[q] = g.position[ib] + rb * b.anchor_b[k][q];
+        }
+        s.normal = (ra * b.normal_a[k] - rb * b.normal_b[k]).normalized();
+        s.rest_gap = g.radius[ia] + g.radius[ib];
+        s.inverse_length0 = b.inverse_length0[k];
+        s.weight = 0.25 * b.area[k];
+        const FaceBondResult3 r =
+            evaluate_face_bond<Law>(s, g.position[ia], g.position[ib], params[b.pair_params[k]]);
+        b.point[k] = r.point;
+        b.criterion[k] = r.criterion;
+        if (r.criterion > 1.0) {
+            just_broken[k] = 1;
+            b.tensile[k] = r.tensile;
+            b.force[k].fill(Vec3::Zero());
+            b.wrench[2 * k] = b.wrench[2 * k + 1] = Wrench3{};
+            continue;
+        }
+        b.force[k] = r.force;
+        b.wrench[2 * k] = r.on_a;
+        b.wrench[2 * k + 1] = r.on_b;
+    }
+}
+
+} // namespace thermodem::dem

@@ -1,0 +1,145 @@
+// The state of a 3D world as flat arrays: grains (sphero-polyhedra), bonds at shared faces and
+// the feature-pair contacts of one step (with their tangential springs, the contact history).
+// The same split as in 2D (dem/grains.hpp, bonds.hpp, contacts.hpp): hot state apart from
+// per-grain constants, the cores of all grains in CSR arrays.
+#pragma once
+
+#include "dem/polyhedron_contact.hpp"
+#include "dem/space.hpp"
+#include "dem/wrench.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <tuple>
+#include <vector>
+
+namespace thermodem::dem {
+
+struct Grains3 {
+    // --- hot state ---------------------------------------------------------------------------
+    std::vector<Vec3> position;                  ///< mass centre x (m)
+    std::vector<Vec3> velocity;                  ///< v (m/s)
+    std::vector<Eigen::Quaterniond> orientation; ///< q: body (principal) frame → world
+    std::vector<Vec3> angular_velocity;          ///< ω, world frame (rad/s)
+    std::vector<Vec3> force;                     ///< net interaction force of this step (N)
+    std::vector<Vec3> torque;                    ///< net torque about x, world frame (N m)
+    std::vector<double> radius;                  ///< sweep radius r (m)
+    std::vector<Mat3> rotation;                  ///< R(q) of this step (World3::update_geometry)
+
+    // --- per-grain constants -----------------------------------------------------------------
+    std::vector<double> mass;  ///< m = ρ V (kg)
+    std::vector<Vec3> moments; ///< principal moments of inertia (kg m²)
+    /// max distance of a core vertex from x plus r (m): the grain lies inside this sphere
+    /// whatever its orientation, so the broad phase follows the mass centres only.
+    std::vector<double> bound_radius;
+    std::vector<int> material;
+    std::vector<std::uint8_t> dof_mask; ///< translation_bit(d) | kRotationBit (rigid_motion.hpp)
+    std::vector<Vec3> prescribed_velocity;
+    std::vector<Vec3> prescribed_angular_velocity;
+
+    // --- cores of all grains, flat: per grain CSR offsets, local indices inside ------------
+    std::vector<int> vertex_begin{0};
+    std::vector<Vec3> local_vertex;        ///< body frame (m)
+    std::vector<Vec3> world_vertex;        ///< updated each step
+    std::vector<int> face_begin{0};        ///< per grain, into face_vertex_begin / normals
+    std::vector<int> face_vertex_begin{0}; ///< per face (global), into face_vertex
+    std::vector<int> face_vertex;          ///< vertex indices local to the grain
+    std::vector<Vec3> local_face_normal;
+    std::vector<Vec3> world_face_normal;
+    std::vector<int> edge_begin{0};
+    std::vector<std::array<int, 2>> edge; ///< vertex indices local to the grain
+
+    int size() const { return static_cast<int>(position.size()); }
+    /// Grain g's core in the world frame, as the contact search reads it.
+    CoreView3 core(int g) const {
+        const int f0 = face_begin[g];
+        return {world_vertex.data() + vertex_begin[g],
+                vertex_begin[g + 1] - vertex_begin[g],
+                face_vertex_begin.data() + f0,
+                face_vertex.data(),
+                world_face_normal.data() + f0,
+                face_begin[g + 1] - f0,
+                edge.data() + edge_begin[g],
+                edge_begin[g + 1] - edge_begin[g],
+                radius[g]};
+    }
+    Vec3 point_velocity(int g, const Vec3& p) const {
+        return velocity[g] + angular_velocity[g].cross(p - position[g]);
+    }
+};
+
+struct Bonds3 {
+    std::vector<int> grain_a, grain_b;
+    std::vector<std::array<Vec3, 4>> anchor_a; ///< quadrature points on a's core, a's body frame
+    std::vector<std::array<Vec3, 4>> anchor_b;
+    std::vector<Vec3> normal_a; ///< face normal toward b, a's body frame
+    std::vector<Vec3> normal_b; ///< face normal toward a, b's body frame
+    std::vector<double> area;   ///< A (m²)
+    /// The shared face's polygon (CSR per bond), in a's body frame: where a crack is drawn.
+    std::vector<int> face_begin{0};
+    std::vector<Vec3> face_point;
+    std::vector<double> inverse_length0; ///< 1/L0, L0 = r_a0 + r_b0 (1/m)
+    std::vector<int> pair_params;
+    std::vector<std::uint8_t> broken;
+
+    // per-step results
+    std::vector<std::array<Vec3, 4>> point;
+    std::vector<std::array<Vec3, 4>> force; ///< on b (N)
+    std::vector<double> criterion;
+    std::vector<std::uint8_t> tensile; ///< of a bond that broke this step: opening made at
+                                       ///< least half the criterion at its failing point
+    std::vector<Wrench3> wrench;       ///< [2b] on a, [2b+1] on b
+
+    int size() const { return static_cast<int>(grain_a.size()); }
+};
+
+/// The candidate grain pairs of the broad phase (a < b, sorted), stable between its rebuilds,
+/// each with the wrenches its contact applies this step (zero when the pair is apart).
+struct ContactCandidates3 {
+    std::vector<int> grain_a, grain_b;
+    std::vector<int> pair_params; ///< material pair a·n + b
+    std::vector<Wrench3> wrench;  ///< [2c] on grain_a, [2c+1] on grain_b
+
+    int size() const { return static_cast<int>(grain_a.size()); }
+};
+
+/// The touching feature pairs of one step, each with its tangential spring: the contact
+/// history, found again next step by its key. The list is sorted by key (grain pairs in
+/// candidate order, their features sorted within), so a lookup is a binary search. Platen
+/// contacts use the same list type with grain_b the platen and feature_a the vertex.
+struct FeatureContacts3 {
+    struct Key {
+        int grain_a, grain_b;
+        FeaturePair kind;
+        int feature_a, feature_b;
+        auto tie() const { return std::tie(grain_a, grain_b, kind, feature_a, feature_b); }
+        bool operator<(const Key& o) const { return tie() < o.tie(); }
+        bool operator==(const Key& o) const { return tie() == o.tie(); }
+    };
+    std::vector<Key> key;
+    std::vector<Vec3> spring; ///< tangential spring ξ (m)
+    std::vector<Vec3> point;  ///< contact point (m)
+    std::vector<Vec3> force;  ///< weighted force on grain_a (N)
+
+    int size() const { return static_cast<int>(key.size()); }
+    void clear() {
+        key.clear();
+        spring.clear();
+        point.clear();
+        force.clear();
+    }
+    void append(const FeatureContacts3& o) {
+        key.insert(key.end(), o.key.begin(), o.key.end());
+        spring.insert(spring.end(), o.spring.begin(), o.spring.end());
+        point.insert(point.end(), o.point.begin(), o.point.end());
+        force.insert(force.end(), o.force.begin(), o.force.end());
+    }
+    /// The spring kept under `k`, or zero for a pair that starts touching.
+    Vec3 spring_of(const Key& k) const {
+        const auto it = std::lower_bound(key.begin(), key.end(), k);
+        return it != key.end() && *it == k ? spring[it - key.begin()] : Vec3::Zero();
+    }
+};
+
+} // namespace thermodem::dem

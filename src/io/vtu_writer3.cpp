@@ -1,0 +1,138 @@
+#include "io/vtu_writer3.hpp"
+
+#include "io/vtk_appended.hpp"
+#include "io/vtk_writer.hpp"
+
+#include <cstdint>
+#include <fmt/format.h>
+#include <sstream>
+
+namespace thermodem::io {
+
+namespace {
+
+constexpr std::uint8_t kVtkPolygon = 7;
+constexpr std::uint8_t kVtkPolyhedron = 42;
+
+std::vector<double> flat(const std::vector<Vec3>& v) {
+    std::vector<double> out;
+    out.reserve(3 * v.size());
+    for (const Vec3& x : v)
+        out.insert(out.end(), {x.x(), x.y(), x.z()});
+    return out;
+}
+
+/// The cells of an unstructured grid: point ids per cell (CSR), their type, and for
+/// polyhedra the face stream (per cell: face count, then per face its size and point ids).
+struct Cells3 {
+    std::vector<std::int64_t> connectivity, offsets, faces, face_offsets;
+    std::uint8_t type;
+};
+
+std::string grid3(AppendedArrays& a, const std::string& field_data, const std::vector<Vec3>& points,
+                  const Cells3& cells, const std::string& attributes,
+                  const std::string& cell_data) {
+    std::ostringstream o;
+    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" "
+      << AppendedArrays::kFileAttributes << ">\n<UnstructuredGrid>\n"
+      << field_data
+      << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", points.size(),
+                     cells.offsets.size())
+      << "<Points>\n"
+      << a.array("Float64", "points", 3, flat(points)) << "</Points>\n<Cells>\n"
+      << a.array("Int64", "connectivity", 1, cells.connectivity)
+      << a.array("Int64", "offsets", 1, cells.offsets)
+      << a.array("UInt8", "types", 1, std::vector<std::uint8_t>(cells.offsets.size(), cells.type));
+    if (cells.type == kVtkPolyhedron)
+        o << a.array("Int64", "faces", 1, cells.faces)
+          << a.array("Int64", "faceoffsets", 1, cells.face_offsets);
+    o << "</Cells>\n<CellData " << attributes << ">\n"
+      << cell_data << "</CellData>\n</Piece>\n</UnstructuredGrid>\n"
+      << a.appended() << "</VTKFile>\n";
+    return o.str();
+}
+
+template <class T, class F> std::vector<T> per_cell(int n, F value) {
+    std::vector<T> v(n);
+    for (int i = 0; i < n; ++i)
+        v[i] = value(i);
+    return v;
+}
+
+} // namespace
+
+void write_grains3_vtu(const std::string& path, const dem::World3& world) {
+    const dem::Grains3& g = world.grains();
+    const int n = g.size();
+    Cells3 cells;
+    cells.type = kVtkPolyhedron;
+    for (int i = 0; i < n; ++i) {
+        const int v0 = g.vertex_begin[i];
+        for (int v = v0; v < g.vertex_begin[i + 1]; ++v)
+            cells.connectivity.push_back(v);
+        cells.offsets.push_back(static_cast<std::int64_t>(cells.connectivity.size()));
+        cells.faces.push_back(g.face_begin[i + 1] - g.face_begin[i]);
+        for (int f = g.face_begin[i]; f < g.face_begin[i + 1]; ++f) {
+            cells.faces.push_back(g.face_vertex_begin[f + 1] - g.face_vertex_begin[f]);
+            for (int k = g.face_vertex_begin[f]; k < g.face_vertex_begin[f + 1]; ++k)
+                cells.faces.push_back(v0 + g.face_vertex[k]);
+        }
+        cells.face_offsets.push_back(static_cast<std::int64_t>(cells.faces.size()));
+    }
+    std::vector<std::int32_t> broken(n, 0);
+    const dem::Bonds3& b = world.bonds();
+    for (int k = 0; k < b.size(); ++k)
+        if (b.broken[k]) {
+            ++broken[b.grain_a[k]];
+            ++broken[b.grain_b[k]];
+        }
+    AppendedArrays a;
+    const std::string data =
+        a.array("Int32", "grain_id", 1, per_cell<std::int32_t>(n, [](int i) { return i; })) +
+        a.array("Int32", "material", 1,
+                per_cell<std::int32_t>(n, [&](int i) { return g.material[i]; })) +
+        a.array("Float64", "velocity", 3, flat(g.velocity)) +
+        a.array("Float64", "angular_velocity", 3, flat(g.angular_velocity)) +
+        a.array("Float64", "sweep_radius", 1, g.radius) +
+        a.array("Int32", "broken_bonds", 1, broken);
+    std::vector<std::string> names;
+    for (const dem::Material& m : world.materials())
+        names.push_back(m.name);
+    const std::string field =
+        "<FieldData>\n" + a.field_strings("material_names", names) + "</FieldData>\n";
+    write_file_atomic(path, grid3(a, field, g.world_vertex, cells,
+                                  "Scalars=\"material\" Vectors=\"velocity\"", data));
+}
+
+void write_cracks3_vtu(const std::string& path, const dem::World3& world) {
+    const std::vector<dem::Crack3>& cracks = world.cracks();
+    const int n = static_cast<int>(cracks.size());
+    std::vector<Vec3> points;
+    Cells3 cells;
+    cells.type = kVtkPolygon;
+    for (const dem::Crack3& c : cracks) {
+        for (const Vec3& p : c.polygon) {
+            cells.connectivity.push_back(static_cast<std::int64_t>(points.size()));
+            points.push_back(p);
+        }
+        cells.offsets.push_back(static_cast<std::int64_t>(points.size()));
+    }
+    AppendedArrays a;
+    const std::string data =
+        a.array("Int32", "mode", 1,
+                per_cell<std::int32_t>(
+                    n, [&](int i) { return cracks[i].mode == dem::CrackMode::tensile ? 0 : 1; })) +
+        a.array("Float64", "time_s", 1,
+                per_cell<double>(n, [&](int i) { return cracks[i].time; })) +
+        a.array("Int64", "step", 1,
+                per_cell<std::int64_t>(n, [&](int i) { return cracks[i].step; })) +
+        a.array("Int32", "grain_a", 1,
+                per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_a; })) +
+        a.array("Int32", "grain_b", 1,
+                per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_b; })) +
+        a.array("Float64", "area_m2", 1,
+                per_cell<double>(n, [&](int i) { return cracks[i].area; }));
+    write_file_atomic(path, grid3(a, "", points, cells, "Scalars=\"mode\"", data));
+}
+
+} // namespace thermodem::io
