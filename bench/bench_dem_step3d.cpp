@@ -4,7 +4,7 @@
 // platens (then held), so that contacts, bonds and platen contacts are all active. Counter
 // us_per_grain_step = wall time per step / grains. DemStep3D/fractured2500: the same cylinder
 // with 90% of its bonds broken (fixed seed) before the squeeze. DemStep3DScaling/grains:N:
-// the same cylinder shape with about N grains (10^3 to 10^5), one thread; bytes_per_grain is
+// the same cylinder shape with about N grains (10^3 to 1.6·10^4), one thread; bytes_per_grain is
 // the resident memory of the world divided by its grains.
 #include "common/random.hpp"
 #include "dem/world3.hpp"
@@ -79,6 +79,11 @@ dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1
 void report(benchmark::State& state, const dem::World3& w) {
     state.counters["grains"] = w.grains().size();
     state.counters["candidates"] = w.candidates().size();
+    const dem::FeatureCandidates3& f = w.candidates().features;
+    state.counters["candidate_queries"] = static_cast<double>(f.queries.size());
+    state.counters["candidate_query_features"] = static_cast<double>(f.ids.size());
+    state.counters["candidate_edge_pairs"] = static_cast<double>(f.edge_pairs.size());
+    state.counters["rebuilds"] = w.broad_phase_rebuilds();
     state.counters["feature_pairs"] = w.contacts().size();
     state.counters["platen_pairs"] = w.platen_contacts().size();
     state.counters["bonds_intact"] = w.bonds_intact();
@@ -139,8 +144,8 @@ BENCHMARK(DemStep3DScaling)
     ->Name("DemStep3DScaling/cylinder")
     ->ArgName("grains")
     ->Arg(1000)
-    ->Arg(10000)
-    ->Arg(100000)
+    ->Arg(4000)
+    ->Arg(16000)
     ->MinTime(2.0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

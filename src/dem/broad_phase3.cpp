@@ -5,18 +5,19 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace thermodem::dem {
 
 bool BroadPhase3::needs_rebuild(const Grains3& grains) const {
+    if (!built_) return true;
     const int n = grains.size();
-    if (static_cast<int>(ref_position_.size()) != n) return true;
-    const double limit2 = 0.25 * skin_ * skin_;
+    const double limit = 0.5 * skin_;
     bool moved = false;
 #pragma omp parallel for schedule(static) reduction(|| : moved)
     for (int g = 0; g < n; ++g)
-        moved = moved || (grains.position[g] - ref_position_[g]).squaredNorm() > limit2;
+        moved = moved || grains.travel[g] > limit;
     return moved;
 }
 
@@ -66,11 +67,11 @@ CellGrid3 cell_grid(const Grains3& grains, double side) {
 
 } // namespace
 
-void BroadPhase3::rebuild(const Grains3& grains, int material_count,
-                          ContactCandidates3& candidates) {
+void BroadPhase3::rebuild(Grains3& grains, int material_count, ContactCandidates3& candidates) {
     const int n = grains.size();
     ++rebuilds_;
-    ref_position_ = grains.position;
+    built_ = true;
+    std::fill(grains.travel.begin(), grains.travel.end(), 0.0);
     candidates.grain_a.clear();
     candidates.grain_b.clear();
     candidates.pair_params.clear();
@@ -119,7 +120,62 @@ void BroadPhase3::rebuild(const Grains3& grains, int material_count,
             candidates.pair_params.push_back(grains.material[a] * material_count +
                                              grains.material[b]);
         }
+    list_features(grains, candidates);
     candidates.wrench.assign(2 * candidates.grain_a.size(), Wrench3{});
+}
+
+// The candidate features of every pair, in contiguous chunks per thread joined in order (the
+// same lists at any thread count); pairs without any are dropped.
+void BroadPhase3::list_features(const Grains3& grains, ContactCandidates3& candidates) const {
+    struct Chunk {
+        FeatureCandidates3 features;
+        std::vector<int> kept;
+        std::vector<CandidateRange> range;
+    };
+    std::vector<Chunk> chunks(omp_get_max_threads());
+    const long n = candidates.size();
+#pragma omp parallel
+    {
+        const long t = omp_get_thread_num(), threads = omp_get_num_threads();
+        Chunk& chunk = chunks[static_cast<std::size_t>(t)];
+        for (long c = n * t / threads; c < n * (t + 1) / threads; ++c) {
+            FeatureCandidates3& f = chunk.features;
+            const CandidateRange before{static_cast<int>(f.queries.size()), 0,
+                                        static_cast<int>(f.edge_pairs.size()), 0};
+            candidate_features(grains.core(candidates.grain_a[c]),
+                               grains.core(candidates.grain_b[c]), skin_, f);
+            const CandidateRange range{before.query_begin, static_cast<int>(f.queries.size()),
+                                       before.edge_begin, static_cast<int>(f.edge_pairs.size())};
+            if (range.query_end == range.query_begin && range.edge_end == range.edge_begin)
+                continue;
+            chunk.kept.push_back(static_cast<int>(c));
+            chunk.range.push_back(range);
+        }
+    }
+    ContactCandidates3 kept;
+    FeatureCandidates3& all = kept.features;
+    for (const Chunk& chunk : chunks) {
+        const int queries = static_cast<int>(all.queries.size());
+        const int ids = static_cast<int>(all.ids.size());
+        const int edges = static_cast<int>(all.edge_pairs.size());
+        for (FeatureCandidates3::Query q : chunk.features.queries) {
+            q.begin += ids;
+            all.queries.push_back(q);
+        }
+        all.ids.insert(all.ids.end(), chunk.features.ids.begin(), chunk.features.ids.end());
+        all.edge_pairs.insert(all.edge_pairs.end(), chunk.features.edge_pairs.begin(),
+                              chunk.features.edge_pairs.end());
+        for (std::size_t k = 0; k < chunk.kept.size(); ++k) {
+            const int c = chunk.kept[k];
+            const CandidateRange& r = chunk.range[k];
+            kept.grain_a.push_back(candidates.grain_a[c]);
+            kept.grain_b.push_back(candidates.grain_b[c]);
+            kept.pair_params.push_back(candidates.pair_params[c]);
+            kept.range.push_back({r.query_begin + queries, r.query_end + queries,
+                                  r.edge_begin + edges, r.edge_end + edges});
+        }
+    }
+    candidates = std::move(kept);
 }
 
 } // namespace thermodem::dem

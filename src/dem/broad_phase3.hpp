@@ -1,8 +1,10 @@
 // The 3D broad phase: a uniform cell grid over the grains' bounding spheres with a Verlet skin.
 // It lists the candidate grain pairs whose spheres (radius: farthest core vertex + r, the same
-// in every orientation) are closer than the skin, and is rebuilt only when some grain's mass
-// centre has moved by more than half the skin since the last build. Each grain looks at the
-// 3×3×3 cells around it: the cost is linear in the number of grains.
+// in every orientation) are closer than the skin, and for each the candidate features that can
+// touch (dem/polyhedron_contact.hpp, candidate_features; pairs with none are dropped). It is
+// rebuilt only when some grain's points may have moved by more than half the skin since the
+// last build (Grains3::travel: translation and rotation). Each grain looks at the 3×3×3 cells
+// around it: the cost is linear in the number of grains.
 #pragma once
 
 #include "dem/state3.hpp"
@@ -21,14 +23,16 @@ class BroadPhase3 {
     /// True when the candidates listed last may miss a touching pair.
     bool needs_rebuild(const Grains3& grains) const;
 
-    /// Lists every pair a < b within reach, sorted by (a, b); `pair_params[a·n + b]`-style
-    /// indices come from the grains' materials (n materials).
-    void rebuild(const Grains3& grains, int material_count, ContactCandidates3& candidates);
+    /// Lists every pair a < b within reach that has candidate features, sorted by (a, b), with
+    /// its material pair a·n + b (n materials); sets every grain's travel to 0.
+    void rebuild(Grains3& grains, int material_count, ContactCandidates3& candidates);
 
   private:
+    void list_features(const Grains3& grains, ContactCandidates3& candidates) const;
+
     double skin_;
     int rebuilds_ = 0;
-    std::vector<Vec3> ref_position_;
+    bool built_ = false;
 };
 
 } // namespace thermodem::dem

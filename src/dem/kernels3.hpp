@@ -55,16 +55,27 @@ inline bool feature_order(const FeatureContact& x, const FeatureContact& y) {
 
 /// The law's force of each feature pair of one grain (or grain pair) weighted by w_k, summed
 /// into the wrenches on a (about x_a) and, when `on_b`, on b; appended to `out` under its key.
+/// The features come sorted by key: their springs are found by one binary search for the
+/// first and a forward walk through `previous` (sorted too) for the others.
 template <class Law, class RelativeVelocity>
 void weighted_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const Vec3& x_a,
                              const Vec3* x_b, const typename Law::Params& p, double m_eff,
                              double dt, RelativeVelocity relative_velocity,
                              const FeatureContacts3& previous, Wrench3& on_a, Wrench3* on_b) {
     feature_weights(s.features, s.weights);
+    const auto& keys = previous.key;
+    auto cursor = keys.end();
     for (std::size_t k = 0; k < s.features.size(); ++k) {
         const FeatureContact& fc = s.features[k];
         const FeatureContacts3::Key key{grain_a, grain_b, fc.kind, fc.feature_a, fc.feature_b};
-        Vec3 spring = previous.spring_of(key);
+        if (k == 0)
+            cursor = std::lower_bound(keys.begin(), keys.end(), key);
+        else
+            while (cursor != keys.end() && *cursor < key)
+                ++cursor;
+        Vec3 spring = cursor != keys.end() && *cursor == key
+                          ? previous.spring[cursor - keys.begin()]
+                          : Vec3::Zero();
         const ContactKinematics<3> kin{fc.normal, fc.overlap, relative_velocity(fc.point), m_eff,
                                        dt};
         const Vec3 f = s.weights[k] * Law::evaluate(kin, p, spring).force;
@@ -98,7 +109,8 @@ void feature_contact_kernel(const Grains3& g, ContactCandidates3& candidates,
                 const double reach = g.bound_radius[a] + g.bound_radius[b];
                 if ((g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
                     s.features.clear();
-                    touching_features(g.core(a), g.core(b), s.features);
+                    touching_features(g.core(a), g.core(b), candidates.features,
+                                      candidates.range[c], s.features);
                     if (!s.features.empty()) {
                         std::sort(s.features.begin(), s.features.end(), detail::feature_order);
                         const typename Law::Params& p = params[candidates.pair_params[c]];

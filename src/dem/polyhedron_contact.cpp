@@ -19,68 +19,104 @@ bool interior(double s) {
     return s > kEndTolerance && s < 1.0 - kEndTolerance;
 }
 
+/// Feature index lists of the other core that one vertex is searched against.
+struct FeatureIds {
+    const int* faces;
+    int face_count;
+    const int* edges;
+    int edge_count;
+    const int* vertices;
+    int vertex_count;
+};
+
+/// The vertices, edges and faces of a core that have an active vertex (see culled_features).
+struct ActiveFeatures {
+    std::vector<int> vertices, edges, faces;
+    FeatureIds ids() const {
+        return {faces.data(),    static_cast<int>(faces.size()),
+                edges.data(),    static_cast<int>(edges.size()),
+                vertices.data(), static_cast<int>(vertices.size())};
+    }
+};
+
 class FeatureSearch {
   public:
     FeatureSearch(const CoreView3& a, const CoreView3& b, std::vector<FeatureContact>& out)
         : a_(a), b_(b), out_(out), reach_(a.radius + b.radius) {}
 
-    /// Culling first (exact: it skips only what cannot touch). Along the unit direction n
-    /// from b's vertex mean toward a's, every point w of B has w·n <= h_b = max over b's
-    /// vertices, so a vertex (or an edge: both its ends) of a with v·n >= h_b + r_a + r_b is
-    /// farther than r_a + r_b from B; likewise for b's against l_a = min over a's vertices. For
-    /// two grains across a bonded face this leaves the vertices near that face, and a pair
-    /// with l_a − h_b >= r_a + r_b is apart.
+    /// The search of all features (after the exact culling of culled_features).
     void run() {
-        const Vec3 n = centre_direction();
-        thread_local std::vector<std::uint8_t> active_a, active_b;
-        const bool culled = n.squaredNorm() > 0.0;
-        double h_b = -std::numeric_limits<double>::infinity();
-        double l_a = std::numeric_limits<double>::infinity();
-        if (culled) {
-            for (int w = 0; w < b_.vertex_count; ++w)
-                h_b = std::max(h_b, b_.vertex[w].dot(n));
-            for (int v = 0; v < a_.vertex_count; ++v)
-                l_a = std::min(l_a, a_.vertex[v].dot(n));
-            if (l_a - h_b >= reach_) return;
-        }
-        active_a.resize(a_.vertex_count);
-        active_b.resize(b_.vertex_count);
-        for (int v = 0; v < a_.vertex_count; ++v)
-            active_a[v] = !culled || a_.vertex[v].dot(n) < h_b + reach_;
-        for (int w = 0; w < b_.vertex_count; ++w)
-            active_b[w] = !culled || b_.vertex[w].dot(n) > l_a - reach_;
-
-        active_features(a_, active_a, features_a_);
-        active_features(b_, active_b, features_b_);
+        if (!culled_features(a_, b_, reach_, features_a_, features_b_)) return;
+        const FeatureIds from_b = features_b_.ids(), from_a = features_a_.ids();
         for (int v : features_a_.vertices)
-            vertex_against_core(v, /*vertex_of_a=*/true);
+            vertex_against_core(v, /*vertex_of_a=*/true, from_b);
         for (int v : features_b_.vertices)
-            vertex_against_core(v, /*vertex_of_a=*/false);
+            vertex_against_core(v, /*vertex_of_a=*/false, from_a);
         for (int ea : features_a_.edges)
             for (int eb : features_b_.edges)
                 edge_edge(ea, eb);
     }
 
+    /// The search of the candidates of one grain pair only.
+    void run(const FeatureCandidates3& c, const CandidateRange& range) {
+        for (int q = range.query_begin; q < range.query_end; ++q) {
+            const FeatureCandidates3::Query& query = c.queries[q];
+            const int* ids = c.ids.data() + query.begin;
+            vertex_against_core(query.vertex, query.of_a,
+                                {ids, query.faces, ids + query.faces, query.edges,
+                                 ids + query.faces + query.edges, query.vertices});
+        }
+        for (int e = range.edge_begin; e < range.edge_end; ++e)
+            edge_edge(c.edge_pairs[e][0], c.edge_pairs[e][1]);
+    }
+
+    /// Culling (exact: it skips only what cannot be within `reach`). Along the unit direction
+    /// n from b's vertex mean toward a's, every point w of B has w·n <= h_b = max over b's
+    /// vertices, so a vertex (or an edge: both its ends) of a with v·n >= h_b + reach is
+    /// farther than `reach` from B; likewise for b's against l_a = min over a's vertices. A
+    /// vertex of one core within `reach` of the other has its closest point there on a face,
+    /// edge or vertex with an active vertex (the point is a convex combination of them), so
+    /// only those are kept. For two grains across a bonded face this leaves the features near
+    /// that face. Returns false when l_a − h_b >= reach: the pair is apart.
+    static bool culled_features(const CoreView3& a, const CoreView3& b, double reach,
+                                ActiveFeatures& out_a, ActiveFeatures& out_b) {
+        const Vec3 n = centre_direction(a, b);
+        const bool culled = n.squaredNorm() > 0.0;
+        double h_b = -std::numeric_limits<double>::infinity();
+        double l_a = std::numeric_limits<double>::infinity();
+        if (culled) {
+            for (int w = 0; w < b.vertex_count; ++w)
+                h_b = std::max(h_b, b.vertex[w].dot(n));
+            for (int v = 0; v < a.vertex_count; ++v)
+                l_a = std::min(l_a, a.vertex[v].dot(n));
+            if (l_a - h_b >= reach) return false;
+        }
+        thread_local std::vector<std::uint8_t> active_a, active_b;
+        active_a.resize(a.vertex_count);
+        active_b.resize(b.vertex_count);
+        for (int v = 0; v < a.vertex_count; ++v)
+            active_a[v] = !culled || a.vertex[v].dot(n) < h_b + reach;
+        for (int w = 0; w < b.vertex_count; ++w)
+            active_b[w] = !culled || b.vertex[w].dot(n) > l_a - reach;
+        active_features(a, active_a, out_a);
+        active_features(b, active_b, out_b);
+        return true;
+    }
+
+    static thread_local ActiveFeatures features_a_, features_b_;
+
   private:
-    Vec3 centre_direction() const {
+    static Vec3 centre_direction(const CoreView3& a, const CoreView3& b) {
         Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
-        for (int v = 0; v < a_.vertex_count; ++v)
-            ca += a_.vertex[v];
-        for (int v = 0; v < b_.vertex_count; ++v)
-            cb += b_.vertex[v];
-        const Vec3 d = ca / a_.vertex_count - cb / b_.vertex_count;
+        for (int v = 0; v < a.vertex_count; ++v)
+            ca += a.vertex[v];
+        for (int v = 0; v < b.vertex_count; ++v)
+            cb += b.vertex[v];
+        const Vec3 d = ca / a.vertex_count - cb / b.vertex_count;
         const double length = d.norm();
         return length > 0.0 ? Vec3(d / length) : Vec3::Zero();
     }
 
-    /// The vertices, edges and faces of a core that have an active vertex: the only ones
-    /// that can hold a point within r_a + r_b of the other core. A vertex of one core within
-    /// that reach of the other has its closest point there, on a face, edge or vertex with an
-    /// active vertex (the point is a convex combination of them); so the search below looks
-    /// at these only, and finds the same closest feature as a search of all.
-    struct ActiveFeatures {
-        std::vector<int> vertices, edges, faces;
-    };
     static void active_features(const CoreView3& core, const std::vector<std::uint8_t>& active,
                                 ActiveFeatures& out) {
         out.vertices.clear();
@@ -98,18 +134,19 @@ class FeatureSearch {
                 }
     }
 
-    /// The closest feature of the other core to vertex v: the face whose interior it projects
-    /// onto from in front, the edge whose interior holds the closest point, or a vertex; the
-    /// nearest of these is the closest point of the convex core (none when v is inside it).
-    /// Vertex–vertex pairs are taken from a's vertices only (b's would find them again).
-    void vertex_against_core(int v, bool vertex_of_a) {
+    /// The closest feature of the other core to vertex v among `ids`: the face whose interior
+    /// it projects onto from in front, the edge whose interior holds the closest point, or a
+    /// vertex; the nearest of these is the closest point of the convex core (none when v is
+    /// inside it). Vertex–vertex pairs are taken from a's vertices only (b's would find them
+    /// again).
+    void vertex_against_core(int v, bool vertex_of_a, const FeatureIds& ids) {
         const CoreView3& own = vertex_of_a ? a_ : b_;
         const CoreView3& other = vertex_of_a ? b_ : a_;
-        const ActiveFeatures& candidates = vertex_of_a ? features_b_ : features_a_;
         const Vec3& p = own.vertex[v];
         Closest best;
         bool inside = true;
-        for (int f : candidates.faces) {
+        for (int i = 0; i < ids.face_count; ++i) {
+            const int f = ids.faces[i];
             const Vec3& n = other.face_normal[f];
             const int* loop = other.face_vertex + other.face_begin[f];
             const int count = other.face_begin[f + 1] - other.face_begin[f];
@@ -118,9 +155,14 @@ class FeatureSearch {
             inside = false;
             if (h >= best.distance || !projects_inside(other, loop, count, n, p)) continue;
             best = {h, p - h * n, n, Feature::face, f};
+            // p projects from outside onto the inside of face f: that projection c is the
+            // closest point of the convex core (p − c = h n lies in the normal cone at c), so
+            // no edge or vertex can be nearer.
+            break;
         }
         if (inside) return;
-        for (int e : candidates.edges) {
+        for (int i = 0; i < ids.edge_count && best.feature != Feature::face; ++i) {
+            const int e = ids.edges[i];
             const auto& [e0, e1] = other.edge[e];
             Vec3 c;
             double s;
@@ -129,7 +171,8 @@ class FeatureSearch {
             if (interior(s) && d2 < best.distance * best.distance)
                 best = {std::sqrt(d2), c, Vec3::Zero(), Feature::edge, e};
         }
-        for (int u : candidates.vertices) {
+        for (int i = 0; i < ids.vertex_count && best.feature != Feature::face; ++i) {
+            const int u = ids.vertices[i];
             const double d2 = (p - other.vertex[u]).squaredNorm();
             if (d2 < best.distance * best.distance)
                 best = {std::sqrt(d2), other.vertex[u], Vec3::Zero(), Feature::vertex, u};
@@ -161,9 +204,9 @@ class FeatureSearch {
 
     static bool projects_inside(const CoreView3& core, const int* loop, int count, const Vec3& n,
                                 const Vec3& p) {
-        for (int i = 0; i < count; ++i) {
-            const Vec3& e0 = core.vertex[loop[i]];
-            const Vec3& e1 = core.vertex[loop[(i + 1) % count]];
+        for (int i = 0, previous = count - 1; i < count; previous = i++) {
+            const Vec3& e0 = core.vertex[loop[previous]];
+            const Vec3& e1 = core.vertex[loop[i]];
             if ((e1 - e0).cross(p - e0).dot(n) <= 0.0) return false;
         }
         return true;
@@ -174,6 +217,12 @@ class FeatureSearch {
     void edge_edge(int ea, int eb) {
         const auto& [a0, a1] = a_.edge[ea];
         const auto& [b0, b1] = b_.edge[eb];
+        // Quick rejection: the edges' bounding boxes, one grown by the reach, do not overlap.
+        const Vec3 lo_a = a_.vertex[a0].cwiseMin(a_.vertex[a1]).array() - reach_;
+        const Vec3 hi_a = a_.vertex[a0].cwiseMax(a_.vertex[a1]).array() + reach_;
+        const Vec3 lo_b = b_.vertex[b0].cwiseMin(b_.vertex[b1]);
+        const Vec3 hi_b = b_.vertex[b0].cwiseMax(b_.vertex[b1]);
+        if ((hi_a.array() < lo_b.array()).any() || (hi_b.array() < lo_a.array()).any()) return;
         const auto r =
             geometry::segment_segment(a_.vertex[a0], a_.vertex[a1], b_.vertex[b0], b_.vertex[b1]);
         if (!interior(r.s) || !interior(r.t) || r.distance >= reach_ || r.distance <= 0.0) return;
@@ -196,17 +245,85 @@ class FeatureSearch {
     const CoreView3& b_;
     std::vector<FeatureContact>& out_;
     double reach_;
-    // one search per thread at a time: the lists keep their capacity between searches
-    static thread_local ActiveFeatures features_a_, features_b_;
 };
 
-thread_local FeatureSearch::ActiveFeatures FeatureSearch::features_a_;
-thread_local FeatureSearch::ActiveFeatures FeatureSearch::features_b_;
+thread_local ActiveFeatures FeatureSearch::features_a_;
+thread_local ActiveFeatures FeatureSearch::features_b_;
+
+/// One query of candidate_features: the features of `other` (among the culled ones) within
+/// `reach` of p. Returns false when there are none.
+bool vertex_query(const Vec3& p, const CoreView3& other, const ActiveFeatures& features,
+                  double reach, std::vector<int>& ids, FeatureCandidates3::Query& query) {
+    query.begin = static_cast<int>(ids.size());
+    query.faces = query.edges = query.vertices = 0;
+    for (int f : features.faces) {
+        const int* loop = other.face_vertex + other.face_begin[f];
+        const int count = other.face_begin[f + 1] - other.face_begin[f];
+        const auto polygon = geometry::point_convex_polygon(
+            p, count, [&](std::size_t i) -> const Vec3& { return other.vertex[loop[i]]; },
+            other.face_normal[f]);
+        if (polygon.distance < reach) {
+            ids.push_back(f);
+            ++query.faces;
+        }
+    }
+    for (int e : features.edges) {
+        Vec3 c;
+        double s;
+        const auto& [e0, e1] = other.edge[e];
+        if (geometry::point_segment_squared(p, other.vertex[e0], other.vertex[e1], c, s) <
+            reach * reach) {
+            ids.push_back(e);
+            ++query.edges;
+        }
+    }
+    for (int u : features.vertices)
+        if ((p - other.vertex[u]).squaredNorm() < reach * reach) {
+            ids.push_back(u);
+            ++query.vertices;
+        }
+    if (query.faces + query.edges + query.vertices > 0) return true;
+    ids.resize(query.begin);
+    return false;
+}
 
 } // namespace
 
 void touching_features(const CoreView3& a, const CoreView3& b, std::vector<FeatureContact>& out) {
     FeatureSearch(a, b, out).run();
+}
+
+void touching_features(const CoreView3& a, const CoreView3& b, const FeatureCandidates3& c,
+                       const CandidateRange& range, std::vector<FeatureContact>& out) {
+    FeatureSearch(a, b, out).run(c, range);
+}
+
+void candidate_features(const CoreView3& a, const CoreView3& b, double skin,
+                        FeatureCandidates3& out) {
+    const double reach = a.radius + b.radius + skin;
+    ActiveFeatures& fa = FeatureSearch::features_a_;
+    ActiveFeatures& fb = FeatureSearch::features_b_;
+    if (!FeatureSearch::culled_features(a, b, reach, fa, fb)) return;
+    FeatureCandidates3::Query q;
+    for (int v : fa.vertices)
+        if (vertex_query(a.vertex[v], b, fb, reach, out.ids, q)) {
+            q.vertex = v;
+            q.of_a = true;
+            out.queries.push_back(q);
+        }
+    for (int v : fb.vertices)
+        if (vertex_query(b.vertex[v], a, fa, reach, out.ids, q)) {
+            q.vertex = v;
+            q.of_a = false;
+            out.queries.push_back(q);
+        }
+    for (int ea : fa.edges)
+        for (int eb : fb.edges) {
+            const auto r =
+                geometry::segment_segment(a.vertex[a.edge[ea][0]], a.vertex[a.edge[ea][1]],
+                                          b.vertex[b.edge[eb][0]], b.vertex[b.edge[eb][1]]);
+            if (r.distance < reach) out.edge_pairs.push_back({ea, eb});
+        }
 }
 
 void feature_weights(const std::vector<FeatureContact>& features, std::vector<double>& weights) {

@@ -72,6 +72,46 @@ struct FeatureContact {
 /// vertices, then edge pairs by index).
 void touching_features(const CoreView3& a, const CoreView3& b, std::vector<FeatureContact>& out);
 
+/// The features of two cores that can touch while neither grain's points move by more than
+/// skin/2 (a feature-level Verlet list, built with the broad phase): per core vertex within
+/// r_a + r_b + skin of the other core, the other's faces, edges and vertices within that reach
+/// (a query), and the edge pairs within it. Searching only these finds the same closest
+/// features, and so the same pairs, as touching_features: a feature within r_a + r_b now was
+/// within r_a + r_b + skin when the lists were built.
+struct FeatureCandidates3 {
+    struct Query {
+        int vertex; ///< of grain a when of_a, else of grain b
+        bool of_a;
+        int begin; ///< its features: faces, then edges, then vertices, at ids[begin...]
+        int faces, edges, vertices;
+    };
+    std::vector<Query> queries;
+    std::vector<int> ids;
+    std::vector<std::array<int, 2>> edge_pairs; ///< (edge of a, edge of b)
+
+    void clear() {
+        queries.clear();
+        ids.clear();
+        edge_pairs.clear();
+    }
+};
+
+/// Appends the candidates of a and b for the reach r_a + r_b + skin to `out` (queries in the
+/// order of touching_features: a's vertices, then b's; edge pairs by index).
+void candidate_features(const CoreView3& a, const CoreView3& b, double skin,
+                        FeatureCandidates3& out);
+
+/// A grain pair's part of a FeatureCandidates3: queries[query_begin, query_end), edge_pairs
+/// [edge_begin, edge_end).
+struct CandidateRange {
+    int query_begin, query_end, edge_begin, edge_end;
+};
+
+/// touching_features restricted to the candidates: the same pairs in the same order while the
+/// candidates are valid.
+void touching_features(const CoreView3& a, const CoreView3& b, const FeatureCandidates3& c,
+                       const CandidateRange& range, std::vector<FeatureContact>& out);
+
 /// The weights w_k = δ_k/Σ_j δ_j of the feature pairs of one grain pair (see above).
 void feature_weights(const std::vector<FeatureContact>& features, std::vector<double>& weights);
 

@@ -26,6 +26,9 @@ struct Grains3 {
     std::vector<Vec3> torque;                    ///< net torque about x, world frame (N m)
     std::vector<double> radius;                  ///< sweep radius r (m)
     std::vector<Mat3> rotation;                  ///< R(q) of this step (World3::update_geometry)
+    /// Bound on how far any point of the grain has moved since the broad phase's last build
+    /// (m): Σ |Δx| + θ ρ per step, θ the turn and ρ the bound radius.
+    std::vector<double> travel;
 
     // --- per-grain constants -----------------------------------------------------------------
     std::vector<double> mass;  ///< m = ρ V (kg)
@@ -95,11 +98,14 @@ struct Bonds3 {
 };
 
 /// The candidate grain pairs of the broad phase (a < b, sorted), stable between its rebuilds,
-/// each with the wrenches its contact applies this step (zero when the pair is apart).
+/// each with its candidate features and the wrenches its contact applies this step (zero
+/// when the pair is apart).
 struct ContactCandidates3 {
     std::vector<int> grain_a, grain_b;
-    std::vector<int> pair_params; ///< material pair a·n + b
-    std::vector<Wrench3> wrench;  ///< [2c] on grain_a, [2c+1] on grain_b
+    std::vector<int> pair_params;      ///< material pair a·n + b
+    std::vector<CandidateRange> range; ///< its part of `features`
+    FeatureCandidates3 features;
+    std::vector<Wrench3> wrench; ///< [2c] on grain_a, [2c+1] on grain_b
 
     int size() const { return static_cast<int>(grain_a.size()); }
 };
@@ -134,11 +140,6 @@ struct FeatureContacts3 {
         spring.insert(spring.end(), o.spring.begin(), o.spring.end());
         point.insert(point.end(), o.point.begin(), o.point.end());
         force.insert(force.end(), o.force.begin(), o.force.end());
-    }
-    /// The spring kept under `k`, or zero for a pair that starts touching.
-    Vec3 spring_of(const Key& k) const {
-        const auto it = std::lower_bound(key.begin(), key.end(), k);
-        return it != key.end() && *it == k ? spring[it - key.begin()] : Vec3::Zero();
     }
 };
 

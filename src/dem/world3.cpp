@@ -70,6 +70,7 @@ void World3::add_grains(const specimen::Specimen3& spec, const std::vector<int>&
         g.torque.push_back(Vec3::Zero());
         g.radius.push_back(s.sweep_radius);
         g.rotation.push_back(s.orientation.toRotationMatrix());
+        g.travel.push_back(0.0);
         g.mass.push_back(m.density * s.volume);
         g.moments.push_back(m.density * s.principal_moments);
         g.bound_radius.push_back(bound + s.sweep_radius);
@@ -269,10 +270,16 @@ void World3::gather_and_integrate() {
         g.force[i] = sum.force;
         g.torque[i] = sum.torque;
         const std::uint8_t mask = g.dof_mask[i];
+        const Vec3 x0 = g.position[i];
+        const Eigen::Quaterniond q0 = g.orientation[i];
         advance_translation<Space3>(g.position[i], g.velocity[i], sum.force, g.mass[i],
                                     g.prescribed_velocity[i], mask, dt, eta);
         advance_rotation(Space3{}, g.orientation[i], g.angular_velocity[i], sum.torque,
                          g.moments[i], g.prescribed_angular_velocity[i], mask, dt, eta);
+        // how far a point of the grain may have moved: |Δx| + θ ρ, θ the angle of q q0⁻¹
+        const Eigen::Quaterniond turn = g.orientation[i] * q0.conjugate();
+        const double angle = 2.0 * std::atan2(turn.vec().norm(), std::abs(turn.w()));
+        g.travel[i] += (g.position[i] - x0).norm() + angle * g.bound_radius[i];
     }
 }
 
