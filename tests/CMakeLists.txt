@@ -24,7 +24,7 @@ thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_law_table.cpp dem/test_c
                     dem/test_rigid_motion.cpp dem/test_polyhedron_contact.cpp
                     dem/test_face_bond3.cpp)
 thermodem_unit_test(test_dem3 dem/test_world3.cpp)
-thermodem_unit_test(test_io io/test_scenario.cpp)
+thermodem_unit_test(test_io io/test_scenario.cpp io/test_vtu3.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp lbm/test_crack_interfaces.cpp)
 thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp coupling/test_increment_halving.cpp)
 thermodem_unit_test(test_measure measure/test_crack_analysis.cpp)

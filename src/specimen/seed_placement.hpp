@@ -71,11 +71,12 @@ template <int D> class PointBuckets {
 /// A uniform point of the box [lo, hi]: one number of the generator per axis.
 template <int D> Vec<D> uniform_point(SplitMix64& rng, const Vec<D>& lo, const Vec<D>& hi) {
     if constexpr (D == 2) {
-        // The 2D specimens' original expression, kept as it is so that they stay the same: the
-        // order in which the two constructor arguments draw their numbers is unspecified in
-        // C++ (GCC draws y first, clang x first).
-        return Vec2(lo.x() + rng.uniform() * (hi.x() - lo.x()),
-                    lo.y() + rng.uniform() * (hi.y() - lo.y()));
+        // y is drawn before x: the order GCC gave the 2D specimens' original expression
+        // Vec2(lo.x() + u() …, lo.y() + u() …), whose argument order C++ leaves unspecified
+        // (clang drew x first, so its builds made other specimens from the same seed).
+        const double y = lo.y() + rng.uniform() * (hi.y() - lo.y());
+        const double x = lo.x() + rng.uniform() * (hi.x() - lo.x());
+        return Vec2(x, y);
     } else {
         Vec<D> p;
         for (int k = 0; k < D; ++k)

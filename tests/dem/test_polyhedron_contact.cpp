@@ -2,6 +2,7 @@
 // analytic vertex–face and edge–edge configurations, a flat face contact whose stiffness does
 // not depend on how many feature pairs sample it, and an undamped collision of two grains that
 // keeps energy and momentum.
+#include "common/random.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/polyhedron_contact.hpp"
 #include "dem/rigid_motion.hpp"
@@ -309,4 +310,86 @@ TEST(PolyhedronContact, UndampedCollisionKeepsEnergyAndMomentum) {
     EXPECT_LT(coarse.angular_momentum, 1e-12);
     EXPECT_LT(coarse.energy, 1e-4);
     EXPECT_GT(coarse.energy / fine.energy, 3.0); // converges at least as Δt²
+}
+
+namespace {
+
+/// A random unit vector (components drawn in order x, y, z).
+Vec3 random_direction(SplitMix64& random) {
+    Vec3 v;
+    for (int d = 0; d < 3; ++d)
+        v[d] = random.uniform() - 0.5;
+    return v.normalized();
+}
+
+/// A random convex core: the intersection of 14 half-spaces tangent to the unit sphere
+/// (scaled by `size`), about the origin.
+ConvexPolyhedron random_core(SplitMix64& random, double size) {
+    std::vector<geometry::HalfSpace> planes;
+    for (int k = 0; k < 14; ++k) {
+        const Vec3 n = random_direction(random);
+        planes.push_back({n, size * (0.8 + 0.4 * random.uniform())});
+    }
+    for (int d = 0; d < 3; ++d) { // keep it bounded whatever the draw
+        planes.push_back({Vec3::Unit(d), 1.3 * size});
+        planes.push_back({-Vec3::Unit(d), 1.3 * size});
+    }
+    return geometry::intersect_half_spaces(planes, Vec3::Constant(-2 * size),
+                                           Vec3::Constant(2 * size), "random core");
+}
+
+Eigen::Quaterniond random_turn(SplitMix64& random, double angle) {
+    const Vec3 axis = random_direction(random);
+    return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+}
+
+} // namespace
+
+// The feature-level Verlet list (candidate_features) against the full search: after moving
+// one core by a translation and a turn that move none of its points farther than the skin,
+// the candidates give exactly the pairs of the full search (same kinds, features, overlaps).
+TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
+    SplitMix64 random{11};
+    const double size = 1e-3, r = 5e-5, skin = 2.5e-5;
+    int touching_trials = 0, pairs = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
+        OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
+        a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
+        // b placed along a random direction, about touching a
+        const Vec3 dir = random_direction(random);
+        const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
+        double lo = 0.0, hi = 4 * size; // bisect for the distance where the cores just touch
+        for (int k = 0; k < 60; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            b.place(qb, mid * dir);
+            (contacts(a, b).empty() ? hi : lo) = mid;
+        }
+        const Vec3 xb = (lo - r * random.uniform()) * dir; // overlaps up to r
+        b.place(qb, xb);
+        FeatureCandidates3 c;
+        candidate_features(a.view(), b.view(), skin, c);
+        const CandidateRange range{0, static_cast<int>(c.queries.size()), 0,
+                                   static_cast<int>(c.edge_pairs.size())};
+        // move b: |Δx| = 0.2 skin, a turn of at most 0.2 skin / ρ about its centre
+        double rho = 0.0;
+        for (const Vec3& v : b.local)
+            rho = std::max(rho, v.norm());
+        const Vec3 shift = 0.2 * skin * random_direction(random);
+        b.place(random_turn(random, 0.2 * skin / rho) * qb, xb + shift);
+        const std::vector<FeatureContact> full = contacts(a, b);
+        std::vector<FeatureContact> listed;
+        touching_features(a.view(), b.view(), c, range, listed);
+        ASSERT_EQ(full.size(), listed.size()) << "trial " << trial;
+        for (std::size_t k = 0; k < full.size(); ++k) {
+            EXPECT_EQ(full[k].kind, listed[k].kind);
+            EXPECT_EQ(full[k].feature_a, listed[k].feature_a);
+            EXPECT_EQ(full[k].feature_b, listed[k].feature_b);
+            EXPECT_EQ(full[k].overlap, listed[k].overlap);
+        }
+        touching_trials += !full.empty();
+        pairs += static_cast<int>(full.size());
+    }
+    EXPECT_GT(touching_trials, 200) << "most trials must touch for the test to mean something";
+    EXPECT_GT(pairs, 400);
 }
