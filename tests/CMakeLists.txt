@@ -7,12 +7,16 @@ include(GoogleTest)
 set(THERMODEM_TEST_ENV OMP_NUM_THREADS=1)
 
 # Unit tests: fast, run in both the release and the ASan+UBSan builds (label "unit").
+# THERMODEM_TEST_PROCESSORS (default 1): the processors each of its tests reserves.
 function(thermodem_unit_test name)
+  if(NOT DEFINED THERMODEM_TEST_PROCESSORS)
+    set(THERMODEM_TEST_PROCESSORS 1)
+  endif()
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE thermodem_core GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} PROPERTIES LABELS unit ENVIRONMENT ${THERMODEM_TEST_ENV}
-                    DISCOVERY_TIMEOUT 60)
+                    PROCESSORS ${THERMODEM_TEST_PROCESSORS} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 thermodem_unit_test(test_geometry geometry/test_sphero_polygon.cpp geometry/test_convex_closest_point.cpp
@@ -23,7 +27,10 @@ thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_law_table.cpp dem/test_c
                     dem/test_bonds.cpp dem/test_broad_phase.cpp dem/test_guard.cpp
                     dem/test_rigid_motion.cpp dem/test_polyhedron_contact.cpp
                     dem/test_face_bond3.cpp)
+# test_dem3 runs a world at 1 and 2 OpenMP threads (bitwise the same): two processors.
+set(THERMODEM_TEST_PROCESSORS 2)
 thermodem_unit_test(test_dem3 dem/test_world3.cpp)
+unset(THERMODEM_TEST_PROCESSORS)
 thermodem_unit_test(test_io io/test_scenario.cpp io/test_vtu3.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp lbm/test_crack_interfaces.cpp)
 thermodem_unit_test(test_coupling coupling/test_coupling_unit.cpp coupling/test_increment_halving.cpp)

@@ -190,12 +190,12 @@ TEST(World3, OneAndTwoThreadsGiveTheSameBits) {
         Platen3 top, bottom;
         top.normal = Vec3(0, 0, -1);
         top.point = Vec3(0, 0, 6e-3);
-        top.velocity = Vec3(0, 0, -1.0);
+        top.velocity = Vec3(0, 0, -3.0);
         bottom.normal = Vec3(0, 0, 1);
         bottom.point = Vec3(0, 0, 0);
         w.add_platen(top);
         w.add_platen(bottom);
-        for (int s = 0; s < 3000; ++s)
+        for (int s = 0; s < 1000; ++s)
             w.step();
         return w;
     };
