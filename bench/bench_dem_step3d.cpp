@@ -124,22 +124,18 @@ void DemStep3DScaling(benchmark::State& state) {
 
 } // namespace
 
-BENCHMARK(DemStep3DCylinder)
-    ->Name("DemStep3D/cylinder2500")
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->MinTime(3.0)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(DemStep3DFractured)
-    ->Name("DemStep3D/fractured2500")
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->MinTime(3.0)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+/// A benchmark run at 1 and 2 threads (its argument), 3 s each at least.
+void at_one_and_two_threads(benchmark::internal::Benchmark* b) {
+    b->ArgName("threads")
+        ->Arg(1)
+        ->Arg(2)
+        ->MinTime(3.0)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+}
+
+BENCHMARK(DemStep3DCylinder)->Name("DemStep3D/cylinder2500")->Apply(at_one_and_two_threads);
+BENCHMARK(DemStep3DFractured)->Name("DemStep3D/fractured2500")->Apply(at_one_and_two_threads);
 BENCHMARK(DemStep3DScaling)
     ->Name("DemStep3DScaling/cylinder")
     ->ArgName("grains")

@@ -1,6 +1,7 @@
 #include "io/vtk_writer.hpp"
 
 #include "io/vtk_appended.hpp"
+#include "io/vtk_grid.hpp"
 
 #include "common/errors.hpp"
 #include "measure/measurements.hpp"
@@ -78,28 +79,14 @@ std::string unstructured_grid(AppendedArrays& a, const std::string& field_data,
     std::vector<std::int64_t> connectivity(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
         connectivity[i] = static_cast<std::int64_t>(i);
-    std::ostringstream o;
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" "
-      << AppendedArrays::kFileAttributes << ">\n<UnstructuredGrid>\n"
-      << field_data
-      << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", points.size(),
-                     offsets.size())
-      << "<Points>\n"
-      << a.array("Float64", "points", 3, points3(points)) << "</Points>\n<Cells>\n"
-      << a.array("Int64", "connectivity", 1, connectivity)
-      << a.array("Int64", "offsets", 1, offsets)
-      << a.array("UInt8", "types", 1, std::vector<std::uint8_t>(offsets.size(), cell_type))
-      << "</Cells>\n<CellData " << cell_data_attributes << ">\n"
-      << cell_data << "</CellData>\n</Piece>\n</UnstructuredGrid>\n"
-      << a.appended() << "</VTKFile>\n";
-    return o.str();
-}
-
-template <class T, class F> std::vector<T> per_cell(int n, F value) {
-    std::vector<T> v(n);
-    for (int i = 0; i < n; ++i)
-        v[i] = value(i);
-    return v;
+    const auto cells = [&] {
+        std::string tags = a.array("Int64", "connectivity", 1, connectivity);
+        tags += a.array("Int64", "offsets", 1, offsets);
+        tags += a.array("UInt8", "types", 1, std::vector<std::uint8_t>(offsets.size(), cell_type));
+        return tags;
+    };
+    return unstructured_grid_xml(a, field_data, points3(points), offsets.size(), cells,
+                                 cell_data_attributes, cell_data);
 }
 
 } // namespace

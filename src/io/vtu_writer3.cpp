@@ -1,11 +1,11 @@
 #include "io/vtu_writer3.hpp"
 
 #include "io/vtk_appended.hpp"
+#include "io/vtk_grid.hpp"
 #include "io/vtk_writer.hpp"
 
 #include <cstdint>
 #include <fmt/format.h>
-#include <sstream>
 
 namespace thermodem::io {
 
@@ -32,31 +32,19 @@ struct Cells3 {
 std::string grid3(AppendedArrays& a, const std::string& field_data, const std::vector<Vec3>& points,
                   const Cells3& cells, const std::string& attributes,
                   const std::string& cell_data) {
-    std::ostringstream o;
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" "
-      << AppendedArrays::kFileAttributes << ">\n<UnstructuredGrid>\n"
-      << field_data
-      << fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", points.size(),
-                     cells.offsets.size())
-      << "<Points>\n"
-      << a.array("Float64", "points", 3, flat(points)) << "</Points>\n<Cells>\n"
-      << a.array("Int64", "connectivity", 1, cells.connectivity)
-      << a.array("Int64", "offsets", 1, cells.offsets)
-      << a.array("UInt8", "types", 1, std::vector<std::uint8_t>(cells.offsets.size(), cells.type));
-    if (cells.type == kVtkPolyhedron)
-        o << a.array("Int64", "faces", 1, cells.faces)
-          << a.array("Int64", "faceoffsets", 1, cells.face_offsets);
-    o << "</Cells>\n<CellData " << attributes << ">\n"
-      << cell_data << "</CellData>\n</Piece>\n</UnstructuredGrid>\n"
-      << a.appended() << "</VTKFile>\n";
-    return o.str();
-}
-
-template <class T, class F> std::vector<T> per_cell(int n, F value) {
-    std::vector<T> v(n);
-    for (int i = 0; i < n; ++i)
-        v[i] = value(i);
-    return v;
+    const auto cell_arrays = [&] {
+        std::string tags = a.array("Int64", "connectivity", 1, cells.connectivity);
+        tags += a.array("Int64", "offsets", 1, cells.offsets);
+        tags += a.array("UInt8", "types", 1,
+                        std::vector<std::uint8_t>(cells.offsets.size(), cells.type));
+        if (cells.type == kVtkPolyhedron) {
+            tags += a.array("Int64", "faces", 1, cells.faces);
+            tags += a.array("Int64", "faceoffsets", 1, cells.face_offsets);
+        }
+        return tags;
+    };
+    return unstructured_grid_xml(a, field_data, flat(points), cells.offsets.size(), cell_arrays,
+                                 attributes, cell_data);
 }
 
 } // namespace
