@@ -2,6 +2,10 @@
 
 #include "dem/index_csr.hpp"
 
+#include "common/errors.hpp"
+
+#include <fmt/format.h>
+
 #include <omp.h>
 
 #include <algorithm>
@@ -49,7 +53,7 @@ CellGrid3 cell_grid(const Grains3& grains, double side) {
     // A sparse specimen (a few grains far apart) must not make a grid of more cells than
     // about 8 per grain: the side grows until it does not.
     const Vec3 extent = hi - lo;
-    while ((extent / side).array().floor().prod() > 8.0 * n + 8.0)
+    while (((extent / side).array().floor() + 1.0).prod() > 8.0 * n + 8.0)
         side *= 2.0;
     CellGrid3 grid;
     grid.origin = lo;
@@ -76,6 +80,11 @@ void BroadPhase3::rebuild(Grains3& grains, int material_count, ContactCandidates
     candidates.grain_b.clear();
     candidates.pair_params.clear();
     if (n == 0) return;
+    for (int g = 0; g < n; ++g)
+        if (!grains.position[g].allFinite())
+            throw RunError(fmt::format("3D broad phase: grain {} has a non-finite position "
+                                       "(the time step is too long for its contacts or bonds?)",
+                                       g));
     double largest = 0.0;
     for (double r : grains.bound_radius)
         largest = std::max(largest, r);

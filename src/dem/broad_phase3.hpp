@@ -3,8 +3,8 @@
 // in every orientation) are closer than the skin, and for each the candidate features that can
 // touch (dem/polyhedron_contact.hpp, candidate_features; pairs with none are dropped). It is
 // rebuilt only when some grain's points may have moved by more than half the skin since the
-// last build (Grains3::travel: translation and rotation). Each grain looks at the 3×3×3 cells
-// around it: the cost is linear in the number of grains.
+// last build (Grains3::travel: its vertices' largest displacements, translation and rotation). Each
+// grain looks at the 3×3×3 cells around it: the cost is linear in the number of grains.
 #pragma once
 
 #include "dem/state3.hpp"

@@ -132,7 +132,8 @@ void feature_contact_kernel(const Grains3& g, ContactCandidates3& candidates,
 }
 
 /// Platen contacts: every core vertex closer to a platen than the grain's sweep radius r is a
-/// vertex–face pair (δ = r − d, normal the platen's, point on the platen surface), weighted
+/// vertex–face pair (δ = r − d, normal the platen's, point midway between the platen and the
+/// grain's surface, as for grain pairs), weighted
 /// per grain and platen like the grain pairs. Writes each grain's platen wrench and each
 /// platen's reaction (the sum of the forces on the grains, negated, in list order).
 template <class Law>
@@ -152,10 +153,11 @@ void platen_kernel3(const Grains3& g, std::vector<Platen3>& platens,
                 const int v0 = g.vertex_begin[i];
                 for (int v = v0; v < g.vertex_begin[i + 1]; ++v) {
                     const double d = platen.distance(g.world_vertex[v]);
-                    if (d < g.radius[i])
-                        s.features.push_back({FeaturePair::vertex_face, v - v0, 0,
-                                              g.world_vertex[v] - d * platen.normal, platen.normal,
-                                              g.radius[i] - d});
+                    if (d < g.radius[i]) // point midway between platen and sphero-surface
+                        s.features.push_back(
+                            {FeaturePair::vertex_face, v - v0, 0,
+                             g.world_vertex[v] - 0.5 * (d + g.radius[i]) * platen.normal,
+                             platen.normal, g.radius[i] - d});
                 }
                 if (s.features.empty()) continue;
                 const Params& params = platen.contact.get<Params>();

@@ -10,10 +10,10 @@
 // two edges whose closest points are interior to both and nearer than r_a + r_b are an
 // edge–edge pair. The normal n points from B toward A (the face normal, or
 // (c_a − c_b)/|c_a − c_b|) and the overlap is δ = r_a + r_b − d. A vertex inside the other core
-// gives no pair (the guard stops such a run). Before the search, a slab test along the line
-// between the two cores' vertex means skips the vertices and edges that cannot be within
-// r_a + r_b of the other core (exact: it drops no pair), and a pair separated along that line
-// by more than r_a + r_b is found apart at once.
+// gives no pair (World3 has no guard for it yet: the pair is lost silently). Before the search, a
+// slab test along the line between the two cores' vertex means skips the vertices and edges that
+// cannot be within r_a + r_b of the other core (exact: it drops no pair), and a pair separated
+// along that line by more than r_a + r_b is found apart at once.
 //
 // One contact per grain pair. Two convex sphero-polyhedra overlap in one convex patch, and the
 // feature pairs only sample it: a cube flat on a face touches by 4 vertex–face pairs when

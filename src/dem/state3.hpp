@@ -26,8 +26,8 @@ struct Grains3 {
     std::vector<Vec3> torque;                    ///< net torque about x, world frame (N m)
     std::vector<double> radius;                  ///< sweep radius r (m)
     std::vector<Mat3> rotation;                  ///< R(q) of this step (World3::update_geometry)
-    /// Bound on how far any point of the grain has moved since the broad phase's last build
-    /// (m): Σ |Δx| + θ ρ per step, θ the turn and ρ the bound radius.
+    /// Bound on how far any point of the grain's core has moved since the broad phase's last
+    /// build (m): the sum over steps of its vertices' largest displacement.
     std::vector<double> travel;
 
     // --- per-grain constants -----------------------------------------------------------------

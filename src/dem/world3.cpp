@@ -186,7 +186,8 @@ double World3::kinetic_energy() const {
 // ---------------------------------------------------------------------------------------------
 // One time step. Stages, in order:
 //   1. rotations, world vertices and face normals from positions and orientations
-//   2. broad phase (only when a mass centre has moved by more than half the Verlet skin)
+//   2. broad phase and feature lists (only when a grain's travel, the largest displacement of
+//   its core vertices since the last build, exceeds half the Verlet skin)
 //   3. contact forces (feature pairs, weighted), 4. bond forces (+ breakage test),
 //   5. platen forces, 6. breakage recorded as cracks (in the configuration the bonds saw),
 //   7. gather per grain in a fixed order, then in the same pass 8. local damping +
@@ -217,8 +218,16 @@ void World3::update_geometry() {
     for (int i = 0; i < n; ++i) {
         const Mat3 r = g.orientation[i].toRotationMatrix();
         g.rotation[i] = r;
-        for (int v = g.vertex_begin[i]; v < g.vertex_begin[i + 1]; ++v)
-            g.world_vertex[v] = g.position[i] + r * g.local_vertex[v];
+        // A rigid motion moves every point of the convex core by a convex combination of its
+        // vertices' displacements: the largest of those bounds them all (the grain's travel,
+        // whatever moved it: a step or an edit of its position or orientation).
+        double moved2 = 0.0;
+        for (int v = g.vertex_begin[i]; v < g.vertex_begin[i + 1]; ++v) {
+            const Vec3 w = g.position[i] + r * g.local_vertex[v];
+            moved2 = std::max(moved2, (w - g.world_vertex[v]).squaredNorm());
+            g.world_vertex[v] = w;
+        }
+        g.travel[i] += std::sqrt(moved2);
         for (int f = g.face_begin[i]; f < g.face_begin[i + 1]; ++f)
             g.world_face_normal[f] = r * g.local_face_normal[f];
     }
@@ -270,16 +279,10 @@ void World3::gather_and_integrate() {
         g.force[i] = sum.force;
         g.torque[i] = sum.torque;
         const std::uint8_t mask = g.dof_mask[i];
-        const Vec3 x0 = g.position[i];
-        const Eigen::Quaterniond q0 = g.orientation[i];
         advance_translation<Space3>(g.position[i], g.velocity[i], sum.force, g.mass[i],
                                     g.prescribed_velocity[i], mask, dt, eta);
         advance_rotation(Space3{}, g.orientation[i], g.angular_velocity[i], sum.torque,
                          g.moments[i], g.prescribed_angular_velocity[i], mask, dt, eta);
-        // how far a point of the grain may have moved: |Δx| + θ ρ, θ the angle of q q0⁻¹
-        const Eigen::Quaterniond turn = g.orientation[i] * q0.conjugate();
-        const double angle = 2.0 * std::atan2(turn.vec().norm(), std::abs(turn.w()));
-        g.travel[i] += (g.position[i] - x0).norm() + angle * g.bound_radius[i];
     }
 }
 

@@ -54,10 +54,15 @@ void write_grains3_vtu(const std::string& path, const dem::World3& world) {
     const int n = g.size();
     Cells3 cells;
     cells.type = kVtkPolyhedron;
+    std::vector<Vec3> points; // the cores where the grains are now (world_vertex is the step's)
+    points.reserve(g.local_vertex.size());
     for (int i = 0; i < n; ++i) {
         const int v0 = g.vertex_begin[i];
-        for (int v = v0; v < g.vertex_begin[i + 1]; ++v)
+        const Mat3 r = g.orientation[i].toRotationMatrix();
+        for (int v = v0; v < g.vertex_begin[i + 1]; ++v) {
             cells.connectivity.push_back(v);
+            points.push_back(g.position[i] + r * g.local_vertex[v]);
+        }
         cells.offsets.push_back(static_cast<std::int64_t>(cells.connectivity.size()));
         cells.faces.push_back(g.face_begin[i + 1] - g.face_begin[i]);
         for (int f = g.face_begin[i]; f < g.face_begin[i + 1]; ++f) {
@@ -88,8 +93,8 @@ void write_grains3_vtu(const std::string& path, const dem::World3& world) {
         names.push_back(m.name);
     const std::string field =
         "<FieldData>\n" + a.field_strings("material_names", names) + "</FieldData>\n";
-    write_file_atomic(path, grid3(a, field, g.world_vertex, cells,
-                                  "Scalars=\"material\" Vectors=\"velocity\"", data));
+    write_file_atomic(
+        path, grid3(a, field, points, cells, "Scalars=\"material\" Vectors=\"velocity\"", data));
 }
 
 void write_cracks3_vtu(const std::string& path, const dem::World3& world) {

@@ -346,8 +346,9 @@ Eigen::Quaterniond random_turn(SplitMix64& random, double angle) {
 } // namespace
 
 // The feature-level Verlet list (candidate_features) against the full search: after moving
-// one core by a translation and a turn that move none of its points farther than the skin,
-// the candidates give exactly the pairs of the full search (same kinds, features, overlaps).
+// both cores by translations and turns that move their points by up to 0.96 skin between
+// them, the candidates give exactly the pairs of the full search (same kinds, features,
+// overlaps).
 TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
     SplitMix64 random{11};
     const double size = 1e-3, r = 5e-5, skin = 2.5e-5;
@@ -355,7 +356,8 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
     for (int trial = 0; trial < 300; ++trial) {
         const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
         OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
-        a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
+        const Eigen::Quaterniond qa = random_turn(random, 3.0 * random.uniform());
+        a.place(qa, Vec3::Zero());
         // b placed along a random direction, about touching a
         const Vec3 dir = random_direction(random);
         const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
@@ -371,12 +373,18 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
         candidate_features(a.view(), b.view(), skin, c);
         const CandidateRange range{0, static_cast<int>(c.queries.size()), 0,
                                    static_cast<int>(c.edge_pairs.size())};
-        // move b: |Δx| = 0.2 skin, a turn of at most 0.2 skin / ρ about its centre
-        double rho = 0.0;
-        for (const Vec3& v : b.local)
-            rho = std::max(rho, v.norm());
-        const Vec3 shift = 0.2 * skin * random_direction(random);
-        b.place(random_turn(random, 0.2 * skin / rho) * qb, xb + shift);
+        // Move both: each by a translation of 0.24 skin and a turn that moves none of its
+        // points more than 0.24 skin (ρ its farthest vertex): together up to 0.96 skin, inside
+        // what the world allows (each grain's travel below half the skin).
+        const auto farthest = [](const OwnedCore& core) {
+            double rho = 0.0;
+            for (const Vec3& v : core.local)
+                rho = std::max(rho, v.norm());
+            return rho;
+        };
+        const double turn_a = 0.24 * skin / farthest(a), turn_b = 0.24 * skin / farthest(b);
+        a.place(random_turn(random, turn_a) * qa, 0.24 * skin * random_direction(random));
+        b.place(random_turn(random, turn_b) * qb, xb + 0.24 * skin * random_direction(random));
         const std::vector<FeatureContact> full = contacts(a, b);
         std::vector<FeatureContact> listed;
         touching_features(a.view(), b.view(), c, range, listed);

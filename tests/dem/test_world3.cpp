@@ -169,10 +169,10 @@ TEST(World3, TensionBreaksOneLayerOfBondsIntoTensileCracks) {
     const auto& cracks = w.cracks();
     EXPECT_EQ(cracks.size(), 4u) << "one layer of the column's four vertical bonds";
     for (const Crack3& c : cracks) {
+        EXPECT_NEAR(c.position.z(), cracks[0].position.z(), 1e-9) << "all in one layer";
         EXPECT_EQ(c.mode, CrackMode::tensile);
         EXPECT_NEAR(std::abs(c.normal.z()), 1.0, 1e-6);
         EXPECT_NEAR(c.area, kSide * kSide, 1e-12);
-        // the opening when it broke: ε_th L0 = 0.01 × 2r
     }
 }
 
@@ -202,6 +202,9 @@ TEST(World3, OneAndTwoThreadsGiveTheSameBits) {
     const World3 one = run(1), two = run(2);
     omp_set_num_threads(omp_get_num_procs());
     ASSERT_GT(one.cracks().size(), 0u);
+    ASSERT_GT(one.broad_phase_rebuilds(), 1) << "the lists were rebuilt while running";
+    EXPECT_EQ(one.broad_phase_rebuilds(), two.broad_phase_rebuilds());
+    EXPECT_TRUE(one.contacts().key == two.contacts().key);
     ASSERT_EQ(one.cracks().size(), two.cracks().size());
     for (int i = 0; i < one.grains().size(); ++i) {
         EXPECT_EQ(std::memcmp(one.grains().position[i].data(), two.grains().position[i].data(),

@@ -7,6 +7,7 @@
 #include "specimen/square_grid.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cstdint>
@@ -72,7 +73,8 @@ TEST(Vtu3, PolyhedronCellsAreClosedOutwardAndCracksArePolygons) {
     w.step(); // world vertices of the turned grain; the bond breaks: a crack
     ASSERT_EQ(w.cracks().size(), 1u);
 
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "thermodem_vtu3";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("thermodem_vtu3_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     io::write_grains3_vtu((dir / "grains.vtu").string(), w);
     io::write_cracks3_vtu((dir / "cracks.vtu").string(), w);
