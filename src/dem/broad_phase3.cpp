@@ -14,6 +14,21 @@
 
 namespace thermodem::dem {
 
+void BroadPhase3::save(StateSink& sink) const {
+    sink.put("broad_phase3/skin", std::vector<double>{skin_});
+    sink.put("broad_phase3/counters", std::vector<std::int64_t>{rebuilds_, built_ ? 1 : 0});
+}
+
+void BroadPhase3::restore(StateSource& source) {
+    const std::vector<double> skin = source.doubles("broad_phase3/skin", 1);
+    const std::vector<std::int64_t> counters = source.integers("broad_phase3/counters", 2);
+    if (skin.size() != 1 || counters.size() != 2 || !(skin[0] > 0.0) || !std::isfinite(skin[0]))
+        throw InputError("3D broad phase: the saved state has no valid skin and counters");
+    skin_ = skin[0];
+    rebuilds_ = static_cast<int>(counters[0]);
+    built_ = counters[1] != 0;
+}
+
 bool BroadPhase3::needs_rebuild(const Grains3& grains) const {
     if (!built_) return true;
     const int n = grains.size();

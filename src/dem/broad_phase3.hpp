@@ -7,6 +7,7 @@
 // grain looks at the 3×3×3 cells around it: the cost is linear in the number of grains.
 #pragma once
 
+#include "common/state_io.hpp"
 #include "dem/state3.hpp"
 
 #include <vector>
@@ -26,6 +27,12 @@ class BroadPhase3 {
     /// Lists every pair a < b within reach that has candidate features, sorted by (a, b), with
     /// its material pair a·n + b (n materials); sets every grain's travel to 0.
     void rebuild(Grains3& grains, int material_count, ContactCandidates3& candidates);
+
+    /// Its skin, rebuild count and whether it has built (checkpoints: with the grains' travels
+    /// they decide the next rebuild; the candidate lists it built are saved by World3::save).
+    void save(StateSink& sink) const;
+    /// Throws InputError for a saved skin that is not a positive finite number.
+    void restore(StateSource& source);
 
   private:
     void list_features(const Grains3& grains, ContactCandidates3& candidates) const;

@@ -6,8 +6,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
 
 namespace thermodem::dem {
 
@@ -236,6 +239,10 @@ void World3::update_geometry() {
 void World3::rebuild_candidates_if_needed() {
     if (!broad_phase_.needs_rebuild(grains_)) return;
     broad_phase_.rebuild(grains_, static_cast<int>(materials_.size()), candidates_);
+    build_contact_gather_list();
+}
+
+void World3::build_contact_gather_list() {
     contact_gather_.build(grains_.size(), [&](auto&& put) {
         for (int c = 0; c < candidates_.size(); ++c) {
             put(candidates_.grain_a[c], 2 * c);
@@ -308,6 +315,408 @@ void World3::record_breakage() {
                            bonds_.tensile[b] ? CrackMode::tensile : CrackMode::shear, ia, ib, b});
     }
     if (any) build_bond_gather_list();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checkpoints. What a step carries to the next: the grains' motion (position, velocity,
+// orientation, angular velocity), their sweep and bounding radii, the prescribed degrees of
+// freedom, the world vertices and travels (the next step's travel is measured from them, and
+// the travels decide the next rebuild), the broad phase (skin, rebuild count, built) with its
+// candidate pairs and their feature lists, the contacts and platen contacts with their springs
+// (found again by key), the bonds' broken flags, the platens (point, velocity), the cracks, the
+// counters, the clock and the time step. Saved too, so that a restored world reads as the saved
+// one did before its next step: the last step's results (grain forces and torques, rotations,
+// bond points/forces/criteria/modes/wrenches, candidate wrenches, contact points and forces, platen
+// reactions). Not saved: what the next step rebuilds before reading it (world face normals,
+// recomputed from the rotations; the gather lists, from the candidates and bonds; the contact
+// lists of the step before, the platen wrenches, just-broken flags and scratch lists, which
+// the next step overwrites unread) and the set-up (specimen, materials, config, platens'
+// geometry and laws), which the restoring world must share.
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+/// Fixed-size Eigen values (Vec3, Mat3: column-major) as consecutive doubles.
+template <class T> std::vector<double> pack(const std::vector<T>& v) {
+    constexpr int w = T::SizeAtCompileTime;
+    std::vector<double> out;
+    out.reserve(w * v.size());
+    for (const T& x : v)
+        out.insert(out.end(), x.data(), x.data() + w);
+    return out;
+}
+template <class T> std::vector<T> unpack(const std::vector<double>& d) {
+    constexpr int w = T::SizeAtCompileTime;
+    std::vector<T> out(d.size() / w);
+    for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = Eigen::Map<const T>(d.data() + w * i);
+    return out;
+}
+std::vector<double> pack(const std::vector<std::array<Vec3, 4>>& v) {
+    std::vector<double> out;
+    out.reserve(12 * v.size());
+    for (const std::array<Vec3, 4>& a : v)
+        for (const Vec3& x : a)
+            out.insert(out.end(), x.data(), x.data() + 3);
+    return out;
+}
+std::vector<std::array<Vec3, 4>> unpack_quads(const std::vector<double>& d) {
+    std::vector<std::array<Vec3, 4>> out(d.size() / 12);
+    for (std::size_t i = 0; i < out.size(); ++i)
+        for (int q = 0; q < 4; ++q)
+            out[i][q] = Eigen::Map<const Vec3>(d.data() + 12 * i + 3 * q);
+    return out;
+}
+std::vector<double> pack(const std::vector<Eigen::Quaterniond>& v) { // (w, x, y, z)
+    std::vector<double> out;
+    out.reserve(4 * v.size());
+    for (const Eigen::Quaterniond& q : v)
+        out.insert(out.end(), {q.w(), q.x(), q.y(), q.z()});
+    return out;
+}
+std::vector<Eigen::Quaterniond> unpack_quaternions(const std::vector<double>& d) {
+    std::vector<Eigen::Quaterniond> out;
+    out.reserve(d.size() / 4);
+    for (std::size_t i = 0; i + 3 < d.size(); i += 4)
+        out.emplace_back(d[i], d[i + 1], d[i + 2], d[i + 3]);
+    return out;
+}
+std::vector<double> pack(const std::vector<Wrench3>& v) { // force, torque
+    std::vector<double> out;
+    out.reserve(6 * v.size());
+    for (const Wrench3& w : v)
+        out.insert(out.end(), {w.force.x(), w.force.y(), w.force.z(), w.torque.x(), w.torque.y(),
+                               w.torque.z()});
+    return out;
+}
+std::vector<Wrench3> unpack_wrenches(const std::vector<double>& d) {
+    std::vector<Wrench3> out(d.size() / 6);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].force = Eigen::Map<const Vec3>(d.data() + 6 * i);
+        out[i].torque = Eigen::Map<const Vec3>(d.data() + 6 * i + 3);
+    }
+    return out;
+}
+
+void save_contacts(StateSink& sink, const std::string& prefix, const FeatureContacts3& c) {
+    std::vector<std::int64_t> key;
+    key.reserve(5 * c.key.size());
+    for (const FeatureContacts3::Key& k : c.key)
+        key.insert(key.end(), {k.grain_a, k.grain_b, static_cast<std::int64_t>(k.kind), k.feature_a,
+                               k.feature_b});
+    sink.put(prefix + "/key", key);
+    sink.put(prefix + "/spring", pack(c.spring));
+    sink.put(prefix + "/point", pack(c.point));
+    sink.put(prefix + "/force", pack(c.force));
+}
+
+/// Reads through a StateSource and checks every length itself (whatever the source checks).
+class StateReader {
+  public:
+    explicit StateReader(StateSource& source) : source_(source) {}
+
+    std::vector<double> reals(const std::string& name, long expected = -1, long multiple = 1) {
+        std::vector<double> v = source_.doubles(name, expected);
+        check(name, static_cast<long>(v.size()), expected, multiple);
+        return v;
+    }
+    std::vector<std::int64_t> integers(const std::string& name, long expected = -1,
+                                       long multiple = 1) {
+        std::vector<std::int64_t> v = source_.integers(name, expected);
+        check(name, static_cast<long>(v.size()), expected, multiple);
+        return v;
+    }
+    /// `count` values of a fixed-size Eigen type.
+    template <class T> std::vector<T> eigen(const std::string& name, long count) {
+        return unpack<T>(reals(name, count * T::SizeAtCompileTime));
+    }
+
+  private:
+    static void check(const std::string& name, long size, long expected, long multiple) {
+        if (expected >= 0 && size != expected)
+            throw InputError(fmt::format("3D world state: '{}' has {} values, this world needs "
+                                         "{} (saved from another specimen?)",
+                                         name, size, expected));
+        if (size % multiple != 0)
+            throw InputError(fmt::format("3D world state: '{}' has {} values, not a multiple "
+                                         "of {}",
+                                         name, size, multiple));
+    }
+    StateSource& source_;
+};
+
+[[noreturn]] void inconsistent(const std::string& what) {
+    throw InputError(fmt::format("3D world state: {} (a damaged or foreign checkpoint)", what));
+}
+
+FeatureContacts3 read_contacts(StateReader& in, const std::string& prefix, int grains, int others) {
+    const std::vector<std::int64_t> key = in.integers(prefix + "/key", -1, 5);
+    const long n = static_cast<long>(key.size() / 5);
+    FeatureContacts3 c;
+    for (long k = 0; k < n; ++k) {
+        const std::int64_t* e = key.data() + 5 * k;
+        if (e[0] < 0 || e[0] >= grains || e[1] < 0 || e[1] >= others || e[2] < 0 ||
+            e[2] > static_cast<std::int64_t>(FeaturePair::vertex_vertex))
+            inconsistent(
+                fmt::format("'{}/key' {} names no grain, platen or feature pair", prefix, k));
+        c.key.push_back({static_cast<int>(e[0]), static_cast<int>(e[1]),
+                         static_cast<FeaturePair>(e[2]), static_cast<int>(e[3]),
+                         static_cast<int>(e[4])});
+    }
+    c.spring = in.eigen<Vec3>(prefix + "/spring", n);
+    c.point = in.eigen<Vec3>(prefix + "/point", n);
+    c.force = in.eigen<Vec3>(prefix + "/force", n);
+    return c;
+}
+
+} // namespace
+
+void World3::save(StateSink& sink) const {
+    const Grains3& g = grains_;
+    sink.put("world3/sizes",
+             std::vector<std::int64_t>{g.size(), static_cast<std::int64_t>(g.local_vertex.size()),
+                                       static_cast<std::int64_t>(g.local_face_normal.size()),
+                                       static_cast<std::int64_t>(g.edge.size()), bonds_.size(),
+                                       static_cast<std::int64_t>(bonds_.face_point.size()),
+                                       static_cast<std::int64_t>(platens_.size())});
+    // checked on restore: the same specimen and materials
+    sink.put("grains3/material", widen(g.material));
+    sink.put("grains3/mass", g.mass);
+    sink.put("grains3/position", pack(g.position));
+    sink.put("grains3/velocity", pack(g.velocity));
+    sink.put("grains3/orientation", pack(g.orientation));
+    sink.put("grains3/angular_velocity", pack(g.angular_velocity));
+    sink.put("grains3/force", pack(g.force));
+    sink.put("grains3/torque", pack(g.torque));
+    sink.put("grains3/radius", g.radius);
+    sink.put("grains3/bound_radius", g.bound_radius);
+    sink.put("grains3/rotation", pack(g.rotation));
+    sink.put("grains3/travel", g.travel);
+    sink.put("grains3/world_vertex", pack(g.world_vertex));
+    sink.put("grains3/dof_mask", widen(g.dof_mask));
+    sink.put("grains3/prescribed_velocity", pack(g.prescribed_velocity));
+    sink.put("grains3/prescribed_angular_velocity", pack(g.prescribed_angular_velocity));
+
+    sink.put("bonds3/broken", widen(bonds_.broken));
+    sink.put("bonds3/tensile", widen(bonds_.tensile));
+    sink.put("bonds3/criterion", bonds_.criterion);
+    sink.put("bonds3/point", pack(bonds_.point));
+    sink.put("bonds3/force", pack(bonds_.force));
+    sink.put("bonds3/wrench", pack(bonds_.wrench));
+
+    const ContactCandidates3& c = candidates_;
+    std::vector<std::int64_t> pairs, queries, edge_pairs;
+    for (int k = 0; k < c.size(); ++k) {
+        const CandidateRange& r = c.range[k];
+        pairs.insert(pairs.end(), {c.grain_a[k], c.grain_b[k], c.pair_params[k], r.query_begin,
+                                   r.query_end, r.edge_begin, r.edge_end});
+    }
+    for (const FeatureCandidates3::Query& q : c.features.queries)
+        queries.insert(queries.end(),
+                       {q.vertex, q.of_a ? 1 : 0, q.begin, q.faces, q.edges, q.vertices});
+    for (const std::array<int, 2>& e : c.features.edge_pairs)
+        edge_pairs.insert(edge_pairs.end(), {e[0], e[1]});
+    sink.put("candidates3/pairs", pairs);
+    sink.put("candidates3/queries", queries);
+    sink.put("candidates3/ids", widen(c.features.ids));
+    sink.put("candidates3/edge_pairs", edge_pairs);
+    sink.put("candidates3/wrench", pack(c.wrench));
+
+    save_contacts(sink, "contacts3", contacts_);
+    save_contacts(sink, "platen_contacts3", platen_contacts_);
+    std::vector<Vec3> platen_point, platen_velocity, platen_reaction;
+    for (const Platen3& p : platens_) {
+        platen_point.push_back(p.point);
+        platen_velocity.push_back(p.velocity);
+        platen_reaction.push_back(p.reaction);
+    }
+    sink.put("platens3/point", pack(platen_point));
+    sink.put("platens3/velocity", pack(platen_velocity));
+    sink.put("platens3/reaction", pack(platen_reaction));
+
+    std::vector<std::int64_t> crack_int, polygon_begin{0};
+    std::vector<double> crack_real;
+    std::vector<Vec3> polygon;
+    for (const Crack3& k : cracks_) {
+        crack_int.insert(crack_int.end(),
+                         {k.step, static_cast<std::int64_t>(k.mode), k.grain_a, k.grain_b, k.bond});
+        crack_real.insert(crack_real.end(), {k.time, k.position.x(), k.position.y(), k.position.z(),
+                                             k.normal.x(), k.normal.y(), k.normal.z(), k.area});
+        polygon.insert(polygon.end(), k.polygon.begin(), k.polygon.end());
+        polygon_begin.push_back(static_cast<std::int64_t>(polygon.size()));
+    }
+    sink.put("cracks3/integers", crack_int);
+    sink.put("cracks3/reals", crack_real);
+    sink.put("cracks3/polygon_begin", polygon_begin);
+    sink.put("cracks3/polygon", pack(polygon));
+
+    broad_phase_.save(sink);
+    sink.put("world3/counters", std::vector<std::int64_t>{step_, bonds_intact_});
+    sink.put("world3/time", std::vector<double>{time_, config_.time_step});
+}
+
+void World3::restore(StateSource& source) {
+    StateReader in(source);
+    const Grains3& here = grains_;
+    const long n = here.size();
+    const std::vector<std::int64_t> sizes = in.integers("world3/sizes", 7);
+    const std::array<std::int64_t, 7> expected{
+        n,
+        static_cast<std::int64_t>(here.local_vertex.size()),
+        static_cast<std::int64_t>(here.local_face_normal.size()),
+        static_cast<std::int64_t>(here.edge.size()),
+        bonds_.size(),
+        static_cast<std::int64_t>(bonds_.face_point.size()),
+        static_cast<std::int64_t>(platens_.size())};
+    const char* const what[7] = {"grains", "core vertices",      "core faces", "core edges",
+                                 "bonds",  "bonded-face points", "platens"};
+    for (int k = 0; k < 7; ++k)
+        if (sizes[k] != expected[k])
+            throw InputError(fmt::format("3D world state: it has {} {}, this world has {}: it "
+                                         "was saved from another specimen (or set-up)",
+                                         sizes[k], what[k], expected[k]));
+    const std::vector<std::int64_t> material = in.integers("grains3/material", n);
+    const std::vector<double> mass = in.reals("grains3/mass", n);
+    for (long i = 0; i < n; ++i) {
+        if (material[i] != here.material[i])
+            throw InputError(fmt::format("3D world state: grain {} is of material {} there and "
+                                         "{} here (another specimen or material assignment)",
+                                         i, material[i], here.material[i]));
+        if (mass[i] != here.mass[i])
+            throw InputError(fmt::format("3D world state: grain {} has mass {} there and {} here "
+                                         "(another specimen or density)",
+                                         i, mass[i], here.mass[i]));
+    }
+
+    // Everything is read and checked into copies first: a throw leaves this world as it was.
+    Grains3 g = grains_;
+    const long nv = static_cast<long>(g.local_vertex.size());
+    g.position = in.eigen<Vec3>("grains3/position", n);
+    g.velocity = in.eigen<Vec3>("grains3/velocity", n);
+    g.orientation = unpack_quaternions(in.reals("grains3/orientation", 4 * n));
+    g.angular_velocity = in.eigen<Vec3>("grains3/angular_velocity", n);
+    g.force = in.eigen<Vec3>("grains3/force", n);
+    g.torque = in.eigen<Vec3>("grains3/torque", n);
+    g.radius = in.reals("grains3/radius", n);
+    g.bound_radius = in.reals("grains3/bound_radius", n);
+    g.rotation = in.eigen<Mat3>("grains3/rotation", n);
+    g.travel = in.reals("grains3/travel", n);
+    g.world_vertex = in.eigen<Vec3>("grains3/world_vertex", nv);
+    g.dof_mask = narrow<std::uint8_t>(in.integers("grains3/dof_mask", n));
+    g.prescribed_velocity = in.eigen<Vec3>("grains3/prescribed_velocity", n);
+    g.prescribed_angular_velocity = in.eigen<Vec3>("grains3/prescribed_angular_velocity", n);
+    for (int i = 0; i < g.size(); ++i)
+        for (int f = g.face_begin[i]; f < g.face_begin[i + 1]; ++f)
+            g.world_face_normal[f] = g.rotation[i] * g.local_face_normal[f];
+
+    Bonds3 b = bonds_;
+    const long nb = b.size();
+    b.broken = narrow<std::uint8_t>(in.integers("bonds3/broken", nb));
+    b.tensile = narrow<std::uint8_t>(in.integers("bonds3/tensile", nb));
+    b.criterion = in.reals("bonds3/criterion", nb);
+    b.point = unpack_quads(in.reals("bonds3/point", 12 * nb));
+    b.force = unpack_quads(in.reals("bonds3/force", 12 * nb));
+    b.wrench = unpack_wrenches(in.reals("bonds3/wrench", 12 * nb));
+
+    ContactCandidates3 c;
+    const std::vector<std::int64_t> pairs = in.integers("candidates3/pairs", -1, 7);
+    const std::vector<std::int64_t> queries = in.integers("candidates3/queries", -1, 6);
+    c.features.ids = narrow<int>(in.integers("candidates3/ids"));
+    const std::vector<std::int64_t> edge_pairs = in.integers("candidates3/edge_pairs", -1, 2);
+    const long nq = static_cast<long>(queries.size() / 6);
+    const long ne = static_cast<long>(edge_pairs.size() / 2);
+    const long nids = static_cast<long>(c.features.ids.size());
+    for (long k = 0; k < nq; ++k) {
+        const std::int64_t* e = queries.data() + 6 * k;
+        if (e[2] < 0 || e[3] < 0 || e[4] < 0 || e[5] < 0 || e[2] + e[3] + e[4] + e[5] > nids)
+            inconsistent(fmt::format("candidate query {} reaches past the feature ids", k));
+        c.features.queries.push_back({static_cast<int>(e[0]), e[1] != 0, static_cast<int>(e[2]),
+                                      static_cast<int>(e[3]), static_cast<int>(e[4]),
+                                      static_cast<int>(e[5])});
+    }
+    for (long k = 0; k < ne; ++k)
+        c.features.edge_pairs.push_back(
+            {static_cast<int>(edge_pairs[2 * k]), static_cast<int>(edge_pairs[2 * k + 1])});
+    for (std::size_t k = 0; k < pairs.size(); k += 7) {
+        const std::int64_t* e = pairs.data() + k;
+        if (e[0] < 0 || e[0] >= e[1] || e[1] >= n || e[3] < 0 || e[3] > e[4] || e[4] > nq ||
+            e[5] < 0 || e[5] > e[6] || e[6] > ne)
+            inconsistent(fmt::format("candidate pair {} is out of range", k / 7));
+        c.grain_a.push_back(static_cast<int>(e[0]));
+        c.grain_b.push_back(static_cast<int>(e[1]));
+        c.pair_params.push_back(static_cast<int>(e[2]));
+        c.range.push_back({static_cast<int>(e[3]), static_cast<int>(e[4]), static_cast<int>(e[5]),
+                           static_cast<int>(e[6])});
+    }
+    c.wrench = unpack_wrenches(in.reals("candidates3/wrench", 12L * c.size()));
+
+    const int np = static_cast<int>(platens_.size());
+    FeatureContacts3 contacts =
+        read_contacts(in, "contacts3", static_cast<int>(n), static_cast<int>(n));
+    FeatureContacts3 platen_contacts =
+        read_contacts(in, "platen_contacts3", static_cast<int>(n), np);
+    const std::vector<Vec3> platen_point = in.eigen<Vec3>("platens3/point", np);
+    const std::vector<Vec3> platen_velocity = in.eigen<Vec3>("platens3/velocity", np);
+    const std::vector<Vec3> platen_reaction = in.eigen<Vec3>("platens3/reaction", np);
+
+    const std::vector<std::int64_t> ci = in.integers("cracks3/integers", -1, 5);
+    const long nk = static_cast<long>(ci.size() / 5);
+    const std::vector<double> cr = in.reals("cracks3/reals", 8 * nk);
+    const std::vector<std::int64_t> polygon_begin = in.integers("cracks3/polygon_begin", nk + 1);
+    if (polygon_begin.front() != 0 || polygon_begin.back() < 0)
+        inconsistent("its crack polygons do not start at 0");
+    const std::vector<double> polygon = in.reals("cracks3/polygon", 3 * polygon_begin.back());
+    std::vector<Crack3> cracks;
+    for (long k = 0; k < nk; ++k) {
+        const std::int64_t* e = ci.data() + 5 * k;
+        const double* r = cr.data() + 8 * k;
+        if (e[1] < 0 || e[1] > 1 || e[2] < 0 || e[2] >= n || e[3] < 0 || e[3] >= n || e[4] < 0 ||
+            e[4] >= nb || polygon_begin[k] < 0 || polygon_begin[k] > polygon_begin[k + 1])
+            inconsistent(fmt::format("crack {} is out of range", k));
+        Crack3 crack{e[0],
+                     r[0],
+                     Vec3(r[1], r[2], r[3]),
+                     Vec3(r[4], r[5], r[6]),
+                     r[7],
+                     {},
+                     static_cast<CrackMode>(e[1]),
+                     static_cast<int>(e[2]),
+                     static_cast<int>(e[3]),
+                     static_cast<int>(e[4])};
+        for (std::int64_t p = polygon_begin[k]; p < polygon_begin[k + 1]; ++p)
+            crack.polygon.emplace_back(polygon[3 * p], polygon[3 * p + 1], polygon[3 * p + 2]);
+        cracks.push_back(std::move(crack));
+    }
+
+    BroadPhase3 broad_phase = broad_phase_;
+    broad_phase.restore(source);
+    const std::vector<std::int64_t> counters = in.integers("world3/counters", 2);
+    const std::vector<double> time = in.reals("world3/time", 2);
+    if (counters[1] != std::count(b.broken.begin(), b.broken.end(), 0))
+        inconsistent("its count of intact bonds is not that of its broken flags");
+
+    // --- commit ---------------------------------------------------------------------------
+    grains_ = std::move(g);
+    bonds_ = std::move(b);
+    candidates_ = std::move(c);
+    contacts_ = std::move(contacts);
+    platen_contacts_ = std::move(platen_contacts);
+    previous_contacts_.clear();
+    previous_platen_contacts_.clear();
+    for (int p = 0; p < np; ++p) {
+        platens_[p].point = platen_point[p];
+        platens_[p].velocity = platen_velocity[p];
+        platens_[p].reaction = platen_reaction[p];
+    }
+    cracks_ = std::move(cracks);
+    broad_phase_ = broad_phase;
+    config_.verlet_skin = broad_phase_.skin(); // the skin the saved feature lists were built for
+    step_ = counters[0];
+    bonds_intact_ = static_cast<int>(counters[1]);
+    time_ = time[0];
+    config_.time_step = time[1];
+    std::fill(just_broken_.begin(), just_broken_.end(), 0);
+    build_contact_gather_list();
+    build_bond_gather_list();
 }
 
 } // namespace thermodem::dem

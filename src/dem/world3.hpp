@@ -1,8 +1,10 @@
 // The 3D DEM world: bonded sphero-polyhedra, their candidate contacts, platens, and the step
 // that advances them (World3::step, the same stages as the 2D World::step). The laws are those
 // of the 2D engine (dem/laws/, through the same table), the motion that of dem/rigid_motion.hpp.
+// Its state saves and restores through StateSink/StateSource (io/checkpoint.hpp: HDF5 files).
 #pragma once
 
+#include "common/state_io.hpp"
 #include "dem/broad_phase3.hpp"
 #include "dem/index_csr.hpp"
 #include "dem/kernels3.hpp"
@@ -84,11 +86,26 @@ class World3 {
     /// Translational plus rotational kinetic energy (J).
     double kinetic_energy() const;
 
+    // --- checkpoints ------------------------------------------------------------------------
+    /// Everything the next steps read, and the last step's results the accessors show: a world
+    /// built from the same specimen, materials and config (platens added, in the same order)
+    /// that restores this state steps on bitwise as this one does. Names "grains3/...",
+    /// "bonds3/...", "candidates3/...", "contacts3/...", "platens3/...", "cracks3/...",
+    /// "broad_phase3/...", "world3/..."; quaternions as (w, x, y, z).
+    void save(StateSink& sink) const;
+    /// Restores a state saved by save(). Throws InputError, leaving this world as it was, for
+    /// a state of another specimen (grain, vertex, face, edge, bond or platen counts, grain
+    /// materials or masses that differ) or inconsistent lists; the source's own errors (a
+    /// missing name, a length mismatch) pass through. The saved Verlet skin replaces the
+    /// config's (the saved feature lists were built for it), as the saved time step does.
+    void restore(StateSource& source);
+
   private:
     void add_grains(const specimen::Specimen3& spec, const std::vector<int>& grain_material);
     void add_bonds(const specimen::Specimen3& spec);
     void update_geometry();
     void rebuild_candidates_if_needed();
+    void build_contact_gather_list();
     void build_bond_gather_list();
     void gather_and_integrate();
     void record_breakage();

@@ -1,6 +1,7 @@
 #include "io/checkpoint.hpp"
 
 #include "common/errors.hpp"
+#include "dem/world3.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -67,6 +68,13 @@ class Hdf5Source : public StateSource {
     }
     std::vector<std::int64_t> integers(const std::string& name, long expected) override {
         return read<std::int64_t>(name, H5T_NATIVE_INT64, expected);
+    }
+    /// Whether the file holds `name` (a path of groups and a dataset).
+    bool has(const std::string& name) const {
+        for (std::size_t end = name.find('/');; end = name.find('/', end + 1)) {
+            if (H5Lexists(file_, name.substr(0, end).c_str(), H5P_DEFAULT) <= 0) return false;
+            if (end == std::string::npos) return true;
+        }
     }
 
   private:
@@ -183,18 +191,24 @@ const std::vector<double>& RunLoopState::series_of(const std::string& name) cons
     return named(series, name, "series");
 }
 
-void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
-                      const ExtraSave& extra) {
+namespace {
+
+/// The file of either world: `save_world` writes the world's state, `dimension` 3 marks a 3D
+/// world (a 2D file is written as before 3D worlds had checkpoints: without the mark).
+void write_file(const std::string& path, int dimension,
+                const std::function<void(StateSink&)>& save_world, const RunLoopState& run,
+                const ExtraSave& extra) {
     const QuietHdf5 quiet;
     const std::string partial = path + ".partial";
     const hid_t file = H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file < 0) throw RunError(fmt::format("{}: cannot create the checkpoint", partial));
     try {
         Hdf5Sink sink(file);
-        world.save(sink);
+        save_world(sink);
         sink.put("run/header", std::vector<std::int64_t>{
                                    kFormatVersion, static_cast<std::int64_t>(run.scenario_digest),
                                    run.history_bytes, run.vtk_index, run.curve_peak});
+        if (dimension != 2) sink.put("run/dimension", std::vector<std::int64_t>{dimension});
         std::vector<double> pvd_time;
         std::vector<std::int64_t> pvd_part;
         std::string names;
@@ -232,6 +246,20 @@ void write_checkpoint(const std::string& path, const dem::World& world, const Ru
     std::filesystem::rename(partial, path);
 }
 
+} // namespace
+
+void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
+                      const ExtraSave& extra) {
+    write_file(
+        path, 2, [&](StateSink& sink) { world.save(sink); }, run, extra);
+}
+
+void write_checkpoint(const std::string& path, const dem::World3& world, const RunLoopState& run,
+                      const ExtraSave& extra) {
+    write_file(
+        path, 3, [&](StateSink& sink) { world.save(sink); }, run, extra);
+}
+
 namespace {
 
 /// An open checkpoint file, closed when it goes out of scope.
@@ -254,13 +282,30 @@ class CheckpointFile {
     hid_t file_;
 };
 
-/// The header, after checking its format and that it belongs to this scenario file.
-std::vector<std::int64_t> checked_header(StateSource& source, const std::string& path,
-                                         std::uint64_t expected_digest) {
+/// The dimension of the world a checkpoint holds: run/dimension, 2 in a file without it.
+std::int64_t saved_dimension(Hdf5Source& source) {
+    return source.has("run/dimension") ? source.integers("run/dimension", 1)[0] : 2;
+}
+
+/// InputError naming the file unless it holds a world of this dimension.
+void check_dimension(Hdf5Source& source, const std::string& path, int dimension) {
+    const std::int64_t saved = saved_dimension(source);
+    if (saved != dimension)
+        throw InputError(fmt::format("{}: the checkpoint holds a {}D world (dimension {}), this "
+                                     "run's world is {}D: a checkpoint restores only a world of "
+                                     "its own dimension",
+                                     path, saved, saved, dimension));
+}
+
+/// The header, after checking its format, the world's dimension and that it belongs to this
+/// scenario file.
+std::vector<std::int64_t> checked_header(Hdf5Source& source, const std::string& path,
+                                         std::uint64_t expected_digest, int dimension) {
     std::vector<std::int64_t> header = source.integers("run/header", 5);
     if (header[0] != kFormatVersion)
         throw InputError(
             fmt::format("{}: checkpoint format {} is not {}", path, header[0], kFormatVersion));
+    check_dimension(source, path, dimension);
     if (static_cast<std::uint64_t>(header[1]) != expected_digest)
         throw InputError(fmt::format("{}: the checkpoint was written for another version of "
                                      "the scenario file; resume needs the same file",
@@ -270,20 +315,24 @@ std::vector<std::int64_t> checked_header(StateSource& source, const std::string&
 
 } // namespace
 
-void check_checkpoint(const std::string& path, std::uint64_t expected_digest) {
+void check_checkpoint(const std::string& path, std::uint64_t expected_digest, int dimension) {
     const QuietHdf5 quiet;
     const CheckpointFile file(path);
     Hdf5Source source(file.id(), path);
-    checked_header(source, path, expected_digest);
+    checked_header(source, path, expected_digest, dimension);
 }
 
-RunLoopState read_checkpoint(const std::string& path, dem::World& world,
-                             std::uint64_t expected_digest, const ExtraRestore& extra) {
+namespace {
+
+/// The file of either world: the loop state is read, then `restore_world` restores the world.
+RunLoopState read_file(const std::string& path, int dimension,
+                       const std::function<void(StateSource&)>& restore_world,
+                       std::uint64_t expected_digest, const ExtraRestore& extra) {
     const QuietHdf5 quiet;
     const CheckpointFile file(path);
     Hdf5Source hdf5(file.id(), path);
     StateSource& source = hdf5;
-    const std::vector<std::int64_t> header = checked_header(source, path, expected_digest);
+    const std::vector<std::int64_t> header = checked_header(hdf5, path, expected_digest, dimension);
     RunLoopState run;
     run.scenario_digest = expected_digest;
     run.history_bytes = header[2];
@@ -313,9 +362,31 @@ RunLoopState read_checkpoint(const std::string& path, dem::World& world,
     const std::string stop_text(stop.begin(), stop.end());
     run.stop_reason = stop_text.substr(0, stop_text.find('\n'));
     run.stop_detail = stop_text.substr(stop_text.find('\n') + 1);
-    world.restore(source);
+    restore_world(source);
     if (extra) extra(source);
     return run;
+}
+
+} // namespace
+
+RunLoopState read_checkpoint(const std::string& path, dem::World& world,
+                             std::uint64_t expected_digest, const ExtraRestore& extra) {
+    return read_file(
+        path, 2, [&](StateSource& source) { world.restore(source); }, expected_digest, extra);
+}
+
+RunLoopState read_checkpoint(const std::string& path, dem::World3& world,
+                             std::uint64_t expected_digest, const ExtraRestore& extra) {
+    const auto restore = [&](StateSource& source) {
+        try {
+            world.restore(source);
+        } catch (const InputError& e) { // World3's own checks do not know the file
+            const std::string message = e.what();
+            if (message.rfind(path, 0) == 0) throw;
+            throw InputError(fmt::format("{}: {}", path, message));
+        }
+    };
+    return read_file(path, 3, restore, expected_digest, extra);
 }
 
 InheritedSpecimen inherit_specimen(const std::string& path, dem::World& world) {
@@ -331,6 +402,7 @@ InheritedSpecimen inherit_specimen(const std::string& path, dem::World& world) {
         throw InputError(fmt::format("{}: checkpoint format {} is not {} (written by another "
                                      "version; run that scenario again)",
                                      path, format, kFormatVersion));
+    check_dimension(source, path, 2);
     world.inherit(source, path);
     return {source.doubles("run/reference_temperature_C", 1)[0]};
 }

@@ -1,7 +1,8 @@
 // Checkpoints of a run in one HDF5 file, OUTDIR/checkpoint.h5: the world's state (dem::World
-// save/restore) and the run loop's own state (output positions, the compression curve so
-// far). Written to checkpoint.h5.partial and renamed, so a crash mid-write leaves the last
-// complete checkpoint.
+// or dem::World3 save/restore) and the run loop's own state (output positions, the compression
+// curve so far). Written to checkpoint.h5.partial and renamed, so a crash mid-write leaves the
+// last complete checkpoint. A 3D world's file says so (run/dimension = 3); a file without it is
+// 2D (as every 2D checkpoint is written): a checkpoint of the other dimension is refused.
 #pragma once
 
 #include "dem/world.hpp"
@@ -13,6 +14,10 @@
 #include <map>
 #include <string>
 #include <vector>
+
+namespace thermodem::dem {
+class World3;
+}
 
 namespace thermodem::io {
 
@@ -57,17 +62,22 @@ std::string checkpoint_path(const std::string& out_dir);
 
 void write_checkpoint(const std::string& path, const dem::World& world, const RunLoopState& run,
                       const ExtraSave& extra = {});
+/// The same file for a 3D world (dem::World3::save), marked as 3D.
+void write_checkpoint(const std::string& path, const dem::World3& world, const RunLoopState& run,
+                      const ExtraSave& extra = {});
 /// Throws InputError unless `path` is a checkpoint of this format written for this scenario
-/// file (checked before a resume touches the run folder).
-void check_checkpoint(const std::string& path, std::uint64_t expected_digest);
+/// file and a world of this dimension (2 or 3; checked before a resume touches the run folder).
+void check_checkpoint(const std::string& path, std::uint64_t expected_digest, int dimension = 2);
 /// Restores the world and returns the loop state; throws InputError for a missing or
-/// unreadable file, or one written for another scenario.
+/// unreadable file, one of another dimension, or one written for another scenario.
 RunLoopState read_checkpoint(const std::string& path, dem::World& world,
+                             std::uint64_t expected_digest, const ExtraRestore& extra = {});
+RunLoopState read_checkpoint(const std::string& path, dem::World3& world,
                              std::uint64_t expected_digest, const ExtraRestore& extra = {});
 
 /// Gives `world` the specimen saved in the checkpoint at `path` (dem::World::inherit): the
 /// start of a later stage or of a scenario with [specimen] from_checkpoint. Throws InputError
-/// for a missing file, another format or another specimen.
+/// for a missing file, another format, a 3D checkpoint or another specimen.
 InheritedSpecimen inherit_specimen(const std::string& path, dem::World& world);
 
 } // namespace thermodem::io

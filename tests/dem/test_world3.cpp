@@ -1,17 +1,23 @@
 // The 3D world (dem/world3.hpp): platen contacts against K_n δ, an undamped collision that keeps
 // momentum and energy, the elastic modulus of a bonded cubic lattice against its closed form
-// at two loading rates, bond breakage leaving cracks, and bitwise identical runs at 1 and 2
-// threads.
+// at two loading rates, bond breakage leaving cracks, bitwise identical runs at 1 and 2
+// threads, and exact restarts from a saved state (in memory and through an HDF5 checkpoint).
+#include "common/errors.hpp"
 #include "dem/rigid_motion.hpp"
 #include "dem/world3.hpp"
+#include "io/checkpoint.hpp"
 #include "specimen/specimen_builder3d.hpp"
 #include "specimen/square_grid.hpp"
 #include "specimen/voronoi3d.hpp"
+#include "world_builder.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
+#include <map>
 
 using namespace thermodem;
 using namespace thermodem::dem;
@@ -216,6 +222,292 @@ TEST(World3, OneAndTwoThreadsGiveTheSameBits) {
     }
     for (std::size_t c = 0; c < one.cracks().size(); ++c)
         EXPECT_EQ(one.cracks()[c].bond, two.cracks()[c].bond);
+}
+
+// --- checkpoints ---------------------------------------------------------------------------
+
+/// A state store in memory; like the HDF5 one it throws on a missing name or a length mismatch.
+struct MemoryState : StateSink, StateSource {
+    std::map<std::string, std::vector<double>> reals;
+    std::map<std::string, std::vector<std::int64_t>> ints;
+    void put(const std::string& name, const std::vector<double>& v) override { reals[name] = v; }
+    void put(const std::string& name, const std::vector<std::int64_t>& v) override {
+        ints[name] = v;
+    }
+    template <class Map> static auto get(const Map& map, const std::string& name, long expected) {
+        const auto it = map.find(name);
+        if (it == map.end()) throw RunError("no " + name);
+        if (expected >= 0 && static_cast<long>(it->second.size()) != expected)
+            throw RunError(name + ": length mismatch");
+        return it->second;
+    }
+    std::vector<double> doubles(const std::string& name, long expected) override {
+        return get(reals, name, expected);
+    }
+    std::vector<std::int64_t> integers(const std::string& name, long expected) override {
+        return get(ints, name, expected);
+    }
+};
+
+/// Same size and the same bytes (for element types without padding).
+template <class T>
+::testing::AssertionResult same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    if (a.size() != b.size())
+        return ::testing::AssertionFailure() << a.size() << " vs " << b.size() << " elements";
+    if (!a.empty() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) != 0)
+        return ::testing::AssertionFailure() << "different bits";
+    return ::testing::AssertionSuccess();
+}
+
+std::vector<Vec3> platen_field(const World3& w, Vec3 Platen3::*field) {
+    std::vector<Vec3> out;
+    for (const Platen3& p : w.platens())
+        out.push_back(p.*field);
+    return out;
+}
+
+/// Every piece of state of the two worlds, bitwise.
+void expect_same_state(const World3& a, const World3& b, const std::string& when) {
+    SCOPED_TRACE(when);
+    EXPECT_EQ(a.step_count(), b.step_count());
+    EXPECT_TRUE(
+        same_bits(std::vector<double>{a.time(), a.config().time_step, a.config().verlet_skin},
+                  std::vector<double>{b.time(), b.config().time_step, b.config().verlet_skin}));
+    EXPECT_EQ(a.broad_phase_rebuilds(), b.broad_phase_rebuilds());
+    EXPECT_EQ(a.bonds_intact(), b.bonds_intact());
+    const Grains3 &ga = a.grains(), &gb = b.grains();
+    EXPECT_TRUE(same_bits(ga.position, gb.position)) << "position";
+    EXPECT_TRUE(same_bits(ga.velocity, gb.velocity)) << "velocity";
+    EXPECT_TRUE(same_bits(ga.orientation, gb.orientation)) << "orientation";
+    EXPECT_TRUE(same_bits(ga.angular_velocity, gb.angular_velocity)) << "angular velocity";
+    EXPECT_TRUE(same_bits(ga.force, gb.force)) << "force";
+    EXPECT_TRUE(same_bits(ga.torque, gb.torque)) << "torque";
+    EXPECT_TRUE(same_bits(ga.radius, gb.radius)) << "radius";
+    EXPECT_TRUE(same_bits(ga.bound_radius, gb.bound_radius)) << "bound radius";
+    EXPECT_TRUE(same_bits(ga.rotation, gb.rotation)) << "rotation";
+    EXPECT_TRUE(same_bits(ga.travel, gb.travel)) << "travel";
+    EXPECT_TRUE(same_bits(ga.world_vertex, gb.world_vertex)) << "world vertices";
+    EXPECT_TRUE(same_bits(ga.world_face_normal, gb.world_face_normal)) << "face normals";
+    EXPECT_TRUE(same_bits(ga.dof_mask, gb.dof_mask)) << "dof mask";
+    EXPECT_TRUE(same_bits(ga.prescribed_velocity, gb.prescribed_velocity));
+    EXPECT_TRUE(same_bits(ga.prescribed_angular_velocity, gb.prescribed_angular_velocity));
+    const Bonds3 &ba = a.bonds(), &bb = b.bonds();
+    EXPECT_TRUE(same_bits(ba.broken, bb.broken)) << "bonds broken";
+    EXPECT_TRUE(same_bits(ba.tensile, bb.tensile)) << "bond modes";
+    EXPECT_TRUE(same_bits(ba.criterion, bb.criterion)) << "bond criteria";
+    EXPECT_TRUE(same_bits(ba.point, bb.point)) << "bond points";
+    EXPECT_TRUE(same_bits(ba.force, bb.force)) << "bond forces";
+    EXPECT_TRUE(same_bits(ba.wrench, bb.wrench)) << "bond wrenches";
+    const ContactCandidates3 &ca = a.candidates(), &cb = b.candidates();
+    EXPECT_EQ(ca.grain_a, cb.grain_a);
+    EXPECT_EQ(ca.grain_b, cb.grain_b);
+    EXPECT_EQ(ca.pair_params, cb.pair_params);
+    EXPECT_TRUE(same_bits(ca.range, cb.range)) << "candidate ranges";
+    ASSERT_EQ(ca.features.queries.size(), cb.features.queries.size());
+    for (std::size_t k = 0; k < ca.features.queries.size(); ++k) {
+        const FeatureCandidates3::Query &qa = ca.features.queries[k], &qb = cb.features.queries[k];
+        EXPECT_TRUE(qa.vertex == qb.vertex && qa.of_a == qb.of_a && qa.begin == qb.begin &&
+                    qa.faces == qb.faces && qa.edges == qb.edges && qa.vertices == qb.vertices)
+            << "query " << k;
+    }
+    EXPECT_EQ(ca.features.ids, cb.features.ids);
+    EXPECT_EQ(ca.features.edge_pairs, cb.features.edge_pairs);
+    EXPECT_TRUE(same_bits(ca.wrench, cb.wrench)) << "candidate wrenches";
+    for (const auto& [ka, kb] : {std::pair{&a.contacts(), &b.contacts()},
+                                 std::pair{&a.platen_contacts(), &b.platen_contacts()}}) {
+        EXPECT_TRUE(ka->key == kb->key) << "contact keys";
+        EXPECT_TRUE(same_bits(ka->spring, kb->spring)) << "springs";
+        EXPECT_TRUE(same_bits(ka->point, kb->point)) << "contact points";
+        EXPECT_TRUE(same_bits(ka->force, kb->force)) << "contact forces";
+    }
+    EXPECT_TRUE(same_bits(platen_field(a, &Platen3::point), platen_field(b, &Platen3::point)));
+    EXPECT_TRUE(
+        same_bits(platen_field(a, &Platen3::velocity), platen_field(b, &Platen3::velocity)));
+    EXPECT_TRUE(
+        same_bits(platen_field(a, &Platen3::reaction), platen_field(b, &Platen3::reaction)));
+    ASSERT_EQ(a.cracks().size(), b.cracks().size());
+    for (std::size_t k = 0; k < a.cracks().size(); ++k) {
+        const Crack3 &x = a.cracks()[k], &y = b.cracks()[k];
+        EXPECT_TRUE(x.step == y.step && x.mode == y.mode && x.grain_a == y.grain_a &&
+                    x.grain_b == y.grain_b && x.bond == y.bond)
+            << "crack " << k;
+        EXPECT_TRUE(
+            same_bits(std::vector<double>{x.time, x.area}, std::vector<double>{y.time, y.area}));
+        EXPECT_TRUE(same_bits(std::vector<Vec3>{x.position, x.normal},
+                              std::vector<Vec3>{y.position, y.normal}));
+        EXPECT_TRUE(same_bits(x.polygon, y.polygon)) << "crack polygon " << k;
+    }
+}
+
+/// A bonded Voronoi box (about 40 grains) between a fixed platen and one moving down fast
+/// enough to break bonds within a few hundred steps.
+const specimen::Specimen3& restart_specimen() {
+    static const specimen::Specimen3 spec = [] {
+        specimen::VoronoiSettings settings;
+        settings.grain_size = 1e-3;
+        settings.seed = 11;
+        return specimen::build_specimen3(
+            specimen::voronoi_tessellation3d(specimen::box_domain(3e-3, 3e-3, 4e-3), settings),
+            2e-5);
+    }();
+    return spec;
+}
+
+World3 restart_world() {
+    World3 w = make_world(restart_specimen(), 0.3, rock(0.5, 0.002));
+    Platen3 top, bottom;
+    top.normal = Vec3(0, 0, -1);
+    top.point = Vec3(0, 0, 4e-3);
+    top.velocity = Vec3(0, 0, -3.0);
+    bottom.normal = Vec3(0, 0, 1);
+    bottom.point = Vec3(0, 0, 0);
+    w.add_platen(top);
+    w.add_platen(bottom);
+    return w;
+}
+
+std::string temp_checkpoint(const std::string& name) {
+    return (std::filesystem::temp_directory_path() /
+            ("thermodem_world3_" + name + "_" + std::to_string(::getpid()) + ".h5"))
+        .string();
+}
+
+constexpr std::uint64_t kDigest = 0x5eed;
+
+// Saved at step N (cracks, contacts with springs and platen contacts there), restored into
+// freshly built worlds (from memory and from an HDF5 checkpoint) and stepped M more steps
+// together with the original, through broad-phase rebuilds: every array the same bits. The
+// original's platen velocity, one grain's prescribed motion and the time step are changed
+// before the save, so the restored worlds must take them from the state.
+TEST(World3Checkpoint, RestoredWorldStepsOnBitwiseAsTheOriginal) {
+    omp_set_num_threads(1);
+    World3 original = restart_world();
+    constexpr long kSave = 300, kMore = 500;
+    for (long s = 0; s < kSave; ++s) {
+        if (s == kSave / 2) {
+            original.set_platen_velocity(0, Vec3(0.0, 0.1, -2.5));
+            original.prescribe(3, kRotationBit, Vec3::Zero(), Vec3(0.0, 0.0, 5.0));
+            original.set_time_step(0.9 * original.config().time_step);
+        }
+        original.step();
+    }
+    ASSERT_GT(original.cracks().size(), 0u) << "bonds broke before the save";
+    ASSERT_GT(original.contacts().size(), 0) << "grain contacts at the save";
+    ASSERT_GT(original.platen_contacts().size(), 0) << "platen contacts at the save";
+    bool spring = false;
+    for (const Vec3& x : original.contacts().spring)
+        spring = spring || x.norm() > 0.0;
+    ASSERT_TRUE(spring) << "a contact with a tangential spring at the save";
+
+    MemoryState memory;
+    original.save(memory);
+    const std::string path = temp_checkpoint("restart");
+    io::RunLoopState loop;
+    loop.scenario_digest = kDigest;
+    loop.counters["dem_steps"] = kSave;
+    io::write_checkpoint(path, original, loop);
+
+    World3 from_memory = restart_world();
+    from_memory.restore(memory);
+    World3 from_file = restart_world();
+    const io::RunLoopState read = io::read_checkpoint(path, from_file, kDigest);
+    std::filesystem::remove(path);
+    EXPECT_EQ(read.counter("dem_steps"), kSave);
+    expect_same_state(original, from_memory, "restored from memory");
+    expect_same_state(original, from_file, "restored from the file");
+
+    const int rebuilds = original.broad_phase_rebuilds();
+    const std::size_t cracks = original.cracks().size();
+    for (long s = 0; s < kMore; ++s) {
+        original.step();
+        from_memory.step();
+        from_file.step();
+    }
+    omp_set_num_threads(omp_get_num_procs());
+    std::printf("%d grains, %d bonds; at the save: %zu cracks, %d contacts, %d platen contacts, %d "
+                "rebuilds; %ld steps on: %zu cracks, %d rebuilds\n",
+                original.grains().size(), original.bonds().size(), cracks,
+                from_file.contacts().size(), from_file.platen_contacts().size(), rebuilds, kMore,
+                original.cracks().size(), original.broad_phase_rebuilds());
+    EXPECT_GT(original.broad_phase_rebuilds(), rebuilds) << "rebuilt after the restore";
+    EXPECT_GT(original.cracks().size(), cracks) << "bonds broke after the restore";
+    expect_same_state(original, from_memory, "memory, M steps on");
+    expect_same_state(original, from_file, "file, M steps on");
+}
+
+// The state of one specimen restored into a world of another (other grain counts; the same
+// lattice of another grain size: other masses) throws, and leaves that world as it was.
+TEST(World3Checkpoint, RestoreIntoAnotherSpecimenThrows) {
+    World3 saved = restart_world();
+    for (int s = 0; s < 20; ++s)
+        saved.step();
+    MemoryState state;
+    saved.save(state);
+    const auto cube = [](double side) {
+        World3 w =
+            make_world(specimen::build_specimen3(specimen::cubic_grid(2, 2, 2, side), kRadius));
+        w.step();
+        return w;
+    };
+    World3 other = cube(kSide);
+    EXPECT_THROW(other.restore(state), InputError);
+    expect_same_state(other, cube(kSide), "after the refused restore");
+
+    MemoryState cube_state;
+    cube(kSide).save(cube_state);
+    World3 larger = cube(1.1 * kSide);
+    EXPECT_THROW(larger.restore(cube_state), InputError);
+    expect_same_state(larger, cube(1.1 * kSide), "after the refused restore");
+
+    const std::string path = temp_checkpoint("other");
+    io::RunLoopState loop;
+    loop.scenario_digest = kDigest;
+    io::write_checkpoint(path, saved, loop);
+    try {
+        io::read_checkpoint(path, other, kDigest);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+}
+
+// A 2D checkpoint read into a 3D world, and a 3D one into a 2D world (resume, check, inherit):
+// an InputError that names the file and the dimension.
+TEST(World3Checkpoint, CheckpointOfTheOtherDimensionIsRefused) {
+    const auto expect_refused = [](const std::string& path, auto&& read) {
+        try {
+            read();
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find(path), std::string::npos) << m;
+            EXPECT_NE(m.find("dimension"), std::string::npos) << m;
+        }
+    };
+    io::RunLoopState loop;
+    loop.scenario_digest = kDigest;
+    dem::World flat = thermodem::testing::make_world(
+        {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {1, 0}, {2, 0}, {2, 1}, {1, 1}},
+        {{0, 1, 2, 3}, {4, 5, 6, 7}}, 0.01);
+    flat.step();
+    const std::string path2 = temp_checkpoint("flat");
+    io::write_checkpoint(path2, flat, loop);
+    World3 solid = restart_world();
+    solid.step();
+    expect_refused(path2, [&] { io::read_checkpoint(path2, solid, kDigest); });
+    expect_refused(path2, [&] { io::check_checkpoint(path2, kDigest, 3); });
+    EXPECT_NO_THROW(io::check_checkpoint(path2, kDigest));
+    EXPECT_NO_THROW(io::read_checkpoint(path2, flat, kDigest));
+
+    const std::string path3 = temp_checkpoint("solid");
+    io::write_checkpoint(path3, solid, loop);
+    expect_refused(path3, [&] { io::read_checkpoint(path3, flat, kDigest); });
+    expect_refused(path3, [&] { io::check_checkpoint(path3, kDigest); });
+    expect_refused(path3, [&] { io::inherit_specimen(path3, flat); });
+    EXPECT_NO_THROW(io::check_checkpoint(path3, kDigest, 3));
+    std::filesystem::remove(path2);
+    std::filesystem::remove(path3);
 }
 
 } // namespace
