@@ -19,6 +19,7 @@ add_library(thermodem_core
   dem/world.cpp
   dem/polyhedron_contact.cpp
   dem/world3.cpp
+  dem/guard3.cpp
   dem/broad_phase3.cpp
   dem/guard.cpp
   dem/laws/law_table.cpp
@@ -26,6 +27,7 @@ add_library(thermodem_core
   dem/time_step.cpp
   measure/measurements.cpp
   measure/crack_analysis.cpp
+  measure/measurements3.cpp
   io/scenario_reader.cpp
   io/scenario.cpp
   io/plausibility.cpp
@@ -44,6 +46,8 @@ add_library(thermodem_core
   run/prepared_world.cpp
   run/grain_run.cpp
   run/mechanical_run.cpp
+  run/prepared_world3.cpp
+  run/mechanical_run3.cpp
   run/thermal_run.cpp
   run/lattice_setup.cpp
   run/coupled_run.cpp

@@ -29,7 +29,7 @@ thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_law_table.cpp dem/test_c
                     dem/test_face_bond3.cpp)
 # test_dem3 runs a world at 1 and 2 OpenMP threads (bitwise the same): two processors.
 set(THERMODEM_TEST_PROCESSORS 2)
-thermodem_unit_test(test_dem3 dem/test_world3.cpp)
+thermodem_unit_test(test_dem3 dem/test_world3.cpp dem/test_guard3.cpp)
 unset(THERMODEM_TEST_PROCESSORS)
 thermodem_unit_test(test_io io/test_scenario.cpp io/test_vtu3.cpp)
 thermodem_unit_test(test_lbm lbm/test_heat_lattice_unit.cpp lbm/test_crack_interfaces.cpp)
@@ -92,10 +92,12 @@ thermodem_cli_test(coupled_resume coupled_resume.sh ${APP}/small_coupled.toml cl
 thermodem_cli_test(crack_conduction crack_conduction.sh ${APP}/small_coupled.toml cli)
 thermodem_cli_test(borehole_resume coupled_resume.sh ${APP}/small_borehole.toml cli)
 # restart at several interrupt points, for every kind of run
-foreach(kind toy_ucs toy_brazilian small_coupled small_borehole small_dynamic small_staged)
+foreach(kind toy_ucs toy_brazilian small_coupled small_borehole small_dynamic small_staged
+             ucs3d_interrupt)
   thermodem_cli_test(interrupt_points.${kind} interrupt_points.sh ${APP}/${kind}.toml cli)
 endforeach()
 thermodem_cli_test(staged staged.sh ${APP}/small_staged.toml cli)
+thermodem_cli_test(three_d three_d.sh ${APP} cli)
 thermodem_cli_test(thermal_treatment thermal_treatment.sh ${CMAKE_SOURCE_DIR}/examples cli THREADS)
 thermodem_cli_test(toy_calibration toy_calibration.sh ${APP} cli THREADS)
 thermodem_cli_test(granite_regression granite_regression.sh

@@ -10,6 +10,7 @@
 
 #include "common/errors.hpp"
 #include "dem/world.hpp"
+#include "dem/world3.hpp"
 #include "io/scenario.hpp"
 
 #include <functional>
@@ -181,9 +182,11 @@ class Simulation {
     /// A run not finished by its own rules ends as interrupted (resumable). Idempotent.
     int finish();
 
-    /// The DEM world (of the current stage); heat-only runs have none (InputError).
+    /// The DEM world (of the current stage); heat-only and 3D runs have none (InputError).
     dem::World& world();
     const dem::World& world() const;
+    /// The 3D DEM world of a run with [specimen] dimension = 3 (InputError otherwise).
+    dem::World3& world3();
     /// A coupled run's thermal time (s); NaN for other runs.
     double thermal_time() const;
     /// The grain groups of the scenario by name ([[group]] tables).

@@ -224,6 +224,22 @@ dem::World& world_of(py::handle self) {
     return sim.world();
 }
 
+/// f(world) with the run's world, 2D (dem::World) or 3D (dem::World3): what both have.
+template <class F> auto on_world(py::handle self, F f) {
+    Simulation& sim = self.cast<PySimulation&>().get();
+    if (sim.scenario().specimen.dimension == 3) return f(sim.world3());
+    return f(world_of(self));
+}
+
+/// A (grains × D) view of a per-grain vector array, D the run's dimension.
+template <class Get> py::array_t<double> grain_rows(py::handle self, Get get) {
+    return on_world(self, [&](auto& w) {
+        auto& rows = get(w.grains());
+        using Row = typename std::decay_t<decltype(rows)>::value_type;
+        return matrix_view(rows, static_cast<py::ssize_t>(Row::RowsAtCompileTime), self);
+    });
+}
+
 /// The world's bonds; the views of them are read-only (a bond breaks by its law only).
 dem::Bonds& bonds_of(py::handle self) {
     return const_cast<dem::Bonds&>(std::as_const(world_of(self)).bonds());
@@ -375,31 +391,57 @@ PYBIND11_MODULE(_core, m) {
                                [](PySimulation& s) { return s.get().scenario().file; })
         .def_property_readonly("messages", [](PySimulation& s) { return s.observer->messages; })
         // --- the world ---
-        .def_property_readonly("step_count",
-                               [](PySimulation& s) { return s.get().world().step_count(); })
         .def_property_readonly(
-            "time", [](PySimulation& s) { return s.get().world().time(); },
+            "dimension", [](PySimulation& s) { return s.get().scenario().specimen.dimension; },
+            "2 (sphero-polygons) or 3 (sphero-polyhedra, [specimen] dimension = 3)")
+        .def_property_readonly(
+            "step_count",
+            [](py::handle self) { return on_world(self, [](auto& w) { return w.step_count(); }); })
+        .def_property_readonly(
+            "time",
+            [](py::handle self) { return on_world(self, [](auto& w) { return w.time(); }); },
             "the DEM world's simulated time (s)")
         .def_property_readonly(
             "thermal_time", [](PySimulation& s) { return s.get().thermal_time(); },
             "a coupled run's thermal time (s); NaN otherwise")
         .def_property_readonly("time_step",
-                               [](PySimulation& s) { return s.get().world().config().time_step; })
+                               [](py::handle self) {
+                                   return on_world(self,
+                                                   [](auto& w) { return w.config().time_step; });
+                               })
         .def_property_readonly("grain_count",
-                               [](PySimulation& s) { return s.get().world().grains().size(); })
+                               [](py::handle self) {
+                                   return on_world(self, [](auto& w) { return w.grains().size(); });
+                               })
         .def_property_readonly("bond_count",
-                               [](PySimulation& s) { return s.get().world().bonds().size(); })
+                               [](py::handle self) {
+                                   return on_world(self, [](auto& w) { return w.bonds().size(); });
+                               })
         .def_property_readonly("bonds_intact",
-                               [](PySimulation& s) { return s.get().world().bonds_intact(); })
+                               [](py::handle self) {
+                                   return on_world(self, [](auto& w) { return w.bonds_intact(); });
+                               })
         .def_property_readonly(
             "positions",
-            [](py::handle self) { return matrix_view(world_of(self).grains().position, 2, self); })
+            [](py::handle self) {
+                return grain_rows(
+                    self, [](auto& g) -> auto& { return g.position; });
+            },
+            "mass centres (grains x 2 or 3) (m)")
         .def_property_readonly(
             "velocities",
-            [](py::handle self) { return matrix_view(world_of(self).grains().velocity, 2, self); })
+            [](py::handle self) {
+                return grain_rows(
+                    self, [](auto& g) -> auto& { return g.velocity; });
+            },
+            "(grains x 2 or 3) (m/s)")
         .def_property_readonly(
             "forces",
-            [](py::handle self) { return matrix_view(world_of(self).grains().force, 2, self); })
+            [](py::handle self) {
+                return grain_rows(
+                    self, [](auto& g) -> auto& { return g.force; });
+            },
+            "net interaction force of the last step (grains x 2 or 3) (N)")
         .def_property_readonly(
             "angles",
             [](py::handle self) { return vector_view(world_of(self).grains().angle, self); })

@@ -95,28 +95,80 @@ def plot_stress_strain(out, hist, summary):
 MINERAL_GREYS = ["0.92", "0.75", "0.6", "0.45", "0.3"]
 
 
-def draw_pattern(ax, out, cracks, by_mineral=False):
+def convex_hull(points):
+    """The convex hull of 2D points, counter-clockwise (Andrew's monotone chain)."""
+    pts = sorted(set(points))
+    if len(pts) < 3:
+        return pts
+
+    def half(seq):
+        chain = []
+        for p in seq:
+            while len(chain) >= 2 and ((chain[-1][0] - chain[-2][0]) * (p[1] - chain[-2][1]) -
+                                       (chain[-1][1] - chain[-2][1]) * (p[0] - chain[-2][0])) <= 0:
+                chain.pop()
+            chain.append(p)
+        return chain[:-1]
+
+    return half(pts) + half(reversed(pts))
+
+
+def projection_plane(summary):
+    """The plane a 3D run's damage pattern is drawn in (axis indices), None for 2D runs: x-y
+    across a Brazilian disc (axis z), x-z along a compression's axis z."""
+    if summary.get("dimension") != 3:
+        return None
+    return (0, 1) if summary.get("test") == "brazilian" else (0, 2)
+
+
+def read_vtu_projections(vtu, plane):
+    """The polyhedra of a 3D thermodem .vtu projected onto `plane`: each cell's silhouette
+    (the hull of its projected vertices), and the data arrays by name."""
+    _, arrays = read_vtk(vtu)
+    pts = list(map(float, arrays["points"]))
+    conn = list(map(int, arrays["connectivity"]))
+    polys, start = [], 0
+    for end in map(int, arrays["offsets"]):
+        polys.append(convex_hull([(pts[3 * k + plane[0]], pts[3 * k + plane[1]])
+                                  for k in conn[start:end]]))
+        start = end
+    return polys, arrays
+
+
+def draw_pattern(ax, out, cracks, by_mineral=False, plane=None):
     """Grains of the last snapshot (shaded by material when `by_mineral`) with the broken
-    bonds coloured by mode; False if no VTK."""
+    bonds coloured by mode; False if no VTK. A 3D run (`plane`: two axis indices) draws its
+    grains' silhouettes and the cracks' centroids projected onto that plane."""
     vtus = sorted(glob.glob(os.path.join(out, "grains_*.vtu")))
     if not vtus:
         return False
-    polys, arrays = read_vtu_cells(vtus[-1])
+    if plane is None:
+        polys, arrays = read_vtu_cells(vtus[-1])
+    else:
+        polys, arrays = read_vtu_projections(vtus[-1], plane)
+    axis = "xyz"
+    h, v = ("x", "y") if plane is None else (axis[plane[0]], axis[plane[1]])
     face = "0.85"
     if by_mineral:
         face = [MINERAL_GREYS[m % len(MINERAL_GREYS)] for m in arrays["material"]]
         for m, name in enumerate(arrays.get("material_names", [])):
             ax.plot([], [], "s", color=MINERAL_GREYS[m % len(MINERAL_GREYS)], label=name)
     ax.add_collection(PolyCollection(polys, facecolor=face, edgecolor="0.5", linewidth=0.2))
+    edge = "0.5" if plane is None else "none"
+    ax.collections[-1].set_edgecolor(edge)
+    if plane is not None:
+        ax.collections[-1].set_alpha(0.35)
     if cracks:
         for mode, colour in (("tensile", "tab:red"), ("shear", "tab:blue")):
-            xs = [x for x, m in zip(cracks["x_m"], cracks["mode"]) if m == mode]
-            ys = [y for y, m in zip(cracks["y_m"], cracks["mode"]) if m == mode]
+            xs = [x for x, m in zip(cracks[f"{h}_m"], cracks["mode"]) if m == mode]
+            ys = [y for y, m in zip(cracks[f"{v}_m"], cracks["mode"]) if m == mode]
             ax.plot(xs, ys, ".", color=colour, markersize=3, label=f"{mode} ({len(xs)})")
         ax.legend(loc="upper right", fontsize=8)
     ax.autoscale()
     ax.set_aspect("equal")
-    ax.set(xlabel="x (m)", ylabel="y (m)")
+    ax.set(xlabel=f"{h} (m)", ylabel=f"{v} (m)")
+    if plane is not None:
+        ax.text(0.02, 0.02, f"3D, projected on {h}-{v}", transform=ax.transAxes, fontsize=8)
     return True
 
 
@@ -126,7 +178,7 @@ def plot_lab_test(out, hist, cracks, summary):
     force_displacement.png for a Brazilian test)."""
     brazilian = summary.get("test") == "brazilian"
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 5), gridspec_kw={"width_ratios": [1, 1.2]})
-    if not draw_pattern(a, out, cracks):
+    if not draw_pattern(a, out, cracks, plane=projection_plane(summary)):
         a.text(0.5, 0.5, "no grains_*.vtu\n(set vtk_interval_steps)", ha="center",
                transform=a.transAxes)
     a.set_title("(a) damage pattern")
@@ -160,9 +212,9 @@ def plot_history(out, hist):
     plt.close(fig)
 
 
-def plot_cracks(out, cracks):
+def plot_cracks(out, cracks, summary=None):
     fig, ax = plt.subplots(figsize=(5, 7))
-    if draw_pattern(ax, out, cracks):
+    if draw_pattern(ax, out, cracks, plane=projection_plane(summary or {})):
         ax.set_title("grains and broken bonds")
         fig.tight_layout()
         fig.savefig(os.path.join(out, "cracks.png"), dpi=150)
@@ -482,7 +534,7 @@ def main():
     if summary.get("test") != "brazilian":
         plot_stress_strain(out, hist, summary)
     plot_history(out, hist)
-    plot_cracks(out, cracks)
+    plot_cracks(out, cracks, summary)
     print(f"figures written to {out}")
 
 

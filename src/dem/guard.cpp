@@ -18,6 +18,20 @@ bool finite(const Vec2& v) {
 
 } // namespace
 
+void throw_non_finite(long step, int grain, const char* quantity) {
+    throw RunError(fmt::format("step {}: grain {} has a non-finite {} (the time step is too "
+                               "large or the input inconsistent)",
+                               step, grain, quantity));
+}
+
+void throw_ejected(long step, int grain, double moved, double fraction, double size, double speed) {
+    throw RunError(fmt::format(
+        "step {}: grain {} moved {:.4g} m in one step, more than {:g} x its size {:.4g} m "
+        "(speed {:.4g} m/s): the time step is too large for the stiffness, or the grain was "
+        "ejected",
+        step, grain, moved, fraction, size, speed));
+}
+
 void Guard::check(const World& world) {
     if (!settings_.enabled) return;
     check_finite(world);
@@ -27,16 +41,6 @@ void Guard::check(const World& world) {
 }
 
 namespace {
-
-/// The lowest index in [0, n) for which bad(k) holds, or n: a parallel search whose answer does
-/// not depend on the thread count (the guards report the same grain whatever the threads).
-template <class Bad> int first_failing(int n, Bad bad) {
-    int first = n;
-#pragma omp parallel for schedule(static) reduction(min : first)
-    for (int k = 0; k < n; ++k)
-        if (bad(k)) first = std::min(first, k);
-    return first;
-}
 
 const char* non_finite_quantity(const Grains& g, int i) {
     return !finite(g.position[i])                  ? "position"
@@ -52,28 +56,12 @@ const char* non_finite_quantity(const Grains& g, int i) {
 } // namespace
 
 void Guard::check_finite(const World& world) const {
-    const Grains& g = world.grains();
-    const int i = first_failing(g.size(), [&](int k) { return non_finite_quantity(g, k); });
-    if (i < g.size())
-        throw RunError(fmt::format("step {}: grain {} has a non-finite {} (the time step is "
-                                   "too large or the input inconsistent)",
-                                   world.step_count(), i, non_finite_quantity(g, i)));
+    check_finite_state(world.grains(), world.step_count(), non_finite_quantity);
 }
 
 void Guard::check_displacement(const World& world) const {
-    const Grains& g = world.grains();
-    const double dt = world.config().time_step;
-    const auto size = [&](int k) { return g.bound_radius[k] + g.radius[k]; };
-    const int i = first_failing(g.size(), [&](int k) {
-        return g.velocity[k].norm() * dt > settings_.max_step_displacement * size(k);
-    });
-    if (i < g.size())
-        throw RunError(fmt::format(
-            "step {}: grain {} moved {:.4g} m in one step, more than {:g} x its size {:.4g} m "
-            "(speed {:.4g} m/s): the time step is too large for the stiffness, or the grain "
-            "was ejected",
-            world.step_count(), i, g.velocity[i].norm() * dt, settings_.max_step_displacement,
-            size(i), g.velocity[i].norm()));
+    check_step_displacement(world.grains(), world.config().time_step,
+                            settings_.max_step_displacement, world.step_count());
 }
 
 // The pairs were tested by this step's contact kernel (World::step passes it the limit); the
@@ -100,18 +88,21 @@ void Guard::check_energy(const World& world) {
     for (int i = 0; i < g.size(); ++i)
         energy += 0.5 * g.mass[i] * g.velocity[i].squaredNorm() +
                   0.5 * g.inertia[i] * g.angular_velocity[i] * g.angular_velocity[i];
-    const bool judged = world.step_count() >= settings_.energy_grace_steps;
-    if (judged && last_energy_ > 0.0 && energy > settings_.energy_growth * last_energy_)
+    energy_.observe(energy, world.step_count(), settings_);
+}
+
+void EnergyGrowthCheck::observe(double energy, long step, const GuardSettings& settings) {
+    const bool judged = step >= settings.energy_grace_steps;
+    if (judged && last_energy_ > 0.0 && energy > settings.energy_growth * last_energy_)
         ++growing_;
     else
         growing_ = 0;
     last_energy_ = energy;
-    if (growing_ >= settings_.energy_growth_checks)
+    if (growing_ >= settings.energy_growth_checks)
         throw RunError(fmt::format(
             "step {}: kinetic energy {:.4g} J grew more than {:g}x in each of the last {} checks "
             "({} steps apart): the integration is unstable (time step too large)",
-            world.step_count(), energy, settings_.energy_growth, growing_,
-            settings_.check_interval));
+            step, energy, settings.energy_growth, growing_, settings.check_interval));
 }
 
 } // namespace thermodem::dem

@@ -39,6 +39,58 @@ class PenetrationError : public RunError {
     using RunError::RunError;
 };
 
+/// The kinetic-energy growth check of the 2D and 3D guards: throws RunError once the energy
+/// grew more than `energy_growth`× in each of `energy_growth_checks` consecutive checks.
+class EnergyGrowthCheck {
+  public:
+    void observe(double energy, long step, const GuardSettings& settings);
+    /// The energy history, for checkpoints.
+    std::vector<double> state() const { return {last_energy_, static_cast<double>(growing_)}; }
+    void set_state(const std::vector<double>& s) {
+        last_energy_ = s.at(0);
+        growing_ = static_cast<int>(s.at(1));
+    }
+
+  private:
+    double last_energy_ = -1.0;
+    int growing_ = 0;
+};
+
+/// The lowest index in [0, n) for which bad(k) holds, or n: a parallel search whose answer does
+/// not depend on the thread count (the guards report the same grain whatever the threads).
+template <class Bad> int first_failing(int n, Bad bad) {
+    int first = n;
+#pragma omp parallel for schedule(static) reduction(min : first)
+    for (int k = 0; k < n; ++k)
+        if (bad(k)) first = first < k ? first : k;
+    return first;
+}
+
+/// The RunError of grain `grain` with a non-finite `quantity` at step `step`.
+[[noreturn]] void throw_non_finite(long step, int grain, const char* quantity);
+/// The RunError of a grain that moved `moved` m in one step at `speed` m/s, more than
+/// `fraction` × its size `size` (m).
+[[noreturn]] void throw_ejected(long step, int grain, double moved, double fraction, double size,
+                                double speed);
+
+/// Throws (throw_non_finite) for the first grain k for which quantity(g, k) names a non-finite
+/// quantity (nullptr: all finite); Grains or Grains3.
+template <class G, class Quantity>
+void check_finite_state(const G& g, long step, Quantity quantity) {
+    const int i = first_failing(g.size(), [&](int k) { return quantity(g, k) != nullptr; });
+    if (i < g.size()) throw_non_finite(step, i, quantity(g, i));
+}
+
+/// Throws (throw_ejected) for the first grain that moves more than `fraction` × its size
+/// (bound radius + sweep radius) in a step of `dt`; Grains or Grains3.
+template <class G> void check_step_displacement(const G& g, double dt, double fraction, long step) {
+    const auto size = [&](int k) { return g.bound_radius[k] + g.radius[k]; };
+    const int i = first_failing(
+        g.size(), [&](int k) { return g.velocity[k].norm() * dt > fraction * size(k); });
+    if (i < g.size())
+        throw_ejected(step, i, g.velocity[i].norm() * dt, fraction, size(i), g.velocity[i].norm());
+}
+
 class Guard {
   public:
     explicit Guard(GuardSettings settings = {}) : settings_(settings) {}
@@ -46,11 +98,8 @@ class Guard {
     /// Throws RunError when the world fails a check.
     void check(const World& world);
     /// The energy history of the growth check, for checkpoints.
-    std::vector<double> state() const { return {last_energy_, static_cast<double>(growing_)}; }
-    void set_state(const std::vector<double>& s) {
-        last_energy_ = s.at(0);
-        growing_ = static_cast<int>(s.at(1));
-    }
+    std::vector<double> state() const { return energy_.state(); }
+    void set_state(const std::vector<double>& s) { energy_.set_state(s); }
 
   private:
     void check_finite(const World& world) const;
@@ -59,8 +108,7 @@ class Guard {
     void check_energy(const World& world);
 
     GuardSettings settings_;
-    double last_energy_ = -1.0;
-    int growing_ = 0;
+    EnergyGrowthCheck energy_;
 };
 
 } // namespace thermodem::dem

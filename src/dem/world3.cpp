@@ -17,7 +17,8 @@ namespace thermodem::dem {
 World3::World3(const specimen::Specimen3& spec, const std::vector<int>& grain_material,
                std::vector<Material> materials, const World3Config& config)
     : config_(config), materials_(std::move(materials)),
-      contact_law_(&contact_law(config.contact_law)), bond_law_(&bond_law(config.bond_law)) {
+      contact_law_(&contact_law(config.contact_law)), bond_law_(&bond_law(config.bond_law)),
+      guard_(config.guard) {
     if (grain_material.size() != spec.grains.size())
         throw InputError(fmt::format("{}: {} grains but {} grain materials", spec.source,
                                      spec.grains.size(), grain_material.size()));
@@ -194,7 +195,8 @@ double World3::kinetic_energy() const {
 //   3. contact forces (feature pairs, weighted), 4. bond forces (+ breakage test),
 //   5. platen forces, 6. breakage recorded as cracks (in the configuration the bonds saw),
 //   7. gather per grain in a fixed order, then in the same pass 8. local damping +
-//   integration (dem/rigid_motion.hpp; prescribed DOFs follow their velocity), 9. platens move.
+//   integration (dem/rigid_motion.hpp; prescribed DOFs follow their velocity), 9. platens move,
+//   10. numerical guards (every check_interval steps; dem/guard3.hpp).
 // ---------------------------------------------------------------------------------------------
 void World3::step() {
     update_geometry();
@@ -212,6 +214,7 @@ void World3::step() {
         p.point += config_.time_step * p.velocity;
     ++step_;
     time_ += config_.time_step;
+    if (step_ % guard_.settings().check_interval == 0) guard_.check(*this);
 }
 
 void World3::update_geometry() {
@@ -552,6 +555,7 @@ void World3::save(StateSink& sink) const {
     broad_phase_.save(sink);
     sink.put("world3/counters", std::vector<std::int64_t>{step_, bonds_intact_});
     sink.put("world3/time", std::vector<double>{time_, config_.time_step});
+    sink.put("world3/guard", guard_.state());
 }
 
 void World3::restore(StateSource& source) {
@@ -691,6 +695,7 @@ void World3::restore(StateSource& source) {
     broad_phase.restore(source);
     const std::vector<std::int64_t> counters = in.integers("world3/counters", 2);
     const std::vector<double> time = in.reals("world3/time", 2);
+    const std::vector<double> guard = in.reals("world3/guard", 2);
     if (counters[1] != std::count(b.broken.begin(), b.broken.end(), 0))
         inconsistent("its count of intact bonds is not that of its broken flags");
 
@@ -714,6 +719,7 @@ void World3::restore(StateSource& source) {
     bonds_intact_ = static_cast<int>(counters[1]);
     time_ = time[0];
     config_.time_step = time[1];
+    guard_.set_state(guard);
     std::fill(just_broken_.begin(), just_broken_.end(), 0);
     build_contact_gather_list();
     build_bond_gather_list();

@@ -6,6 +6,7 @@
 
 #include "common/state_io.hpp"
 #include "dem/broad_phase3.hpp"
+#include "dem/guard3.hpp"
 #include "dem/index_csr.hpp"
 #include "dem/kernels3.hpp"
 #include "dem/laws/law_table.hpp"
@@ -26,6 +27,7 @@ struct World3Config {
     double local_damping = 0.0; ///< η of local non-viscous damping (0 = none)
     std::string contact_law = "linear_spring";
     std::string bond_law = "strain_threshold";
+    GuardSettings guard; ///< the numerical guards (dem/guard3.hpp), checked by step()
 };
 
 /// Record left by a broken 3D bond.
@@ -125,6 +127,7 @@ class World3 {
     std::vector<Wrench3> platen_wrench_; ///< per grain
     std::vector<Platen3> platens_;
     BroadPhase3 broad_phase_;
+    Guard3 guard_;
     std::vector<FeatureScratch3> scratch_;
     std::vector<std::uint8_t> just_broken_;
     std::vector<Crack3> cracks_;

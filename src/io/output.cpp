@@ -2,6 +2,7 @@
 
 #include "common/errors.hpp"
 #include "io/vti_writer.hpp"
+#include "io/vtu_writer3.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -163,6 +164,17 @@ void RunOutput::vtk(const dem::World& world, double time) {
     ++vtk_index_;
 }
 
+void RunOutput::vtk(const dem::World3& world) {
+    const std::string grains = fmt::format("grains_{:06d}.vtu", vtk_index_);
+    const std::string cracks = fmt::format("cracks_{:06d}.vtu", vtk_index_);
+    write_grains3_vtu(path(grains), world);
+    write_cracks3_vtu(path(cracks), world);
+    pvd_.push_back({world.time(), 0, grains});
+    pvd_.push_back({world.time(), 1, cracks});
+    write_pvd(path("series.pvd"), pvd_);
+    ++vtk_index_;
+}
+
 void RunOutput::lattice_vtk(double time, const std::array<int, 3>& nodes,
                             const std::array<double, 3>& first_node, double spacing,
                             const std::vector<double>& temperature) {
@@ -189,6 +201,22 @@ std::string cracks_csv(const dem::World& world, bool borehole) {
         o << (borehole ? fmt::format(",{}\n", c.borehole_temperature) : "\n");
     }
     return o.str();
+}
+
+std::string cracks_csv(const dem::World3& world) {
+    std::ostringstream o;
+    o << "step,time_s,x_m,y_m,z_m,normal_x,normal_y,normal_z,area_m2,mode,grain_a,grain_b,bond\n";
+    for (const dem::Crack3& c : world.cracks())
+        o << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.step, c.time, c.position.x(),
+                         c.position.y(), c.position.z(), c.normal.x(), c.normal.y(), c.normal.z(),
+                         c.area, c.mode == dem::CrackMode::tensile ? "tensile" : "shear", c.grain_a,
+                         c.grain_b, c.bond);
+    return o.str();
+}
+
+void RunOutput::finish(const dem::World3& world, const nlohmann::json& summary) {
+    write_file_atomic(path("cracks.csv"), cracks_csv(world));
+    finish_files(summary);
 }
 
 void RunOutput::finish(const dem::World& world, const nlohmann::json& summary, bool borehole) {

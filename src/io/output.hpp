@@ -5,6 +5,7 @@
 #pragma once
 
 #include "dem/world.hpp"
+#include "dem/world3.hpp"
 #include "io/vtk_writer.hpp"
 
 #include <array>
@@ -30,6 +31,8 @@ class RunOutput {
     void vtk(const dem::World& world);
     /// Grains and cracks listed in series.pvd at `time` (a coupled run's thermal time).
     void vtk(const dem::World& world, double time);
+    /// A 3D world's grains (polyhedra) and cracks (face polygons), listed in series.pvd.
+    void vtk(const dem::World3& world);
     /// One temperature-lattice snapshot (temperature_NNNNNN.vti), listed in series.pvd.
     void lattice_vtk(double time, const std::array<int, 3>& nodes,
                      const std::array<double, 3>& first_node, double spacing,
@@ -47,6 +50,8 @@ class RunOutput {
     /// Writes cracks.csv (with borehole_temperature_C when `borehole`) and summary.json and
     /// renames history.csv into place.
     void finish(const dem::World& world, const nlohmann::json& summary, bool borehole = false);
+    /// The same for a 3D world (cracks.csv: cracks3_csv).
+    void finish(const dem::World3& world, const nlohmann::json& summary);
     /// Renames history.csv into place and writes summary.json (runs without grains).
     void finish_files(const nlohmann::json& summary);
 
@@ -71,5 +76,8 @@ void prepare_output_folder(const std::string& dir, bool overwrite);
 /// cracks.csv text: step,time_s,x_m,y_m,mode,grain_a,grain_b,bond (+ temperature_C when the
 /// run is thermally coupled, + borehole_temperature_C when `borehole`)
 std::string cracks_csv(const dem::World& world, bool borehole = false);
+/// cracks.csv of a 3D world: step,time_s,x_m,y_m,z_m,normal_x,normal_y,normal_z,area_m2,mode,
+/// grain_a,grain_b,bond (position: the bond's centroid, normal from grain_a to grain_b)
+std::string cracks_csv(const dem::World3& world);
 
 } // namespace thermodem::io

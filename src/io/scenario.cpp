@@ -35,6 +35,7 @@ Side parse_side(Section& s, const std::string& key) {
 }
 
 void read_run(Section s, Scenario& sc, bool coupled) {
+    const bool three_d = sc.specimen.dimension == 3;
     sc.time_step = s.optional_number("time_step_s", Bounds::positive());
     sc.time_step_fraction = s.number("time_step_fraction", 0.25, {0.0, 0.5, true, false});
     sc.allow_unsafe_time_step = s.boolean("allow_unsafe_time_step", false);
@@ -45,7 +46,10 @@ void read_run(Section s, Scenario& sc, bool coupled) {
     sc.output_interval = s.integer("output_interval_steps", 100, 1, 2'000'000'000);
     sc.vtk_interval = s.integer("vtk_interval_steps", 0, 0, 2'000'000'000);
     sc.seed = s.integer("seed", 1, 0, 2'000'000'000);
-    sc.thickness = s.number("thickness_m", Bounds::positive());
+    if (three_d && s.has("thickness_m"))
+        s.fail("thickness_m", "a 3D specimen ([specimen] dimension = 3) has its own extent along "
+                              "z; thickness_m belongs to 2D specimens");
+    sc.thickness = three_d ? 1.0 : s.number("thickness_m", Bounds::positive());
     sc.silenced_warnings = s.strings("silence_warnings");
     for (const std::string& key : sc.silenced_warnings)
         if (std::find(plausibility_keys().begin(), plausibility_keys().end(), key) ==
@@ -61,24 +65,92 @@ std::string relative_to_scenario(const std::string& file, const std::string& pat
     return (std::filesystem::path(file).parent_path() / path).string();
 }
 
+/// The cell size of a mesh (element_size_m) or of a Voronoi tessellation (grain_size_m, with
+/// its size_spread, lloyd_iterations and seed, default sp.voronoi_seed); returns the key read.
+const char* read_cell_size(Section& s, SpecimenSpec& sp) {
+    const bool voronoi = sp.type == SpecimenType::voronoi;
+    const char* size_key = voronoi ? "grain_size_m" : "element_size_m";
+    sp.element_size = s.number(size_key, Bounds::positive());
+    if (voronoi) {
+        sp.grain_size = sp.element_size;
+        sp.size_spread = s.number("size_spread", 0.0, {0.0, 0.9, false, true});
+        sp.lloyd_iterations = static_cast<int>(s.integer("lloyd_iterations", 0, 0, 100));
+        sp.voronoi_seed = s.integer("seed", sp.voronoi_seed, 0, 2'000'000'000);
+    }
+    return size_key;
+}
+
+/// The [specimen] of a 3D scenario: its tessellation and sizes (axis z; docs/scenario.md).
+void read_specimen3(Section& s, SpecimenSpec& sp, const std::string& file) {
+    if (sp.type == SpecimenType::square_grid || sp.type == SpecimenType::triangle_mesh)
+        s.fail("type", fmt::format("'{}' makes 2D specimens; with dimension = 3 use cubic_grid, "
+                                   "voronoi, tetrahedral_mesh or mesh_file",
+                                   to_string(sp.type)));
+    if (sp.type == SpecimenType::cubic_grid) {
+        sp.nx = static_cast<int>(s.integer("nx", 1, 1000));
+        sp.ny = static_cast<int>(s.integer("ny", 1, 1000));
+        sp.nz = static_cast<int>(s.integer("nz", 1, 1000));
+        sp.cell_size = s.number("cell_size_m", Bounds::positive());
+        return;
+    }
+    if (sp.type == SpecimenType::mesh_file) {
+        sp.mesh_path = relative_to_scenario(file, s.string("path"));
+        return;
+    }
+    sp.shape = s.choice("shape", kSpecimenShapes);
+    if (sp.shape == SpecimenShape::rectangle || sp.shape == SpecimenShape::square_with_hole)
+        s.fail("shape", fmt::format("'{}' is a 2D outline; with dimension = 3 use box, cylinder, "
+                                    "disc, box_with_hole or cylinder_with_hole",
+                                    to_string(sp.shape)));
+    const char* size_key = read_cell_size(s, sp);
+    const bool box = sp.shape == SpecimenShape::box || sp.shape == SpecimenShape::box_with_hole;
+    if (box) {
+        sp.width = s.number("width_m", Bounds::positive());
+        sp.depth = s.number("depth_m", Bounds::positive());
+    } else {
+        sp.radius = s.number("radius_m", Bounds::positive());
+    }
+    if (sp.shape == SpecimenShape::disc)
+        sp.thickness = s.number("thickness_m", Bounds::positive());
+    else
+        sp.height = s.number("height_m", Bounds::positive());
+    if (sp.shape == SpecimenShape::box_with_hole || sp.shape == SpecimenShape::cylinder_with_hole) {
+        sp.hole_radius = s.number("hole_radius_m", Bounds::positive());
+        const double half = box ? 0.5 * std::min(sp.width, sp.depth) : sp.radius;
+        if (sp.hole_radius >= half)
+            s.fail("hole_radius_m", fmt::format("must be < {:g} m (the {})", half,
+                                                box ? "half of the smaller side" : "radius"));
+    }
+    const double smallest = box ? std::min({sp.width, sp.depth, sp.height})
+                                : std::min(2 * sp.radius, std::max(sp.height, sp.thickness));
+    if (sp.element_size > 0.5 * smallest)
+        s.fail(size_key, fmt::format("must be smaller than half the specimen's smallest extent "
+                                     "({:g} m)",
+                                     smallest));
+}
+
 void read_specimen(Section s, Scenario& sc) {
     SpecimenSpec& sp = sc.specimen;
+    sp.dimension = static_cast<int>(s.integer("dimension", 2, 2, 3));
     sp.type = s.choice("type", kSpecimenTypes);
-    if (sp.type == SpecimenType::square_grid) {
+    sp.voronoi_seed = sc.seed;
+    if (sp.dimension == 3) {
+        read_specimen3(s, sp, sc.file);
+    } else if (sp.type == SpecimenType::tetrahedral_mesh || sp.type == SpecimenType::cubic_grid) {
+        s.fail("type",
+               fmt::format("'{}' makes 3D specimens: give dimension = 3", to_string(sp.type)));
+    } else if (sp.type == SpecimenType::square_grid) {
         sp.nx = static_cast<int>(s.integer("nx", 1, 100000));
         sp.ny = static_cast<int>(s.integer("ny", 1, 100000));
         sp.cell_size = s.number("cell_size_m", Bounds::positive());
     } else if (sp.type == SpecimenType::triangle_mesh || sp.type == SpecimenType::voronoi) {
         sp.shape = s.choice("shape", kSpecimenShapes);
-        const bool voronoi = sp.type == SpecimenType::voronoi;
-        const char* size_key = voronoi ? "grain_size_m" : "element_size_m";
-        sp.element_size = s.number(size_key, Bounds::positive());
-        if (voronoi) {
-            sp.grain_size = sp.element_size;
-            sp.size_spread = s.number("size_spread", 0.0, {0.0, 0.9, false, true});
-            sp.lloyd_iterations = static_cast<int>(s.integer("lloyd_iterations", 0, 0, 100));
-            sp.voronoi_seed = s.integer("seed", sc.seed, 0, 2'000'000'000);
-        }
+        if (sp.shape != SpecimenShape::rectangle && sp.shape != SpecimenShape::disc &&
+            sp.shape != SpecimenShape::square_with_hole)
+            s.fail("shape", fmt::format("'{}' is a 3D solid: give dimension = 3 (2D outlines: "
+                                        "rectangle, disc, square_with_hole)",
+                                        to_string(sp.shape)));
+        const char* size_key = read_cell_size(s, sp);
         if (sp.shape == SpecimenShape::rectangle) {
             sp.width = s.number("width_m", Bounds::positive());
             sp.height = s.number("height_m", Bounds::positive());
@@ -96,6 +168,10 @@ void read_specimen(Section s, Scenario& sc) {
         sp.mesh_path = relative_to_scenario(sc.file, s.string("path"));
     }
     sp.sweep_radius = s.number("sweep_radius_m", Bounds::positive());
+    if (sp.dimension == 3)
+        for (const char* key : {"from_checkpoint", "material_fractions"})
+            if (s.has(key))
+                s.fail(key, "not available for 3D specimens yet (one material, a fresh specimen)");
     if (s.has("from_checkpoint"))
         sc.from_checkpoint = relative_to_scenario(sc.file, s.string("from_checkpoint"));
     sp.material = s.string("material", "");
@@ -527,11 +603,37 @@ LabTestSpec read_lab_test(Section s, const Scenario& sc) {
         sp.shape != SpecimenShape::disc)
         s.fail("type", fmt::format("a Brazilian test needs a disc specimen ([specimen] shape = "
                                    "\"disc\"), not {}",
-                                   sp.type == SpecimenType::square_grid
-                                       ? "a square grid"
+                                   sp.type == SpecimenType::square_grid ? "a square grid"
+                                   : sp.type == SpecimenType::cubic_grid
+                                       ? "a cubic grid"
                                        : fmt::format("shape \"{}\"", to_string(sp.shape))));
     s.finish();
     return t;
+}
+
+/// What a 3D scenario cannot hold yet: heat, boundary groups, free platens and guards (a 3D
+/// run is a [test] or free motion; docs/model3d.md).
+void check_three_d(const Scenario& sc, Section& top) {
+    if (sc.specimen.dimension != 3) return;
+    // (table, as the file writes it)
+    static const std::pair<const char*, const char*> kTables[] = {
+        {"thermal", "[thermal]"},   {"heating", "[heating]"},
+        {"coupling", "[coupling]"}, {"modulus_probe", "[modulus_probe]"},
+        {"group", "[[group]]"},     {"boundary", "[[boundary]]"},
+        {"platen", "[[platen]]"},   {"stop", "[stop]"}};
+    for (const auto& [table, written] : kTables)
+        if (top.has(table))
+            top.fail(written, "not available for 3D specimens yet ([specimen] dimension = 3 runs "
+                              "a [test] or free motion with [run], [mechanics], [[material]], "
+                              "[guard], [checkpoint] and [output])");
+}
+
+/// The dimension [specimen] asks for, read ahead of the tables whose keys depend on it
+/// (read_specimen checks the key itself).
+int specimen_dimension(const toml::table& root, const std::string& path) {
+    const toml::table* spec = root["specimen"].as_table();
+    if (!spec) return 2;
+    return static_cast<int>(Section(*spec, path, "specimen").integer("dimension", 2, 2, 3));
 }
 
 /// [test] makes its own platens and stop rules and runs at room temperature.
@@ -574,6 +676,8 @@ Scenario read_scenario(const toml::table& root, const std::string& path) {
     sc.file = path;
     Section top(root, path, "");
     const bool with_specimen = top.has("specimen");
+    sc.specimen.dimension = specimen_dimension(root, path);
+    if (with_specimen) check_three_d(sc, top);
     if (auto th = top.optional_table("thermal")) sc.thermal = read_thermal(*th, with_specimen);
     if (sc.thermal && !with_specimen) {
         sc.has_mechanics = false;
@@ -757,6 +861,10 @@ std::vector<Scenario> read_stages(const toml::table& root, const std::string& pa
         } catch (const InputError& e) {
             throw InputError(fmt::format("stage '{}' ([stage[{}]]): {}", name, i, e.what()));
         }
+        if (sc.specimen.dimension == 3)
+            throw InputError(fmt::format("{}: [[stage]]: staged scenarios are not available for "
+                                         "3D specimens yet",
+                                         path));
         if (!sc.has_mechanics)
             throw InputError(fmt::format("{}: [specimen]: a staged scenario needs a specimen "
                                          "(its stages run on it)",

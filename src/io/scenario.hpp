@@ -20,24 +20,47 @@
 namespace thermodem::io {
 
 // The keywords of the scenario's choices, each parsed once into its enum (common/keywords.hpp).
-enum class SpecimenType { square_grid, triangle_mesh, voronoi, mesh_file };
-enum class SpecimenShape { rectangle, disc, square_with_hole };
+enum class SpecimenType {
+    square_grid,
+    triangle_mesh,
+    voronoi,
+    mesh_file,
+    tetrahedral_mesh,
+    cubic_grid
+};
+/// 2D: rectangle, disc, square_with_hole; 3D ([specimen] dimension = 3): box, cylinder, disc,
+/// box_with_hole, cylinder_with_hole (axis z).
+enum class SpecimenShape {
+    rectangle,
+    disc,
+    square_with_hole,
+    box,
+    cylinder,
+    box_with_hole,
+    cylinder_with_hole
+};
 enum class ConditionKind { insulated, fixed_temperature, fixed_flux };
 enum class RegionRole { material, void_space, heater };
 enum class RegionShape { circle, box };
 enum class CouplingMode { quasi_static, dynamic };
 enum class LabTestType { uniaxial_compression, brazilian };
 
-inline constexpr KeywordTable<SpecimenType, 4> kSpecimenTypes = {{
+inline constexpr KeywordTable<SpecimenType, 6> kSpecimenTypes = {{
     {SpecimenType::square_grid, "square_grid"},
     {SpecimenType::triangle_mesh, "triangle_mesh"},
     {SpecimenType::voronoi, "voronoi"},
     {SpecimenType::mesh_file, "mesh_file"},
+    {SpecimenType::tetrahedral_mesh, "tetrahedral_mesh"},
+    {SpecimenType::cubic_grid, "cubic_grid"},
 }};
-inline constexpr KeywordTable<SpecimenShape, 3> kSpecimenShapes = {{
+inline constexpr KeywordTable<SpecimenShape, 7> kSpecimenShapes = {{
     {SpecimenShape::rectangle, "rectangle"},
     {SpecimenShape::disc, "disc"},
     {SpecimenShape::square_with_hole, "square_with_hole"},
+    {SpecimenShape::box, "box"},
+    {SpecimenShape::cylinder, "cylinder"},
+    {SpecimenShape::box_with_hole, "box_with_hole"},
+    {SpecimenShape::cylinder_with_hole, "cylinder_with_hole"},
 }};
 inline constexpr KeywordTable<ConditionKind, 3> kConditionKinds = {{
     {ConditionKind::insulated, "insulated"},
@@ -84,15 +107,19 @@ inline std::string_view to_string(LabTestType v) {
 }
 
 struct SpecimenSpec {
+    /// 2 (grains are sphero-polygons of thickness [run] thickness_m) or 3 (sphero-polyhedra)
+    int dimension = 2;
     SpecimenType type = SpecimenType::square_grid;
     /// triangle_mesh, voronoi: the outline (square grids and mesh files: rectangle, unused)
     SpecimenShape shape = SpecimenShape::rectangle;
     double width = 0, height = 0, radius = 0, side = 0, hole_radius = 0, element_size = 0;
+    double depth = 0;       ///< 3D box: extent along y (width along x, height along z) (m)
+    double thickness = 0;   ///< 3D disc: extent along its axis z (m)
     double grain_size = 0;  ///< voronoi: target mean equivalent diameter (m)
     double size_spread = 0; ///< voronoi: relative spread of the seed spacing
     int lloyd_iterations = 0;
     long voronoi_seed = 1; ///< voronoi: seeds of the cells (default [run] seed)
-    int nx = 0, ny = 0;
+    int nx = 0, ny = 0, nz = 0;
     double cell_size = 0;
     std::string mesh_path; ///< mesh_file: resolved against the scenario's folder
     double sweep_radius = 0;

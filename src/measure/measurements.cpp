@@ -74,23 +74,8 @@ ForceBalance force_balance(const dem::World& world) {
     return {free_grains ? net / free_grains : 0.0, count ? total / count : 0.0};
 }
 
-Mat2 affine_strain(const std::vector<Vec2>& reference, const std::vector<Vec2>& current) {
-    // Least squares x = F X + c: with X, x centred on their means, F = (Σ x Xᵀ)(Σ X Xᵀ)⁻¹.
-    const std::size_t n = reference.size();
-    Vec2 mean_ref = Vec2::Zero(), mean_cur = Vec2::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
-        mean_ref += reference[i] / static_cast<double>(n);
-        mean_cur += current[i] / static_cast<double>(n);
-    }
-    Mat2 xX = Mat2::Zero(), XX = Mat2::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec2 X = reference[i] - mean_ref, x = current[i] - mean_cur;
-        xX += x * X.transpose();
-        XX += X * X.transpose();
-    }
-    const Mat2 F = xX * XX.inverse();
-    return 0.5 * (F + F.transpose()) - Mat2::Identity();
-}
+template Mat2 affine_strain<2>(const std::vector<Vec2>&, const std::vector<Vec2>&);
+template Mat3 affine_strain<3>(const std::vector<Vec3>&, const std::vector<Vec3>&);
 
 Vec2 group_force(const dem::World& world, const std::vector<int>& grains) {
     Vec2 f = Vec2::Zero();

@@ -47,8 +47,31 @@ struct ForceBalance {
 ForceBalance force_balance(const dem::World& world);
 
 /// Best-fit homogeneous strain ε = ½(F + Fᵀ) − I of the map X → x = F X + c that takes the
-/// reference grain centres to the current ones (least squares; needs 3 non-collinear grains).
-Mat2 affine_strain(const std::vector<Vec2>& reference, const std::vector<Vec2>& current);
+/// reference grain centres to the current ones (least squares; needs D + 1 grains not on one
+/// line or plane). In 2D and 3D.
+template <int D>
+Eigen::Matrix<double, D, D> affine_strain(const std::vector<Vec<D>>& reference,
+                                          const std::vector<Vec<D>>& current) {
+    using Mat = Eigen::Matrix<double, D, D>;
+    // Least squares x = F X + c: with X, x centred on their means, F = (Σ x Xᵀ)(Σ X Xᵀ)⁻¹.
+    const std::size_t n = reference.size();
+    Vec<D> mean_ref = Vec<D>::Zero(), mean_cur = Vec<D>::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+        mean_ref += reference[i] / static_cast<double>(n);
+        mean_cur += current[i] / static_cast<double>(n);
+    }
+    Mat xX = Mat::Zero(), XX = Mat::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec<D> X = reference[i] - mean_ref, x = current[i] - mean_cur;
+        xX += x * X.transpose();
+        XX += X * X.transpose();
+    }
+    const Mat F = xX * XX.inverse();
+    return 0.5 * (F + F.transpose()) - Mat::Identity();
+}
+// Compiled once, in measurements.cpp.
+extern template Mat2 affine_strain<2>(const std::vector<Vec2>&, const std::vector<Vec2>&);
+extern template Mat3 affine_strain<3>(const std::vector<Vec3>&, const std::vector<Vec3>&);
 
 /// The box (m) around the grains' outer boundaries: world core vertices ± their sweep radius
 /// (where a laboratory test's platens meet a specimen that is no longer the tessellation's).

@@ -46,6 +46,8 @@ class Driver {
     /// Writes the results where the run stands; returns the exit code. Once.
     virtual int finish() = 0;
     virtual dem::World* world() { return nullptr; }
+    /// A 3D run's world ([specimen] dimension = 3); nullptr otherwise.
+    virtual dem::World3* world3() { return nullptr; }
     /// A coupled run's thermal time (s); NaN otherwise.
     virtual double thermal_time() const { return std::numeric_limits<double>::quiet_NaN(); }
     virtual const std::map<std::string, std::vector<int>>* groups() const { return nullptr; }

@@ -81,4 +81,50 @@ template <class Sample> void add_mean_stress_columns(HistorySchema<Sample>& h) {
           [](S x) { return x.snapshot.mean_stress(0, 1); });
 }
 
+/// history.csv of a mechanical run (2D or 3D; Sample: a `snapshot` with kinetic_energy,
+/// unbalanced_force_ratio, platens[p].{normal_force, stress, displacement} and axial_strain, and
+/// an optional `specimen` with axial and lateral strains): the state, contacts and cracks, the
+/// stresses (`add_stress`), each platen (its stress: `platen_stress_meaning`), the compression
+/// between the first two platens and, with `specimen_strains`, the specimen's own strains.
+template <class Sample, class AddStress>
+HistorySchema<Sample> mechanical_history(const std::vector<std::string>& platen_names,
+                                         const std::string& platen_stress_meaning,
+                                         bool specimen_strains, AddStress add_stress) {
+    using S = const Sample&;
+    HistorySchema<Sample> h;
+    h.add("step", "1", "DEM step", [](S x) { return static_cast<double>(x.snapshot.step); });
+    h.add("time_s", "s", "simulated time", [](S x) { return x.snapshot.time; });
+    h.add("kinetic_energy_J", "J", "kinetic energy of the grains (translation and rotation)",
+          [](S x) { return x.snapshot.kinetic_energy; });
+    h.add("unbalanced_force_ratio", "1",
+          "mean unbalanced force over mean interaction force (0 in equilibrium)",
+          [](S x) { return x.snapshot.unbalanced_force_ratio; });
+    add_contact_and_crack_columns(h);
+    add_stress(h);
+    for (std::size_t p = 0; p < platen_names.size(); ++p) {
+        const std::string& name = platen_names[p];
+        h.add("platen_" + name + "_force_N", "N", "normal force of the grains on the platen",
+              [p](S x) { return x.snapshot.platens[p].normal_force; });
+        h.add("platen_" + name + "_stress_Pa", "Pa", platen_stress_meaning,
+              [p](S x) { return x.snapshot.platens[p].stress; });
+        h.add("platen_" + name + "_displacement_m", "m", "distance moved toward the specimen",
+              [p](S x) { return x.snapshot.platens[p].displacement; });
+    }
+    if (platen_names.size() >= 2) {
+        h.add("axial_strain", "1", "platen strain: closing of the first two platens / height",
+              [](S x) { return x.snapshot.axial_strain; });
+        h.add("axial_stress_Pa", "Pa", "mean stress of the first two platens", [](S x) {
+            return 0.5 * (x.snapshot.platens[0].stress + x.snapshot.platens[1].stress);
+        });
+    }
+    if (specimen_strains) {
+        h.add("specimen_axial_strain", "1",
+              "axial strain of the specimen (affine fit of the grain centres; compression > 0)",
+              [](S x) { return x.specimen->axial; });
+        h.add("lateral_strain", "1", "lateral strain of the specimen (same fit; extension > 0)",
+              [](S x) { return x.specimen->lateral; });
+    }
+    return h;
+}
+
 } // namespace thermodem::run

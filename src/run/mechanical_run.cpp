@@ -4,6 +4,7 @@
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
+#include "run/compression_curve.hpp"
 #include "run/grain_run.hpp"
 #include "run/history_schema.hpp"
 #include "run/prepared_world.hpp"
@@ -16,56 +17,6 @@
 namespace thermodem::run {
 
 namespace {
-
-/// Stress–strain record of a compression between the first two platens. A compression test
-/// also records the specimen's own strains (affine fit of the grain centres, like strain
-/// gauges on a laboratory specimen), free of the platen contacts' compliance.
-struct CompressionCurve {
-    std::vector<double> strain, stress; ///< platen strain (compression > 0), stress (Pa)
-    std::vector<double> axial;          ///< specimen axial strain (compression > 0)
-    std::vector<double> lateral;        ///< specimen lateral strain (extension > 0)
-    std::size_t peak = 0;
-
-    void add(double e, double s) {
-        strain.push_back(e);
-        stress.push_back(s);
-        if (s > stress[peak]) peak = stress.size() - 1;
-    }
-    double peak_stress() const { return stress.empty() ? 0.0 : stress[peak]; }
-    /// Past a peak above the seating stress (Pa): the post-peak stop rules are armed.
-    bool past_peak(double seating_stress) const {
-        return peak + 1 < stress.size() && peak_stress() > seating_stress;
-    }
-    /// Past such a peak and the load below `fraction` of it.
-    bool fallen_below(double fraction, double seating_stress) const {
-        return past_peak(seating_stress) && stress.back() < fraction * peak_stress();
-    }
-    bool specimen_strains() const { return !strain.empty() && axial.size() == strain.size(); }
-    /// Young's modulus: least-squares slope of stress over the specimen strain (the platen
-    /// strain when the specimen's is not measured), pre-peak points with stress in [10%, 50%]
-    /// of the peak.
-    double modulus() const { return elastic_slope(specimen_strains() ? axial : strain, stress); }
-    /// The same slope over the platen strain (includes the platen contacts' compliance).
-    double platen_modulus() const { return elastic_slope(strain, stress); }
-    /// Poisson's ratio ν = dε_lateral/dε_axial of the specimen over the same points.
-    double poisson_ratio() const {
-        if (!specimen_strains()) return std::numeric_limits<double>::quiet_NaN();
-        return elastic_slope(axial, lateral);
-    }
-
-  private:
-    double elastic_slope(const std::vector<double>& x, const std::vector<double>& y) const {
-        double sx = 0, sy = 0, sxx = 0, sxy = 0;
-        int n = 0;
-        for (std::size_t i = 0; i <= peak && i < stress.size(); ++i) {
-            if (stress[i] < 0.1 * peak_stress() || stress[i] > 0.5 * peak_stress()) continue;
-            sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
-            ++n;
-        }
-        if (n < 3) return std::numeric_limits<double>::quiet_NaN();
-        return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-    }
-};
 
 nlohmann::json number_or_null(double x) {
     return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
@@ -82,47 +33,14 @@ struct MechanicalSample {
     std::optional<SpecimenStrain> specimen;
 };
 
-/// history.csv of a mechanical run: the state, each platen, the compression between the first
-/// two platens, and (a compression test) the specimen's own strains.
+/// history.csv of a mechanical run (run/history_schema.hpp) with the 2D mean stresses.
 HistorySchema<MechanicalSample> history_schema(const dem::World& w, bool specimen_strains) {
-    using S = const MechanicalSample&;
-    HistorySchema<MechanicalSample> h;
-    h.add("step", "1", "DEM step", [](S x) { return static_cast<double>(x.snapshot.step); });
-    h.add("time_s", "s", "simulated time", [](S x) { return x.snapshot.time; });
-    h.add("kinetic_energy_J", "J", "kinetic energy of the grains (translation and rotation)",
-          [](S x) { return x.snapshot.kinetic_energy; });
-    h.add("unbalanced_force_ratio", "1",
-          "mean unbalanced force over mean interaction force (0 in equilibrium)",
-          [](S x) { return x.snapshot.unbalanced_force_ratio; });
-    add_contact_and_crack_columns(h);
-    add_mean_stress_columns(h);
-    for (std::size_t p = 0; p < w.platens().size(); ++p) {
-        const std::string& name = w.platens()[p].name;
-        h.add(fmt::format("platen_{}_force_N", name), "N",
-              "normal force of the grains on the platen",
-              [p](S x) { return x.snapshot.platens[p].normal_force; });
-        h.add(fmt::format("platen_{}_stress_Pa", name), "Pa",
-              "that force over the loaded length × thickness",
-              [p](S x) { return x.snapshot.platens[p].stress; });
-        h.add(fmt::format("platen_{}_displacement_m", name), "m",
-              "distance moved toward the specimen",
-              [p](S x) { return x.snapshot.platens[p].displacement; });
-    }
-    if (w.platens().size() >= 2) {
-        h.add("axial_strain", "1", "platen strain: closing of the first two platens / height",
-              [](S x) { return x.snapshot.axial_strain; });
-        h.add("axial_stress_Pa", "Pa", "mean stress of the first two platens", [](S x) {
-            return 0.5 * (x.snapshot.platens[0].stress + x.snapshot.platens[1].stress);
-        });
-    }
-    if (specimen_strains) {
-        h.add("specimen_axial_strain", "1",
-              "axial strain of the specimen (affine fit of the grain centres; compression > 0)",
-              [](S x) { return x.specimen->axial; });
-        h.add("lateral_strain", "1", "lateral strain of the specimen (same fit; extension > 0)",
-              [](S x) { return x.specimen->lateral; });
-    }
-    return h;
+    std::vector<std::string> platens;
+    for (const dem::Platen& p : w.platens())
+        platens.push_back(p.name);
+    return mechanical_history<MechanicalSample>(
+        platens, "that force over the loaded length × thickness", specimen_strains,
+        add_mean_stress_columns<MechanicalSample>);
 }
 
 /// E, peak stress and strain at peak of a compression; for a Brazilian test the peak force and
@@ -273,11 +191,7 @@ class MechanicalRun final : public GrainRun {
         st.history_bytes = out_->history_bytes();
         st.vtk_index = out_->vtk_index();
         st.pvd = out_->pvd();
-        st.curve_strain = curve_.strain;
-        st.curve_stress = curve_.stress;
-        st.curve_peak = static_cast<std::int64_t>(curve_.peak);
-        st.series["specimen_axial_strain"] = curve_.axial;
-        st.series["specimen_lateral_strain"] = curve_.lateral;
+        save_curve(curve_, st);
         st.reference_temperature =
             prepared_.reference_temperature.value_or(std::numeric_limits<double>::quiet_NaN());
         if (final)
@@ -293,11 +207,7 @@ class MechanicalRun final : public GrainRun {
         dem::World& world = world_();
         const io::RunLoopState st = io::read_checkpoint(checkpoint_path(), world, sc_.digest);
         out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd);
-        curve_.strain = st.curve_strain;
-        curve_.stress = st.curve_stress;
-        curve_.axial = st.series_of("specimen_axial_strain");
-        curve_.lateral = st.series_of("specimen_lateral_strain");
-        curve_.peak = static_cast<std::size_t>(st.curve_peak);
+        restore_curve(curve_, st);
         out_->log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
         checkpoint_written(world.step_count());
         if (!st.stop_reason.empty()) { // the run had ended: write its results again
@@ -327,11 +237,7 @@ class MechanicalRun final : public GrainRun {
         if (output) {
             const measure::Snapshot s = measure::snapshot(world);
             record(s);
-            if (sc_.stop_after_peak_fraction &&
-                curve_.fallen_below(*sc_.stop_after_peak_fraction, sc_.stop_seating_stress))
-                stop_reason_ = StopReason::after_peak_stress_fraction;
-            if (sc_.stop_at_axial_strain && s.axial_strain >= *sc_.stop_at_axial_strain)
-                stop_reason_ = StopReason::axial_strain;
+            stop_reason_ = curve_stop(sc_, curve_, s.axial_strain);
         }
         if (sc_.vtk_interval > 0 && step % sc_.vtk_interval == 0)
             write_snapshot(world.time(), &world);

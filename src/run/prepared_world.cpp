@@ -128,11 +128,11 @@ std::vector<int> grain_materials(const io::Scenario& sc, const specimen::Specime
     return material;
 }
 
-std::string describe(const specimen::GrainSizeStatistics& g) {
-    return fmt::format("grain size (equivalent diameter of the cell): mean {:.4g} m, sd {:.4g} m "
-                       "({:.1f}%), min {:.4g}, d10 {:.4g}, d50 {:.4g}, d90 {:.4g}, max {:.4g} m",
-                       g.mean, g.stddev, 100 * g.stddev / g.mean, g.min, g.d10, g.d50, g.d90,
-                       g.max);
+std::string describe(const specimen::GrainSizeStatistics& g, const char* definition) {
+    return fmt::format("grain size ({}): mean {:.4g} m, sd {:.4g} m ({:.1f}%), min {:.4g}, d10 "
+                       "{:.4g}, d50 {:.4g}, d90 {:.4g}, max {:.4g} m",
+                       definition, g.mean, g.stddev, 100 * g.stddev / g.mean, g.min, g.d10, g.d50,
+                       g.d90, g.max);
 }
 
 nlohmann::json grain_size_json(const specimen::GrainSizeStatistics& g) {
@@ -261,7 +261,9 @@ PreparedWorld prepare_world(const io::Scenario& sc) {
     return prepared;
 }
 io::RunOutput open_run_output(const io::Scenario& sc, const RunOptions& options) {
-    if (options.resume) io::check_checkpoint(io::checkpoint_path(options.out_dir), sc.digest);
+    if (options.resume)
+        io::check_checkpoint(io::checkpoint_path(options.out_dir), sc.digest,
+                             sc.specimen.dimension);
     return io::RunOutput(options.out_dir, options.resume, options.overwrite);
 }
 

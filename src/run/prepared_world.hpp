@@ -45,8 +45,10 @@ std::string describe_specimen(const PreparedWorld& prepared);
 void add_inherited_summary(nlohmann::json& summary, const io::Scenario& sc,
                            const PreparedWorld& prepared);
 
-/// "grain size (equivalent diameter): mean ..., sd ..., ..." for the run log.
-std::string describe(const specimen::GrainSizeStatistics& g);
+/// "grain size (equivalent diameter of the cell): mean ..., sd ..., ..." for the run log; a 3D
+/// specimen's `definition` is the equivalent sphere diameter.
+std::string describe(const specimen::GrainSizeStatistics& g,
+                     const char* definition = "equivalent diameter of the cell");
 /// The grain-size distribution as summary.json's "grain_size" object (m).
 nlohmann::json grain_size_json(const specimen::GrainSizeStatistics& g);
 

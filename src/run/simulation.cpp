@@ -7,7 +7,9 @@
 #include "run/coupled_run.hpp"
 #include "run/driver.hpp"
 #include "run/mechanical_run.hpp"
+#include "run/mechanical_run3.hpp"
 #include "run/prepared_world.hpp"
+#include "run/prepared_world3.hpp"
 #include "run/staged_run.hpp"
 #include "run/thermal_run.hpp"
 
@@ -35,6 +37,8 @@ constexpr std::array<std::pair<StopReason, std::string_view>, 7> kStopReasons = 
 std::unique_ptr<run::Driver> make_driver(io::Scenario sc, RunOptions options) {
     if (!sc.has_mechanics) return run::make_thermal_run(std::move(sc), std::move(options));
     if (io::is_coupled(sc)) return run::make_coupled_run(std::move(sc), std::move(options));
+    if (sc.specimen.dimension == 3)
+        return run::make_mechanical_run3(std::move(sc), std::move(options));
     return run::make_mechanical_run(std::move(sc), std::move(options));
 }
 
@@ -199,7 +203,16 @@ int Simulation::finish() {
 
 dem::World& Simulation::world() {
     if (dem::World* w = driver_->world()) return *w;
+    if (driver_->world3())
+        throw InputError(
+            fmt::format("{}: a 3D scenario's grains are in world3()", scenario().file));
     throw InputError(fmt::format("{}: a heat-only scenario has no grains", scenario().file));
+}
+
+dem::World3& Simulation::world3() {
+    if (dem::World3* w = driver_->world3()) return *w;
+    throw InputError(
+        fmt::format("{}: not a 3D scenario ([specimen] dimension = 3)", scenario().file));
 }
 
 const dem::World& Simulation::world() const {
@@ -223,6 +236,16 @@ std::string check_scenario_file(const std::string& path) {
     const io::Scenario sc = io::load_scenario(path);
     if (!sc.has_mechanics) return run::check_thermal(sc);
     if (io::is_coupled(sc)) return run::check_coupled(sc);
+    if (sc.specimen.dimension == 3) {
+        const run::PreparedWorld3 p = run::prepare_world3(sc);
+        const Vec3 size = p.upper - p.lower;
+        return fmt::format("3D specimen {} ({:g} x {:g} x {:g} m): {} grains, {} bonds; {}\n  "
+                           "time step {:.4g} s (critical {:.4g} s), {} steps",
+                           p.specimen_source, size.x(), size.y(), size.z(),
+                           p.world->grains().size(), p.world->bonds().size(),
+                           run::describe(p.grain_sizes, run::kGrainSize3),
+                           p.world->config().time_step, p.critical_time_step, sc.steps);
+    }
     const run::PreparedWorld p = run::prepare_world(sc);
     return fmt::format("{}\n  time step {:.4g} s (critical {:.4g} s), {} steps",
                        run::describe_specimen(p), p.world->config().time_step, p.critical_time_step,

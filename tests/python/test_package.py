@@ -91,6 +91,22 @@ def test_views_alias_the_engine(tmp_path):
     sim.finish()
 
 
+def test_three_d_run_matches_cli_and_views_are_three_wide(tmp_path):
+    """A 3D scenario ([specimen] dimension = 3) runs from Python as from the command line; its
+    grain views have three columns and alias the engine."""
+    path = os.path.join(APP, "ucs3d_cubic.toml")
+    cli_run(path, tmp_path / "cli")
+    sim = thermodem.Simulation(path, tmp_path / "py", threads=1)
+    assert sim.dimension == 3 and sim.grain_count == 54 and sim.bond_count == 117
+    sim.step(10)
+    x = sim.positions
+    assert x.shape == (54, 3) and sim.forces.shape == (54, 3)
+    sim.step(10)
+    assert x.ctypes.data == sim.positions.ctypes.data
+    assert sim.run() == 0 and sim.stop_reason == "axial_strain"
+    same_results(str(tmp_path / "cli"), str(tmp_path / "py"))
+
+
 def test_callback_changes_a_boundary_between_increments(tmp_path):
     """After the first increment the callback holds the left column and pulls the right one
     at 1 mm/s: from then on those grains move exactly at the prescribed velocity."""
