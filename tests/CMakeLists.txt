@@ -87,13 +87,14 @@ thermodem_cli_test(thermal_outputs thermal_outputs.sh
                    ${CMAKE_SOURCE_DIR}/examples/heat_fixed_temperature.toml cli)
 thermodem_cli_test(coupled_outputs coupled_outputs.sh ${APP}/small_coupled.toml cli THREADS)
 thermodem_cli_test(guard_stops_unstable guard_stops_unstable.sh ${APP}/unstable.toml "cli;unit")
+thermodem_cli_test(guard_stops_unstable3d guard_stops_unstable.sh ${APP}/unstable3d.toml "cli;unit")
 thermodem_cli_test(resume resume.sh ${APP}/small_ucs_checkpoints.toml cli)
 thermodem_cli_test(coupled_resume coupled_resume.sh ${APP}/small_coupled.toml cli)
 thermodem_cli_test(crack_conduction crack_conduction.sh ${APP}/small_coupled.toml cli)
 thermodem_cli_test(borehole_resume coupled_resume.sh ${APP}/small_borehole.toml cli)
 # restart at several interrupt points, for every kind of run
 foreach(kind toy_ucs toy_brazilian small_coupled small_borehole small_dynamic small_staged
-             ucs3d_interrupt)
+             brazilian3d_interrupt)
   thermodem_cli_test(interrupt_points.${kind} interrupt_points.sh ${APP}/${kind}.toml cli)
 endforeach()
 thermodem_cli_test(staged staged.sh ${APP}/small_staged.toml cli)

@@ -71,7 +71,7 @@ struct HistoryRow {
     const std::string& out_dir;              ///< the folder it is written in (a stage's)
     const std::vector<std::string>& columns; ///< history.csv's header
     const std::vector<double>& values;       ///< this row, in full precision
-    const dem::World* world;                 ///< the grains now; nullptr in a heat-only run
+    const dem::World* world; ///< the 2D grains now; nullptr in heat-only and 3D runs
     /// The value of a column by name; InputError listing the columns when there is none.
     double operator[](std::string_view column) const;
 };
@@ -82,7 +82,7 @@ struct HistoryRow {
 struct SnapshotEvent {
     const std::string& out_dir; ///< the folder (a stage's)
     double time;                ///< (s): the DEM clock, a coupled run's thermal time, the lattice's
-    const dem::World* world;    ///< the grains now; nullptr in a heat-only run
+    const dem::World* world;    ///< the 2D grains now; nullptr in heat-only and 3D runs
 };
 
 /// An output of a run. The run's own files are outputs too: history.csv is the first observer

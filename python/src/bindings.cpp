@@ -224,16 +224,28 @@ dem::World& world_of(py::handle self) {
     return sim.world();
 }
 
-/// f(world) with the run's world, 2D (dem::World) or 3D (dem::World3): what both have.
+/// f(world) with the run's world, 2D (dem::World) or 3D (dem::World3), as it stands (the run
+/// is not started: scalar properties read before it). What both worlds have.
 template <class F> auto on_world(py::handle self, F f) {
     Simulation& sim = self.cast<PySimulation&>().get();
     if (sim.scenario().specimen.dimension == 3) return f(sim.world3());
-    return f(world_of(self));
+    return f(sim.world());
+}
+
+/// The same with the run started first (a resume restores the world's arrays at the start, so
+/// views of them come after).
+template <class F> auto on_started_world(py::handle self, F f) {
+    Simulation& sim = self.cast<PySimulation&>().get();
+    stepping([&] {
+        sim.start();
+        return 0;
+    });
+    return on_world(self, f);
 }
 
 /// A (grains × D) view of a per-grain vector array, D the run's dimension.
 template <class Get> py::array_t<double> grain_rows(py::handle self, Get get) {
-    return on_world(self, [&](auto& w) {
+    return on_started_world(self, [&](auto& w) {
         auto& rows = get(w.grains());
         using Row = typename std::decay_t<decltype(rows)>::value_type;
         return matrix_view(rows, static_cast<py::ssize_t>(Row::RowsAtCompileTime), self);

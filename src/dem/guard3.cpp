@@ -103,10 +103,10 @@ void Guard3::check_overlap(const World3& world) const {
     worst(k, grain, vertex, overlap);
     const int other = grain == c.grain_a[k] ? c.grain_b[k] : c.grain_a[k];
     throw PenetrationError(fmt::format(
-        "step {}: vertex {} of grain {} overlaps grain {} by {:.4g} m, more than {:g} x (r_a + "
-        "r_b) = {:.4g} m: it is entering the other core (stiffer contacts, a smaller time step "
-        "or a larger sweep radius)",
-        world.step_count(), vertex, grain, other, overlap, settings_.max_overlap, limit(k)));
+        "step {}: grain {} (its core vertex {}) overlaps grain {} by {:.4g} m, more than {:g} x "
+        "(r_a + r_b) = {:.4g} m: the vertex is entering the other core (stiffer contacts, a "
+        "smaller time step or a larger sweep radius)",
+        world.step_count(), grain, vertex, other, overlap, settings_.max_overlap, limit(k)));
 }
 
 } // namespace thermodem::dem

@@ -50,6 +50,8 @@ void read_run(Section s, Scenario& sc, bool coupled) {
         s.fail("thickness_m", "a 3D specimen ([specimen] dimension = 3) has its own extent along "
                               "z; thickness_m belongs to 2D specimens");
     sc.thickness = three_d ? 1.0 : s.number("thickness_m", Bounds::positive());
+    if (three_d && s.has("silence_warnings"))
+        s.fail("silence_warnings", "3D runs give no plausibility warnings yet");
     sc.silenced_warnings = s.strings("silence_warnings");
     for (const std::string& key : sc.silenced_warnings)
         if (std::find(plausibility_keys().begin(), plausibility_keys().end(), key) ==
@@ -611,7 +613,7 @@ LabTestSpec read_lab_test(Section s, const Scenario& sc) {
     return t;
 }
 
-/// What a 3D scenario cannot hold yet: heat, boundary groups, free platens and guards (a 3D
+/// What a 3D scenario cannot hold yet: heat, boundary groups, free platens and [stop] (a 3D
 /// run is a [test] or free motion; docs/model3d.md).
 void check_three_d(const Scenario& sc, Section& top) {
     if (sc.specimen.dimension != 3) return;

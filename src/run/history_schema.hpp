@@ -59,9 +59,11 @@ template <class Sample> class HistorySchema {
 
 /// The columns every run with grains records from its measure::Snapshot (a Sample with a
 /// `snapshot` member): contacts, intact bonds and cracks by mode, then the mean stress.
-template <class Sample> void add_contact_and_crack_columns(HistorySchema<Sample>& h) {
+template <class Sample>
+void add_contact_and_crack_columns(HistorySchema<Sample>& h,
+                                   const std::string& contacts_meaning = "contacts in touch") {
     using S = const Sample&;
-    h.add("contacts_touching", "1", "contacts in touch",
+    h.add("contacts_touching", "1", contacts_meaning,
           [](S x) { return static_cast<double>(x.snapshot.contacts_touching); });
     h.add("bonds_intact", "1", "intact bonds",
           [](S x) { return static_cast<double>(x.snapshot.bonds_intact); });
@@ -84,12 +86,14 @@ template <class Sample> void add_mean_stress_columns(HistorySchema<Sample>& h) {
 /// history.csv of a mechanical run (2D or 3D; Sample: a `snapshot` with kinetic_energy,
 /// unbalanced_force_ratio, platens[p].{normal_force, stress, displacement} and axial_strain, and
 /// an optional `specimen` with axial and lateral strains): the state, contacts and cracks, the
-/// stresses (`add_stress`), each platen (its stress: `platen_stress_meaning`), the compression
+/// stresses (`add_stress`), each platen (its stress: `platen_stress_meaning`; what a contact is:
+/// `contacts_meaning`), the compression
 /// between the first two platens and, with `specimen_strains`, the specimen's own strains.
 template <class Sample, class AddStress>
 HistorySchema<Sample> mechanical_history(const std::vector<std::string>& platen_names,
                                          const std::string& platen_stress_meaning,
-                                         bool specimen_strains, AddStress add_stress) {
+                                         const std::string& contacts_meaning, bool specimen_strains,
+                                         AddStress add_stress) {
     using S = const Sample&;
     HistorySchema<Sample> h;
     h.add("step", "1", "DEM step", [](S x) { return static_cast<double>(x.snapshot.step); });
@@ -99,7 +103,7 @@ HistorySchema<Sample> mechanical_history(const std::vector<std::string>& platen_
     h.add("unbalanced_force_ratio", "1",
           "mean unbalanced force over mean interaction force (0 in equilibrium)",
           [](S x) { return x.snapshot.unbalanced_force_ratio; });
-    add_contact_and_crack_columns(h);
+    add_contact_and_crack_columns(h, contacts_meaning);
     add_stress(h);
     for (std::size_t p = 0; p < platen_names.size(); ++p) {
         const std::string& name = platen_names[p];

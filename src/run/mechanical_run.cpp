@@ -39,8 +39,8 @@ HistorySchema<MechanicalSample> history_schema(const dem::World& w, bool specime
     for (const dem::Platen& p : w.platens())
         platens.push_back(p.name);
     return mechanical_history<MechanicalSample>(
-        platens, "that force over the loaded length × thickness", specimen_strains,
-        add_mean_stress_columns<MechanicalSample>);
+        platens, "that force over the loaded length × thickness", "contacts in touch",
+        specimen_strains, add_mean_stress_columns<MechanicalSample>);
 }
 
 /// E, peak stress and strain at peak of a compression; for a Brazilian test the peak force and

@@ -10,6 +10,7 @@
 #include "run/prepared_world.hpp"
 #include "run/prepared_world3.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <limits>
 #include <omp.h>
@@ -52,8 +53,10 @@ HistorySchema<MechanicalSample3> history_schema3(const dem::World3& w, bool spec
     std::vector<std::string> platens;
     for (const dem::Platen3& p : w.platens())
         platens.push_back(p.name);
-    return mechanical_history<MechanicalSample3>(platens, "that force over the loaded area",
-                                                 specimen_strains, add_stress_columns3);
+    return mechanical_history<MechanicalSample3>(
+        platens, "that force over the loaded area",
+        "grain pairs in touch (with at least one touching feature pair)", specimen_strains,
+        add_stress_columns3);
 }
 
 class MechanicalRun3 final : public Driver {
@@ -221,18 +224,30 @@ class MechanicalRun3 final : public Driver {
             return;
         }
         if (progress_due()) {
-            const double rate = (step - first_step_ + 1) / seconds_since(start_time_);
-            const double fraction = static_cast<double>(step) / sc_.steps;
-            std::string line = fmt::format("step {}/{}, t = {:.4g} s, {:.0f} steps/s", step,
-                                           sc_.steps, w.time(), rate);
-            if (!curve_.strain.empty())
-                line += fmt::format(", axial strain {:.3g}, load {:.4g} MPa (peak {:.4g} MPa)",
-                                    curve_.strain.back(), curve_.stress.back() / 1e6,
-                                    curve_.peak_stress() / 1e6);
+            const auto [line, fraction] = progress_line(step);
             show_progress(line, fraction);
             out_->log(line);
         }
         if (step >= sc_.steps) stop_reason_ = StopReason::steps;
+    }
+
+    /// The progress line and the completed fraction: of the step cap, or for a [test] of its
+    /// strain cap (it ends by its stop rules) with the load against its peak.
+    std::pair<std::string, double> progress_line(long step) const {
+        const double rate = (step - first_step_ + 1) / seconds_since(start_time_);
+        if (!sc_.lab_test || curve_.strain.empty()) {
+            const double fraction = static_cast<double>(step) / sc_.steps;
+            return {fmt::format("step {}/{} ({:.0f}%), t = {:.4g} s, {:.0f} steps/s, {} left", step,
+                                sc_.steps, 100 * fraction, w3().time(), rate,
+                                format_duration((sc_.steps - step) / rate)),
+                    fraction};
+        }
+        const double max_strain = sc_.lab_test->max_strain;
+        return {fmt::format("step {}, axial strain {:.3g} (stops by {:g}), load {:.4g} MPa (peak "
+                            "{:.4g} MPa), {:.0f} steps/s",
+                            step, curve_.strain.back(), max_strain, curve_.stress.back() / 1e6,
+                            curve_.peak_stress() / 1e6, rate),
+                std::clamp(curve_.strain.back() / max_strain, 0.0, 1.0)};
     }
 
     void end() {
@@ -270,8 +285,10 @@ class MechanicalRun3 final : public Driver {
         summary["strain_rate_per_s"] = t.strain_rate;
         const Vec3 size = prepared_.upper - prepared_.lower;
         if (t.type == io::LabTestType::brazilian) {
-            const double diameter = size.y(), thickness = size.z();
-            const double peak_force = curve_.peak_stress() * diameter * thickness;
+            // the platen stress is the force over the loaded area D t, D the disc's x extent
+            // (the diameter the platens load along y)
+            const double diameter = size.x(), thickness = size.z();
+            const double peak_force = curve_.peak_stress() * w3().platens()[0].loaded_area;
             summary["diameter_m"] = diameter;
             summary["thickness_m"] = thickness;
             summary["peak_force_N"] = peak_force;
@@ -279,7 +296,7 @@ class MechanicalRun3 final : public Driver {
                 measure::brazilian_tensile_strength(peak_force, diameter, thickness);
             summary["displacement_at_peak_m"] =
                 curve_.strain.empty() ? nlohmann::json()
-                                      : nlohmann::json(curve_.strain[curve_.peak] * diameter);
+                                      : nlohmann::json(curve_.strain[curve_.peak] * size.y());
             return;
         }
         summary["height_m"] = size.z();

@@ -1,6 +1,7 @@
 #include "run/prepared_world3.hpp"
 
 #include "common/errors.hpp"
+#include "dem/time_step.hpp"
 #include "specimen/gmsh_mesher3d.hpp"
 #include "specimen/specimen_builder3d.hpp"
 #include "specimen/square_grid.hpp"
@@ -135,15 +136,15 @@ PreparedWorld3 prepare_world3(const io::Scenario& sc) {
     if (sc.lab_test) add_test_platens(sc, p, material);
 
     p.critical_time_step = p.world->stable_time_step(1.0);
-    const double limit = 0.5 * p.critical_time_step;
+    const double limit = dem::kSafeTimeStepFraction * p.critical_time_step;
     double dt = sc.time_step_fraction * p.critical_time_step;
     if (sc.time_step) {
         if (*sc.time_step > limit && !sc.allow_unsafe_time_step)
             throw InputError(fmt::format("{}: [run] time_step_s: {:g} s exceeds the safe limit "
-                                         "{:.4g} s (0.5 x the critical step {:.4g} s); use at "
+                                         "{:.4g} s ({} x the critical step {:.4g} s); use at "
                                          "most {:.4g} s or omit the key",
-                                         sc.file, *sc.time_step, limit, p.critical_time_step,
-                                         limit));
+                                         sc.file, *sc.time_step, limit, dem::kSafeTimeStepFraction,
+                                         p.critical_time_step, limit));
         dt = *sc.time_step;
     }
     p.world->set_time_step(dt);

@@ -205,7 +205,10 @@ dem::World& Simulation::world() {
     if (dem::World* w = driver_->world()) return *w;
     if (driver_->world3())
         throw InputError(
-            fmt::format("{}: a 3D scenario's grains are in world3()", scenario().file));
+            fmt::format("{}: not available for a 3D scenario ([specimen] dimension = 3; C++: "
+                        "Simulation::world3(); Python: positions, velocities, forces and the "
+                        "counts)",
+                        scenario().file));
     throw InputError(fmt::format("{}: a heat-only scenario has no grains", scenario().file));
 }
 

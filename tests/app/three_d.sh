@@ -6,9 +6,11 @@
 #   Love–Weber σ_zz of the specimen within 2% of −(platen stress) (the boundary-force identity
 #   of a body near equilibrium); the run folder holds its files, the VTU polyhedra and the
 #   documented headers;
-# - a Voronoi Brazilian disc (brazilian3d.toml) splits after its peak: σt = 2P/(π D t), and
-#   more than 65% of the cracks lie within R/3 of the loaded diameter (that band holds 42% of
-#   the disc).
+# - a Voronoi Brazilian disc (brazilian3d.toml) splits after its peak: its peak force P is the
+#   history's largest platen force, σt = 2P/(π D t), and more than 65% of the cracks lie
+#   within R/3 of the loaded diameter (that band holds 42% of the disc);
+# - the figures of both folders are drawn (projected on x-z and x-y), and the 3D examples pass
+#   `thermodem check`.
 set -euo pipefail
 exe=$1 dir=$2 work=$3
 rm -rf "$work"
@@ -16,6 +18,15 @@ mkdir -p "$work"
 "$exe" check "$dir/ucs3d_cubic.toml" | grep -q "3D specimen cubic grid 3x3x6"
 "$exe" run "$dir/ucs3d_cubic.toml" -o "$work/ucs" --quiet --no-figures
 "$exe" run "$dir/brazilian3d.toml" -o "$work/brazilian" --quiet --no-figures
+for run in ucs brazilian; do
+  "$exe" figures "$work/$run" >/dev/null
+  for png in test_result.png cracks.png history.png; do
+    [ -s "$work/$run/$png" ] || { echo "missing $run/$png" >&2; exit 1; }
+  done
+done
+for example in "$dir"/../../examples/3d/*.toml; do
+  "$exe" check "$example" | grep -q ": ok: 3D specimen" || { echo "check $example" >&2; exit 1; }
+done
 for f in history.csv cracks.csv summary.json run.log series.pvd grains_000000.vtu cracks_000000.vtu checkpoint.h5; do
   [ -s "$work/ucs/$f" ] || { echo "missing $f" >&2; exit 1; }
 done
@@ -50,6 +61,9 @@ br = json.load(open(os.path.join(work, "brazilian", "summary.json")))
 P, D, t = br["peak_force_N"], br["diameter_m"], br["thickness_m"]
 assert br["stop_reason"] == "after_peak_stress_fraction", br["stop_reason"]
 assert abs(br["tensile_strength_Pa"] - 2 * P / (math.pi * D * t)) < 1e-9 * br["tensile_strength_Pa"]
+hist = list(csv.DictReader(open(os.path.join(work, "brazilian", "history.csv"))))
+largest = max(0.5 * (float(r["platen_bottom_force_N"]) + float(r["platen_top_force_N"])) for r in hist)
+assert abs(P - largest) < 1e-9 * largest, (P, largest)
 cracks = list(csv.DictReader(open(os.path.join(work, "brazilian", "cracks.csv"))))
 assert len(cracks) == br["bonds_broken"] > 0, (len(cracks), br["bonds_broken"])
 R = D / 2

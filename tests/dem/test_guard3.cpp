@@ -82,7 +82,16 @@ TEST(Guard3, VertexOverlapMeasuresToTheNearestEdgeOfTheOtherCore) {
 TEST(Guard3, StopsAVertexEnteringTheOtherCore) {
     World3 deep = cubes(-3 * kRadius);
     Guard3 guard;
-    EXPECT_THROW(guard.check(deep), PenetrationError);
+    try {
+        guard.check(deep);
+        FAIL() << "no error";
+    } catch (const PenetrationError& e) {
+        // either cube's corner is 3r = 0.00015 m deep (the larger of the two to rounding)
+        EXPECT_NE(std::string(e.what()).find("step 1: grain "), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("by 0.00015 m, more than 1 x (r_a + r_b) = 0.0001 m"),
+                  std::string::npos)
+            << e.what();
+    }
     World3 touching = cubes(0.0);
     EXPECT_NO_THROW(guard.check(touching));
     GuardSettings loose;
@@ -105,5 +114,12 @@ TEST(Guard3, StopsANonFiniteStateAndAnEjectedGrain) {
     }
     World3 fast = cubes(kRadius);
     fast.grains().velocity[0].z() = 0.2 * kSide / fast.config().time_step; // 0.2 s per step
-    EXPECT_THROW(Guard3().check(fast), RunError);
+    try {
+        Guard3().check(fast);
+        FAIL() << "no error";
+    } catch (const RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("grain 0 moved 0.0002 m in one step"),
+                  std::string::npos)
+            << e.what();
+    }
 }

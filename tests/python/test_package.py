@@ -107,6 +107,23 @@ def test_three_d_run_matches_cli_and_views_are_three_wide(tmp_path):
     same_results(str(tmp_path / "cli"), str(tmp_path / "py"))
 
 
+def test_three_d_resume_views_the_restored_world(tmp_path):
+    """A 3D run stopped by --max-steps and resumed from Python: the views, taken before the
+    first step, show the restored world, and the run ends as the uninterrupted one."""
+    path = os.path.join(APP, "ucs3d_cubic.toml")
+    cli_run(path, tmp_path / "full")
+    run = subprocess.run([thermodem.program_path(), "run", path, "-o", str(tmp_path / "py"),
+                          "--quiet", "--no-figures", "--threads", "1", "--max-steps", "500"])
+    assert run.returncode == 4
+    sim = thermodem.Simulation(path, tmp_path / "py", threads=1, resume=True)
+    x = sim.positions
+    assert sim.step_count == 500
+    sim.step(10)
+    assert x.ctypes.data == sim.positions.ctypes.data and sim.step_count == 510
+    assert sim.run() == 0 and sim.stop_reason == "axial_strain"
+    same_results(str(tmp_path / "full"), str(tmp_path / "py"))
+
+
 def test_callback_changes_a_boundary_between_increments(tmp_path):
     """After the first increment the callback holds the left column and pulls the right one
     at 1 mm/s: from then on those grains move exactly at the prescribed velocity."""
