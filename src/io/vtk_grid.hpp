@@ -5,6 +5,7 @@
 
 #include "io/vtk_appended.hpp"
 
+#include <cstdint>
 #include <fmt/format.h>
 #include <sstream>
 #include <string>
@@ -39,6 +40,25 @@ template <class T, class F> std::vector<T> per_cell(int n, F value) {
     for (int i = 0; i < n; ++i)
         v[i] = value(i);
     return v;
+}
+
+/// The cell data every crack record has, in this order: mode (0 tensile, 1 shear), time_s,
+/// step, grain_a, grain_b (2D dem::Crack and 3D dem::Crack3).
+template <class Crack>
+std::string crack_cell_data(AppendedArrays& a, const std::vector<Crack>& cracks) {
+    using Mode = decltype(Crack::mode); // dem::CrackMode
+    const int n = static_cast<int>(cracks.size());
+    return a.array("Int32", "mode", 1,
+                   per_cell<std::int32_t>(
+                       n, [&](int i) { return cracks[i].mode == Mode::tensile ? 0 : 1; })) +
+           a.array("Float64", "time_s", 1,
+                   per_cell<double>(n, [&](int i) { return cracks[i].time; })) +
+           a.array("Int64", "step", 1,
+                   per_cell<std::int64_t>(n, [&](int i) { return cracks[i].step; })) +
+           a.array("Int32", "grain_a", 1,
+                   per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_a; })) +
+           a.array("Int32", "grain_b", 1,
+                   per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_b; }));
 }
 
 } // namespace thermodem::io

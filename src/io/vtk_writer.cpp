@@ -137,18 +137,7 @@ void write_cracks_vtu(const std::string& path, const dem::World& world) {
     for (const dem::Crack& c : cracks)
         points.push_back(c.position);
     AppendedArrays a;
-    const std::string cells =
-        a.array("Int32", "mode", 1,
-                per_cell<std::int32_t>(
-                    n, [&](int i) { return cracks[i].mode == dem::CrackMode::tensile ? 0 : 1; })) +
-        a.array("Float64", "time_s", 1,
-                per_cell<double>(n, [&](int i) { return cracks[i].time; })) +
-        a.array("Int64", "step", 1,
-                per_cell<std::int64_t>(n, [&](int i) { return cracks[i].step; })) +
-        a.array("Int32", "grain_a", 1,
-                per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_a; })) +
-        a.array("Int32", "grain_b", 1,
-                per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_b; }));
+    const std::string cells = crack_cell_data(a, cracks);
     write_file_atomic(path,
                       unstructured_grid(a, "", points,
                                         per_cell<std::int64_t>(n, [](int i) { return i + 1; }), 1,

@@ -111,20 +111,9 @@ void write_cracks3_vtu(const std::string& path, const dem::World3& world) {
         cells.offsets.push_back(static_cast<std::int64_t>(points.size()));
     }
     AppendedArrays a;
-    const std::string data =
-        a.array("Int32", "mode", 1,
-                per_cell<std::int32_t>(
-                    n, [&](int i) { return cracks[i].mode == dem::CrackMode::tensile ? 0 : 1; })) +
-        a.array("Float64", "time_s", 1,
-                per_cell<double>(n, [&](int i) { return cracks[i].time; })) +
-        a.array("Int64", "step", 1,
-                per_cell<std::int64_t>(n, [&](int i) { return cracks[i].step; })) +
-        a.array("Int32", "grain_a", 1,
-                per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_a; })) +
-        a.array("Int32", "grain_b", 1,
-                per_cell<std::int32_t>(n, [&](int i) { return cracks[i].grain_b; })) +
-        a.array("Float64", "area_m2", 1,
-                per_cell<double>(n, [&](int i) { return cracks[i].area; }));
+    std::string data = crack_cell_data(a, cracks); // the appended order: these, then the area
+    data += a.array("Float64", "area_m2", 1,
+                    per_cell<double>(n, [&](int i) { return cracks[i].area; }));
     write_file_atomic(path, grid3(a, "", points, cells, "Scalars=\"mode\"", data));
 }
 
