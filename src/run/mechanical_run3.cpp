@@ -38,13 +38,15 @@ struct MechanicalSample3 {
 void add_stress_columns3(HistorySchema<MechanicalSample3>& h) {
     static constexpr const char* kAxes = "xyz";
     static constexpr int kComponents[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
-    for (const auto& [i, j] : kComponents)
+    for (const auto& component : kComponents) {
+        const int i = component[0], j = component[1]; // (clang 14 captures no bindings)
         h.add(fmt::format("stress_{}{}_Pa", kAxes[i], kAxes[j]), "Pa",
               fmt::format("σ_{}{}: Love–Weber stress of the specimen (its tessellation's volume)",
                           kAxes[i], kAxes[j]),
               [i, j](const MechanicalSample3& x) {
                   return 0.5 * (x.snapshot.mean_stress(i, j) + x.snapshot.mean_stress(j, i));
               });
+    }
 }
 
 /// history.csv of a 3D run (run/history_schema.hpp); the lateral strain is the mean of the x
