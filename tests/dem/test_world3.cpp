@@ -47,6 +47,19 @@ World3 make_world(const specimen::Specimen3& spec, double damping = 0.0,
     return w;
 }
 
+/// A top platen at z = height moving down at 3 m/s and a fixed bottom one at z = 0 (added in
+/// that order): the squeeze of the thread and restart tests.
+void add_squeezing_platens(World3& w, double height) {
+    Platen3 top, bottom;
+    top.normal = Vec3(0, 0, -1);
+    top.point = Vec3(0, 0, height);
+    top.velocity = Vec3(0, 0, -3.0);
+    bottom.normal = Vec3(0, 0, 1);
+    bottom.point = Vec3(0, 0, 0);
+    w.add_platen(top);
+    w.add_platen(bottom);
+}
+
 constexpr std::uint8_t kAll =
     translation_bit(0) | translation_bit(1) | translation_bit(2) | kRotationBit;
 
@@ -193,14 +206,7 @@ TEST(World3, OneAndTwoThreadsGiveTheSameBits) {
     const auto run = [&](int threads) {
         omp_set_num_threads(threads);
         World3 w = make_world(spec, 0.3, rock(0.5, 0.002));
-        Platen3 top, bottom;
-        top.normal = Vec3(0, 0, -1);
-        top.point = Vec3(0, 0, 6e-3);
-        top.velocity = Vec3(0, 0, -3.0);
-        bottom.normal = Vec3(0, 0, 1);
-        bottom.point = Vec3(0, 0, 0);
-        w.add_platen(top);
-        w.add_platen(bottom);
+        add_squeezing_platens(w, 6e-3);
         for (int s = 0; s < 1000; ++s)
             w.step();
         return w;
@@ -355,14 +361,7 @@ const specimen::Specimen3& restart_specimen() {
 
 World3 restart_world() {
     World3 w = make_world(restart_specimen(), 0.3, rock(0.5, 0.002));
-    Platen3 top, bottom;
-    top.normal = Vec3(0, 0, -1);
-    top.point = Vec3(0, 0, 4e-3);
-    top.velocity = Vec3(0, 0, -3.0);
-    bottom.normal = Vec3(0, 0, 1);
-    bottom.point = Vec3(0, 0, 0);
-    w.add_platen(top);
-    w.add_platen(bottom);
+    add_squeezing_platens(w, 4e-3);
     return w;
 }
 
