@@ -55,6 +55,12 @@ add_library(thermodem_core
   run/borehole_monitor.cpp
 )
 set_target_properties(thermodem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The 3D step's units round every product on its own (no fused multiply-add contraction):
+# with contraction, where the compiler fuses a*b + c depends on how it inlined the code, so
+# an edit that leaves the arithmetic alone could still change the bits of 3D results. Without
+# it, a restructuring of the 3D engine is proven by byte-identical outputs, as in 2D.
+set_source_files_properties(dem/polyhedron_contact.cpp dem/world3.cpp dem/broad_phase3.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(thermodem_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -49,6 +49,20 @@ double core_distance(const CoreView3& core, const Vec3& p) {
     return deepest <= 0.0 ? deepest : outside;
 }
 
+/// Whether point p is nearer than `limit` (m) to the convex core, or inside it: the
+/// question of the overlap check, answered by core_distance only where it must be. The
+/// distance from a convex core is at least every face-plane distance h_f (a point outside
+/// the plane of f is at least h_f from every point behind it), so a face with h_f >= limit
+/// settles "no" exactly after one dot product; most vertices of a candidate pair meet such
+/// a face among the first few of the other core.
+bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit) {
+    for (int f = 0; f < core.face_count; ++f)
+        if ((p - core.vertex[core.face_vertex[core.face_begin[f]]]).dot(core.face_normal[f]) >=
+            limit)
+            return false;
+    return core_distance(core, p) < limit;
+}
+
 } // namespace
 
 double vertex_overlap(const World3& world, int a, int v, int b) {
@@ -91,12 +105,21 @@ void Guard3::check_overlap(const World3& world) const {
     const auto limit = [&](int k) {
         return settings_.max_overlap * (g.radius[c.grain_a[k]] + g.radius[c.grain_b[k]]);
     };
-    const int k = first_failing(c.size(), [&](int k) {
-        int grain = 0, vertex = 0;
-        double overlap = 0.0;
-        worst(k, grain, vertex, overlap);
-        return overlap > limit(k);
-    });
+    // δ > max_overlap (r_a + r_b) ⇔ d < (1 − max_overlap)(r_a + r_b): the exact test of
+    // core_nearer_than, without the distance of every vertex; `worst` then names the vertex.
+    const auto fails = [&](int k) {
+        const int a = c.grain_a[k], b = c.grain_b[k];
+        const double reach = g.bound_radius[a] + g.bound_radius[b];
+        if ((g.position[a] - g.position[b]).squaredNorm() >= reach * reach) return false;
+        const double nearer = g.radius[a] + g.radius[b] - limit(k);
+        for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
+            const CoreView3 core = g.core(to);
+            for (int v = g.vertex_begin[from]; v < g.vertex_begin[from + 1]; ++v)
+                if (core_nearer_than(core, g.world_vertex[v], nearer)) return true;
+        }
+        return false;
+    };
+    const int k = first_failing(c.size(), fails);
     if (k == c.size()) return;
     int grain = 0, vertex = 0;
     double overlap = 0.0;

@@ -15,8 +15,42 @@ namespace {
 /// crossing at a corner is not found twice through rounding.
 constexpr double kEndTolerance = 1e-9;
 
+/// Relative margin of the face-plane rejections over r_a + r_b: far above the rounding of a
+/// plane distance (≈ 1e-16 of the coordinates), far below any overlap that carries force.
+constexpr double kPlaneMargin = 1e-9;
+
+/// Margin of the quick edge–edge rejection over the parameter range [0, 1].
+constexpr double kParameterMargin = 1e-6;
+
 bool interior(double s) {
     return s > kEndTolerance && s < 1.0 - kEndTolerance;
+}
+
+/// Whether the closest points of the edges [p1, q1] and [p2, q2] are interior to both (then
+/// `r` holds geometry::segment_segment's result). Its clamps leave an end parameter (0 or 1)
+/// whenever the unconstrained minimiser of |p1 + s d1 − p2 − t d2|² is not interior in s, or
+/// its t is not: so both are interior exactly when s = (b f − c e)/(a e − b²) and
+/// t = (b s + f)/e are, the values segment_segment takes there. Parallel edges (no unique
+/// minimiser) never cross. Most candidate edge pairs end at the test of s or t; the few that
+/// pass are recomputed by segment_segment itself, so that a pair's points keep its bits.
+bool crossing_edges(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2,
+                    geometry::SegmentSegmentResult& r) {
+    const Vec3 d1 = q1 - p1, d2 = q2 - p2, w = p1 - p2;
+    const double a = d1.squaredNorm(), e = d2.squaredNorm();
+    if (a <= 0.0 || e <= 0.0) return false;
+    const double b = d1.dot(d2), c = d1.dot(w), f = d2.dot(w);
+    const double denom = a * e - b * b;
+    if (denom > 2e-14 * a * e) {
+        // Rejected only clearly outside, by far more than the rounding of s and t (the full
+        // computation may contract its products otherwise and must not see another pair).
+        const auto outside = [](double u) {
+            return u < -kParameterMargin || u > 1.0 + kParameterMargin;
+        };
+        const double s = (b * f - c * e) / denom;
+        if (outside(s) || outside((b * s + f) / e)) return false;
+    }
+    r = geometry::segment_segment(p1, q1, p2, q2);
+    return interior(r.s) && interior(r.t);
 }
 
 /// Feature index lists of the other core that one vertex is searched against.
@@ -152,6 +186,11 @@ class FeatureSearch {
             const int count = other.face_begin[f + 1] - other.face_begin[f];
             const double h = (p - other.vertex[loop[0]]).dot(n);
             if (h <= 0.0) continue;
+            // Every point of the convex core lies behind the plane of f, so p is at least h
+            // from it and touches nothing at h >= r_a + r_b. The margin keeps the pairs whose
+            // distance, measured through another face or an edge, rounds below r_a + r_b
+            // (corners of face-on-face contacts, δ ≈ 0): the same pairs as the full search.
+            if (h >= reach_ * (1.0 + kPlaneMargin)) return;
             inside = false;
             if (h >= best.distance || !projects_inside(other, loop, count, n, p)) continue;
             best = {h, p - h * n, n, Feature::face, f};
@@ -223,9 +262,10 @@ class FeatureSearch {
         const Vec3 lo_b = b_.vertex[b0].cwiseMin(b_.vertex[b1]);
         const Vec3 hi_b = b_.vertex[b0].cwiseMax(b_.vertex[b1]);
         if ((hi_a.array() < lo_b.array()).any() || (hi_b.array() < lo_a.array()).any()) return;
-        const auto r =
-            geometry::segment_segment(a_.vertex[a0], a_.vertex[a1], b_.vertex[b0], b_.vertex[b1]);
-        if (!interior(r.s) || !interior(r.t) || r.distance >= reach_ || r.distance <= 0.0) return;
+        geometry::SegmentSegmentResult r;
+        if (!crossing_edges(a_.vertex[a0], a_.vertex[a1], b_.vertex[b0], b_.vertex[b1], r) ||
+            r.distance >= reach_ || r.distance <= 0.0)
+            return;
         add(FeaturePair::edge_edge, ea, eb, r.c1, r.c2, (r.c1 - r.c2) / r.distance, r.distance);
     }
 
