@@ -47,7 +47,6 @@ add_library(thermodem_core
   run/grain_run.cpp
   run/mechanical_run.cpp
   run/prepared_world3.cpp
-  run/mechanical_run3.cpp
   run/thermal_run.cpp
   run/lattice_setup.cpp
   run/coupled_run.cpp

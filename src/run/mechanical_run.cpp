@@ -4,11 +4,14 @@
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "measure/measurements.hpp"
+#include "measure/measurements3.hpp"
 #include "run/compression_curve.hpp"
 #include "run/grain_run.hpp"
 #include "run/history_schema.hpp"
 #include "run/prepared_world.hpp"
+#include "run/prepared_world3.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <limits>
 #include <omp.h>
@@ -27,20 +30,62 @@ struct SpecimenStrain {
     double axial, lateral;
 };
 
-/// What a history row of a mechanical run is made from.
-struct MechanicalSample {
-    const measure::Snapshot& snapshot;
+/// What a history row of a mechanical run is made from (measure::Snapshot or Snapshot3).
+template <class Snapshot> struct MechanicalSample {
+    const Snapshot& snapshot;
     std::optional<SpecimenStrain> specimen;
 };
 
-/// history.csv of a mechanical run (run/history_schema.hpp) with the 2D mean stresses.
-HistorySchema<MechanicalSample> history_schema(const dem::World& w, bool specimen_strains) {
+/// The types of a mechanical run of one dimension.
+template <class Prepared> struct Dimension;
+template <> struct Dimension<PreparedWorld> {
+    using World = dem::World;
+    using Snapshot = measure::Snapshot;
+    using Position = Vec2;
+};
+template <> struct Dimension<PreparedWorld3> {
+    using World = dem::World3;
+    using Snapshot = measure::Snapshot3;
+    using Position = Vec3;
+};
+
+// ---- 2D: loading along y over the loaded length × thickness ----
+
+/// history.csv of a 2D mechanical run (run/history_schema.hpp) with the 2D mean stresses.
+HistorySchema<MechanicalSample<measure::Snapshot>> history_schema(const dem::World& w,
+                                                                  bool specimen_strains) {
     std::vector<std::string> platens;
     for (const dem::Platen& p : w.platens())
         platens.push_back(p.name);
-    return mechanical_history<MechanicalSample>(
+    return mechanical_history<MechanicalSample<measure::Snapshot>>(
         platens, "that force over the loaded length × thickness", "contacts in touch",
-        specimen_strains, add_mean_stress_columns<MechanicalSample>);
+        specimen_strains, add_mean_stress_columns<MechanicalSample<measure::Snapshot>>);
+}
+
+measure::Snapshot snapshot_of(const PreparedWorld& p) {
+    return measure::snapshot(*p.world);
+}
+
+/// The specimen strains from the affine fit of the grain centres (loading along y).
+SpecimenStrain specimen_strain(const std::vector<Vec2>& reference, const std::vector<Vec2>& now) {
+    const Mat2 e = measure::affine_strain(reference, now);
+    return {-e(1, 1), e(0, 0)};
+}
+
+/// The world the Driver's history rows and snapshots pass to the observer (2D only).
+const dem::World* observed(const dem::World& w) {
+    return &w;
+}
+
+void log_specimen(const PreparedWorld& p, io::RunOutput& out, RunObserver* observer) {
+    const dem::World& w = *p.world;
+    out.log(fmt::format("specimen: {} -> {} grains, {} bonds", p.specimen_source, w.grains().size(),
+                        w.bonds().size()));
+    out.log(describe(p.grain_sizes));
+    report_warnings(p, out, observer);
+    out.log(fmt::format("time step {:.4g} s (critical estimate {:.4g} s, grain {}); {} threads",
+                        w.config().time_step, p.critical_time_step, p.critical_grain,
+                        omp_get_max_threads()));
 }
 
 /// E, peak stress and strain at peak of a compression; for a Brazilian test the peak force and
@@ -78,10 +123,122 @@ void add_curve_summary(nlohmann::json& summary, const CompressionCurve& curve,
     }
 }
 
+/// The 2D summary.json keys: a test's results (with two platens), an inherited specimen's,
+/// the plausibility warnings.
+void add_specimen_summary(nlohmann::json& summary, const CompressionCurve& curve,
+                          const io::Scenario& sc, const PreparedWorld& prepared) {
+    summary["grain_size"] = grain_size_json(prepared.grain_sizes);
+    summary["contact_candidates"] = prepared.world->contacts().size();
+    if (prepared.world->platens().size() >= 2) add_curve_summary(summary, curve, sc, prepared);
+    add_inherited_summary(summary, sc, prepared);
+    add_warnings(summary, prepared);
+}
+
+// ---- 3D: compression along z over the mean cross-section, a disc loaded along y ----
+
+/// The six components of the specimen's Love–Weber stress (σ_ij, i ≤ j).
+void add_stress_columns3(HistorySchema<MechanicalSample<measure::Snapshot3>>& h) {
+    static constexpr const char* kAxes = "xyz";
+    static constexpr int kComponents[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
+    for (const auto& component : kComponents) {
+        const int i = component[0], j = component[1]; // (clang 14 captures no bindings)
+        h.add(fmt::format("stress_{}{}_Pa", kAxes[i], kAxes[j]), "Pa",
+              fmt::format("σ_{}{}: Love–Weber stress of the specimen (its tessellation's volume)",
+                          kAxes[i], kAxes[j]),
+              [i, j](const MechanicalSample<measure::Snapshot3>& x) {
+                  return 0.5 * (x.snapshot.mean_stress(i, j) + x.snapshot.mean_stress(j, i));
+              });
+    }
+}
+
+/// history.csv of a 3D run; the lateral strain is the mean of the x and y strains.
+HistorySchema<MechanicalSample<measure::Snapshot3>> history_schema(const dem::World3& w,
+                                                                   bool specimen_strains) {
+    std::vector<std::string> platens;
+    for (const dem::Platen3& p : w.platens())
+        platens.push_back(p.name);
+    return mechanical_history<MechanicalSample<measure::Snapshot3>>(
+        platens, "that force over the loaded area",
+        "grain pairs in touch (with at least one touching feature pair)", specimen_strains,
+        add_stress_columns3);
+}
+
+measure::Snapshot3 snapshot_of(const PreparedWorld3& p) {
+    return measure::snapshot(*p.world, p.specimen_volume);
+}
+
+/// Loading along z; the lateral strain is the mean of the x and y strains.
+SpecimenStrain specimen_strain(const std::vector<Vec3>& reference, const std::vector<Vec3>& now) {
+    const Mat3 e = measure::affine_strain<3>(reference, now);
+    return {-e(2, 2), 0.5 * (e(0, 0) + e(1, 1))};
+}
+
+const dem::World* observed(const dem::World3&) {
+    return nullptr;
+}
+
+void log_specimen(const PreparedWorld3& p, io::RunOutput& out, RunObserver*) {
+    const dem::World3& w = *p.world;
+    out.log(fmt::format("3D specimen: {} -> {} grains, {} bonds", p.specimen_source,
+                        w.grains().size(), w.bonds().size()));
+    out.log(describe(p.grain_sizes, kGrainSize3));
+    out.log(fmt::format("time step {:.4g} s (critical estimate {:.4g} s); {} threads",
+                        w.config().time_step, p.critical_time_step, omp_get_max_threads()));
+}
+
+/// E, ν and the peak of a compression; the peak force and σt = 2P/(π D t) of a disc.
+void add_test_summary3(nlohmann::json& summary, const CompressionCurve& curve,
+                       const io::LabTestSpec& t, const PreparedWorld3& prepared) {
+    summary["test"] = io::to_string(t.type);
+    summary["strain_rate_per_s"] = t.strain_rate;
+    const Vec3 size = prepared.upper - prepared.lower;
+    const double loaded_area = prepared.world->platens()[0].loaded_area;
+    if (t.type == io::LabTestType::brazilian) {
+        // the platen stress is the force over the loaded area D t, D the disc's x extent
+        // (the diameter the platens load along y)
+        const double diameter = size.x(), thickness = size.z();
+        const double peak_force = curve.peak_stress() * loaded_area;
+        summary["diameter_m"] = diameter;
+        summary["thickness_m"] = thickness;
+        summary["peak_force_N"] = peak_force;
+        summary["tensile_strength_Pa"] =
+            measure::brazilian_tensile_strength(peak_force, diameter, thickness);
+        summary["displacement_at_peak_m"] =
+            curve.strain.empty() ? nlohmann::json()
+                                 : nlohmann::json(curve.strain[curve.peak] * size.y());
+        return;
+    }
+    summary["height_m"] = size.z();
+    summary["loaded_area_m2"] = loaded_area;
+    summary["youngs_modulus_Pa"] = number_or_null(curve.modulus());
+    summary["youngs_modulus_definition"] = "specimen strain (affine fit of the grain centres)";
+    summary["youngs_modulus_platen_Pa"] = number_or_null(curve.platen_modulus());
+    summary["poisson_ratio"] = number_or_null(curve.poisson_ratio());
+    summary["peak_stress_Pa"] = curve.peak_stress();
+    summary["strain_at_peak"] =
+        curve.strain.empty() ? nlohmann::json() : nlohmann::json(curve.strain[curve.peak]);
+    if (curve.specimen_strains()) summary["specimen_strain_at_peak"] = curve.axial[curve.peak];
+}
+
+/// The 3D summary.json keys: the dimension, the specimen's volume, a test's results.
+void add_specimen_summary(nlohmann::json& summary, const CompressionCurve& curve,
+                          const io::Scenario& sc, const PreparedWorld3& prepared) {
+    nlohmann::json grain_size = grain_size_json(prepared.grain_sizes);
+    grain_size["definition"] = "equivalent sphere diameter (6 V / pi)^(1/3) of the cell";
+    summary["grain_size"] = grain_size;
+    summary["dimension"] = 3;
+    summary["specimen_volume_m3"] = prepared.specimen_volume;
+    summary["contact_candidates"] = prepared.world->candidates().size();
+    if (sc.lab_test) add_test_summary3(summary, curve, *sc.lab_test, prepared);
+}
+
+// ---- both ----
+
 /// The progress line of a mechanical run and its completed fraction. A [test] ends by its
 /// stop rules, not its step cap: its line tells the strain against the strain cap (its ETA
 /// is the bound that cap gives) and, past the peak, the load against the post-peak stop.
-std::pair<std::string, double> progress_text(const io::Scenario& sc, const dem::World& world,
+template <class World>
+std::pair<std::string, double> progress_text(const io::Scenario& sc, const World& world,
                                              const CompressionCurve& curve, long step,
                                              double rate) {
     if (!sc.lab_test || curve.strain.empty()) {
@@ -112,22 +269,25 @@ std::pair<std::string, double> progress_text(const io::Scenario& sc, const dem::
             fraction};
 }
 
-} // namespace
+/// A run with grains and no heat, 2D (MechanicalRun<PreparedWorld>) or 3D: the step loop with
+/// its measurements, stop rules and outputs ([stop], [test] laboratory tests, and in 2D
+/// [[platen]] and [[boundary]] loading).
+template <class Prepared> class MechanicalRun final : public GrainRunOf<Prepared> {
+    using Base = GrainRunOf<Prepared>;
+    using World = typename Dimension<Prepared>::World;
+    using Snapshot = typename Dimension<Prepared>::Snapshot;
+    using Sample = MechanicalSample<Snapshot>;
+    using Base::out_, Base::prepared_, Base::sc_, Base::stop_reason_, Base::options_,
+        Base::start_time_;
 
-namespace {
-
-/// A run with grains and no heat: the step loop with its measurements, stop rules and
-/// outputs ([stop], [test] laboratory tests, [[platen]] and [[boundary]] loading).
-class MechanicalRun final : public GrainRun {
   public:
-    MechanicalRun(io::Scenario sc, RunOptions options)
-        : GrainRun(std::move(sc), std::move(options)) {}
+    MechanicalRun(io::Scenario sc, RunOptions options) : Base(std::move(sc), std::move(options)) {}
 
     RunKind kind() const override { return RunKind::mechanical; }
     std::string_view step_unit() const override { return "DEM steps"; }
 
   private:
-    dem::World& world_() { return *prepared_.world; }
+    World& world_() { return *prepared_.world; }
 
     bool unit() override {
         one_step(world_().step_count() + 1);
@@ -135,47 +295,37 @@ class MechanicalRun final : public GrainRun {
     }
 
     void begin() override {
-        dem::World& world = world_();
+        World& world = world_();
         out_->log(fmt::format("thermodem {} run {} -> {}", THERMODEM_VERSION, sc_.file,
                               options_.out_dir));
-        out_->log(fmt::format("specimen: {} -> {} grains, {} bonds", prepared_.specimen_source,
-                              world.grains().size(), world.bonds().size()));
-        out_->log(describe(prepared_.grain_sizes));
-        report_warnings(prepared_, *out_, options_.observer);
-        out_->log(
-            fmt::format("time step {:.4g} s (critical estimate {:.4g} s, grain {}); {} threads",
-                        world.config().time_step, prepared_.critical_time_step,
-                        prepared_.critical_grain, omp_get_max_threads()));
+        log_specimen(prepared_, *out_, options_.observer);
         // A compression test also measures the specimen's strains: the affine fit of the grain
-        // centres' displacements (loading along y).
+        // centres' displacements.
         uniaxial_ = sc_.lab_test && sc_.lab_test->type == io::LabTestType::uniaxial_compression;
         reference_positions_ = world.grains().position;
         history_ = history_schema(world, uniaxial_);
-        open_outputs(*out_, history_.names(), options_.resume,
-                     [this](const SnapshotEvent&) { out_->vtk(world_()); });
+        this->open_outputs(*out_, history_.names(), options_.resume,
+                           [this](const SnapshotEvent&) { out_->vtk(world_()); });
         if (options_.resume) {
             resume();
         } else {
             world.step(); // the first step fills the contact lists; record the state it starts from
-            record(measure::snapshot(world));
-            if (sc_.vtk_interval > 0) write_snapshot(world.time(), &world);
+            record(snapshot_of(prepared_));
+            if (sc_.vtk_interval > 0) this->write_snapshot(world.time(), observed(world));
         }
         done_ = world.step_count();
         first_step_ = done_ + 1; // of this process (a resumed run counts from here)
         if (stop_reason_ == StopReason::running && done_ >= sc_.steps)
             stop_reason_ = StopReason::steps;
-        restart_progress_clock();
-        restart_checkpoint_clock();
+        this->restart_progress_clock();
+        this->restart_checkpoint_clock();
     }
 
-    void record(const measure::Snapshot& s) {
+    void record(const Snapshot& s) {
         std::optional<SpecimenStrain> specimen;
-        const dem::World& world = world_();
-        if (uniaxial_) {
-            const Mat2 e = measure::affine_strain(reference_positions_, world.grains().position);
-            specimen = SpecimenStrain{-e(1, 1), e(0, 0)};
-        }
-        write_history_row(history_.row({s, specimen}), &world);
+        const World& world = world_();
+        if (uniaxial_) specimen = specimen_strain(reference_positions_, world.grains().position);
+        this->write_history_row(history_.row({s, specimen}), observed(world));
         recorded_step_ = world.step_count();
         if (s.platens.size() >= 2)
             curve_.add(s.axial_strain, 0.5 * (s.platens[0].stress + s.platens[1].stress));
@@ -192,24 +342,25 @@ class MechanicalRun final : public GrainRun {
         st.vtk_index = out_->vtk_index();
         st.pvd = out_->pvd();
         save_curve(curve_, st);
-        st.reference_temperature =
-            prepared_.reference_temperature.value_or(std::numeric_limits<double>::quiet_NaN());
+        if constexpr (Prepared::dimension == 2)
+            st.reference_temperature =
+                prepared_.reference_temperature.value_or(std::numeric_limits<double>::quiet_NaN());
         if (final)
             st.stop_reason = std::string(to_string(stop_reason_)), st.stop_detail = stop_detail_;
         io::write_checkpoint(checkpoint_path(), world_(), st);
         out_->log(fmt::format("checkpoint at step {}", world_().step_count()));
-        checkpoint_written(world_().step_count());
+        this->checkpoint_written(world_().step_count());
     }
 
     std::string checkpoint_path() const { return io::checkpoint_path(options_.out_dir); }
 
     void resume() {
-        dem::World& world = world_();
+        World& world = world_();
         const io::RunLoopState st = io::read_checkpoint(checkpoint_path(), world, sc_.digest);
         out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd);
         restore_curve(curve_, st);
         out_->log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
-        checkpoint_written(world.step_count());
+        this->checkpoint_written(world.step_count());
         if (!st.stop_reason.empty()) { // the run had ended: write its results again
             stop_reason_ = parse_stop_reason(st.stop_reason);
             stop_detail_ = st.stop_detail;
@@ -219,7 +370,7 @@ class MechanicalRun final : public GrainRun {
 
     /// DEM step `step` with its outputs, stop rules and checkpoints.
     void one_step(long step) {
-        dem::World& world = world_();
+        World& world = world_();
         try {
             world.step();
         } catch (const dem::PenetrationError& e) {
@@ -229,31 +380,31 @@ class MechanicalRun final : public GrainRun {
             stop_reason_ = StopReason::crushed_after_peak;
             stop_detail_ = e.what();
             out_->log(fmt::format("test ended after its peak: {}", stop_detail_));
-            record(measure::snapshot(world));
+            record(snapshot_of(prepared_));
             return;
         }
         done_ = step;
         const bool output = step % sc_.output_interval == 0 || step == sc_.steps;
         if (output) {
-            const measure::Snapshot s = measure::snapshot(world);
+            const Snapshot s = snapshot_of(prepared_);
             record(s);
             stop_reason_ = curve_stop(sc_, curve_, s.axial_strain);
         }
         if (sc_.vtk_interval > 0 && step % sc_.vtk_interval == 0)
-            write_snapshot(world.time(), &world);
+            this->write_snapshot(world.time(), observed(world));
         // a stop rule met on this very step ends the run as finished, not interrupted
-        if (stop_reason_ == StopReason::running && stop_requested(step))
+        if (stop_reason_ == StopReason::running && this->stop_requested(step))
             stop_reason_ = StopReason::interrupted;
-        if (checkpoint_due(sc_, step) || stop_reason_ == StopReason::interrupted)
+        if (this->checkpoint_due(sc_, step) || stop_reason_ == StopReason::interrupted)
             save_checkpoint(); // before the rows an interrupted run adds, so a resume matches
         if (stop_reason_ != StopReason::running) {
-            if (!output) record(measure::snapshot(world));
+            if (!output) record(snapshot_of(prepared_));
             return;
         }
-        if (progress_due()) {
+        if (this->progress_due()) {
             const double rate = (step - first_step_ + 1) / seconds_since(start_time_);
             const auto [line, fraction] = progress_text(sc_, world, curve_, step, rate);
-            show_progress(line, fraction);
+            this->show_progress(line, fraction);
             out_->log(line);
         }
         if (step >= sc_.steps) stop_reason_ = StopReason::steps;
@@ -261,44 +412,43 @@ class MechanicalRun final : public GrainRun {
 
     /// The last outputs, the final checkpoint and summary.json.
     void end() override {
-        dem::World& world = world_();
+        World& world = world_();
         if (stop_reason_ == StopReason::running) { // ended by its caller: resumable
             stop_reason_ = StopReason::interrupted;
             save_checkpoint();
-            if (recorded_step_ != world.step_count()) record(measure::snapshot(world));
+            if (recorded_step_ != world.step_count()) record(snapshot_of(prepared_));
         }
         const bool interrupted = stop_reason_ == StopReason::interrupted;
         // The last state; a [test] always keeps it, for its damage-pattern figure.
         if (!finished_before_ && ((sc_.vtk_interval > 0 && done_ % sc_.vtk_interval != 0) ||
                                   (sc_.lab_test && sc_.vtk_interval == 0)))
-            write_snapshot(world.time(), &world);
+            this->write_snapshot(world.time(), observed(world));
         if (!interrupted && !finished_before_)
             save_checkpoint(true); // a later run may start from it
 
         const double wall = seconds_since(start_time_);
         out_->finish(world, summary(wall));
-        outputs_finished(stop_reason_);
+        this->outputs_finished(stop_reason_);
         out_->log(fmt::format("done: {} steps in {} ({}), {} bonds broken", world.step_count(),
                               format_duration(wall), to_string(stop_reason_),
                               world.bonds().size() - world.bonds_intact()));
-        tell(fmt::format("done: {} steps in {}, results in {}", world.step_count(),
-                         format_duration(wall), options_.out_dir));
+        this->tell(fmt::format("done: {} steps in {}, results in {}", world.step_count(),
+                               format_duration(wall), options_.out_dir));
         if (interrupted)
-            tell(fmt::format("interrupted at step {}: the outputs so far are in {}",
-                             world.step_count(), options_.out_dir),
-                 MessageLevel::stop);
+            this->tell(fmt::format("interrupted at step {}: the outputs so far are in {}",
+                                   world.step_count(), options_.out_dir),
+                       MessageLevel::stop);
         else
-            results_written(sc_.figures);
+            this->results_written(sc_.figures);
     }
 
     nlohmann::json summary(double wall) const {
-        const dem::World& world = *prepared_.world;
-        const measure::Snapshot last = measure::snapshot(world);
+        const World& world = *prepared_.world;
+        const Snapshot last = snapshot_of(prepared_);
         nlohmann::json summary = {
             {"scenario", sc_.file},
             {"version", THERMODEM_VERSION},
             {"grains", world.grains().size()},
-            {"grain_size", grain_size_json(prepared_.grain_sizes)},
             {"bonds", world.bonds().size()},
             {"bonds_broken", world.bonds().size() - world.bonds_intact()},
             {"cracks_tensile", last.cracks_tensile},
@@ -310,25 +460,22 @@ class MechanicalRun final : public GrainRun {
             {"time_step_s", world.config().time_step},
             {"critical_time_step_s", prepared_.critical_time_step},
             {"broad_phase_rebuilds", world.broad_phase_rebuilds()},
-            {"contact_candidates", world.contacts().size()},
             {"threads", omp_get_max_threads()},
             {"wall_time_s", wall},
             {"us_per_grain_step",
              1e6 * wall / (static_cast<double>(world.step_count()) * world.grains().size())},
         };
-        if (world.platens().size() >= 2) add_curve_summary(summary, curve_, sc_, prepared_);
         summary["history_columns"] = history_.description();
-        add_inherited_summary(summary, sc_, prepared_);
-        add_warnings(summary, prepared_);
+        add_specimen_summary(summary, curve_, sc_, prepared_);
         return summary;
     }
 
-    HistorySchema<MechanicalSample> history_;
+    HistorySchema<Sample> history_;
     CompressionCurve curve_;
     std::string stop_detail_;
     bool finished_before_ = false; ///< resumed from the checkpoint a finished run wrote last
     bool uniaxial_ = false;
-    std::vector<Vec2> reference_positions_;
+    std::vector<typename Dimension<Prepared>::Position> reference_positions_;
     long done_ = 0;           ///< the last DEM step done
     long first_step_ = 1;     ///< the first DEM step of this process
     long recorded_step_ = -1; ///< the step of the last history row
@@ -337,7 +484,11 @@ class MechanicalRun final : public GrainRun {
 } // namespace
 
 std::unique_ptr<Driver> make_mechanical_run(io::Scenario sc, RunOptions options) {
-    return std::make_unique<MechanicalRun>(std::move(sc), std::move(options));
+    return std::make_unique<MechanicalRun<PreparedWorld>>(std::move(sc), std::move(options));
+}
+
+std::unique_ptr<Driver> make_mechanical_run3(io::Scenario sc, RunOptions options) {
+    return std::make_unique<MechanicalRun<PreparedWorld3>>(std::move(sc), std::move(options));
 }
 
 } // namespace thermodem::run

@@ -1,6 +1,8 @@
 // A run with grains and no heat (mechanical): loading by platens, prescribed velocities and
 // [test] laboratory tests, with stop rules ([stop], the test's post-peak stop), history rows,
-// VTK snapshots and checkpoints.
+// VTK snapshots and checkpoints. One loop for both dimensions: a 3D specimen ([specimen]
+// dimension = 3) runs free or a [test] (uniaxial compression along z, Brazilian disc along y)
+// with VTU polyhedra and crack faces.
 #pragma once
 
 #include "io/scenario.hpp"
@@ -11,5 +13,6 @@
 namespace thermodem::run {
 
 std::unique_ptr<Driver> make_mechanical_run(io::Scenario sc, RunOptions options);
+std::unique_ptr<Driver> make_mechanical_run3(io::Scenario sc, RunOptions options);
 
 } // namespace thermodem::run

@@ -18,6 +18,7 @@
 namespace thermodem::run {
 
 struct PreparedWorld {
+    static constexpr int dimension = 2;
     std::unique_ptr<dem::World> world;
     std::string specimen_source;
     double critical_time_step;

@@ -15,6 +15,7 @@
 namespace thermodem::run {
 
 struct PreparedWorld3 {
+    static constexpr int dimension = 3;
     std::unique_ptr<dem::World3> world;
     std::string specimen_source;
     double critical_time_step = 0; ///< min over grains of √(m/k) (s), World3::stable_time_step

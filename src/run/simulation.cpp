@@ -7,7 +7,6 @@
 #include "run/coupled_run.hpp"
 #include "run/driver.hpp"
 #include "run/mechanical_run.hpp"
-#include "run/mechanical_run3.hpp"
 #include "run/prepared_world.hpp"
 #include "run/prepared_world3.hpp"
 #include "run/staged_run.hpp"
