@@ -359,6 +359,10 @@ template <class Prepared> class MechanicalRun final : public GrainRunOf<Prepared
         const io::RunLoopState st = io::read_checkpoint(checkpoint_path(), world, sc_.digest);
         out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd);
         restore_curve(curve_, st);
+        // The checkpoint of an output step follows that step's row; any other checkpoint
+        // precedes the row its run adds when it stops (one_step), so that row is not kept.
+        const long step = world.step_count();
+        recorded_step_ = step % sc_.output_interval == 0 || step == sc_.steps ? step : -1;
         out_->log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
         this->checkpoint_written(world.step_count());
         if (!st.stop_reason.empty()) { // the run had ended: write its results again

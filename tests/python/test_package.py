@@ -124,6 +124,26 @@ def test_three_d_resume_views_the_restored_world(tmp_path):
     same_results(str(tmp_path / "full"), str(tmp_path / "py"))
 
 
+def test_resume_then_finish_writes_each_row_once(tmp_path):
+    """A run cut at an output step (its row is in the checkpoint), resumed and finished at
+    once, keeps one row per step; resumed again, it ends as the uninterrupted run."""
+    for name, cut in (("toy_ucs.toml", 300), ("ucs3d_cubic.toml", 500)):
+        path = os.path.join(APP, name)
+        cli_run(path, tmp_path / name / "full")
+        out = tmp_path / name / "cut"
+        run = subprocess.run([thermodem.program_path(), "run", path, "-o", str(out), "--quiet",
+                              "--no-figures", "--threads", "1", "--max-steps", str(cut)])
+        assert run.returncode == 4
+        sim = thermodem.Simulation(path, out, threads=1, resume=True)
+        assert len(sim.positions) > 0  # a view starts the run: the checkpoint is read
+        assert sim.step_count == cut and sim.finish() == 4
+        steps = np.genfromtxt(out / "history.csv", delimiter=",", names=True)["step"]
+        assert steps[-1] == cut and len(set(steps)) == len(steps), name
+        again = thermodem.Simulation(path, out, threads=1, resume=True)
+        assert again.run() == 0
+        same_results(str(tmp_path / name / "full"), str(out))
+
+
 def test_callback_changes_a_boundary_between_increments(tmp_path):
     """After the first increment the callback holds the left column and pulls the right one
     at 1 mm/s: from then on those grains move exactly at the prescribed velocity."""
