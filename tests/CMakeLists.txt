@@ -105,7 +105,7 @@ thermodem_cli_test(granite_regression granite_regression.sh
                    ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_triangles_1cm.toml cli)
 thermodem_cli_test(crushed_after_peak crushed_after_peak.sh
                    ${CMAKE_SOURCE_DIR}/examples/calibration/ucs_voronoi_1cm.toml cli)
-thermodem_cli_test(borehole_study borehole_study.sh ${CMAKE_SOURCE_DIR}/examples cli THREADS)
+thermodem_cli_test(borehole_study borehole_study.sh ${APP} cli THREADS)
 
 # Python package tests (label "python"): pytest on the build tree's package (tests/python).
 if(TARGET thermodem_python)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The reduced-resolution borehole study (paper §4.3): `thermodem study borehole` on
-# examples/borehole_{homogeneous,heterogeneous}_small.toml with one heterogeneous seed.
+# tests/app/borehole_{homogeneous,heterogeneous}_test.toml with one heterogeneous seed: the
+# 1 cm examples (examples/borehole_*_small.toml) heated to 230 °C instead of 320 °C in 5 °C
+# base increments instead of 2.5 °C (the files say why this decides nothing asserted here).
 # Asserts what the paper found and we reproduce at this resolution (docs/validation.md):
 #  - the first macro-crack starts in the outer fifth of the half-width and runs inward to the
 #    borehole, in both specimens;
@@ -10,20 +12,21 @@
 # increment, the section forces start at zero (stress-free reference), the figures exist.
 # A scenario without a heated borehole is refused with exit code 2 before anything runs.
 set -euo pipefail
-exe=$1 examples=$2 work=$3
+exe=$1 app=$2 work=$3
+examples=$app/../../examples
 rm -rf "$work"
 mkdir -p "$work"
 set +e
 "$exe" study borehole "$examples/heat_fixed_temperature.toml" \
-    "$examples/borehole_heterogeneous_small.toml" -o "$work/refused" --quiet 2> "$work/refused.err"
+    "$app/borehole_heterogeneous_test.toml" -o "$work/refused" --quiet 2> "$work/refused.err"
 rc=$?
 set -e
 [ $rc -eq 2 ] || { echo "a study without a borehole exited $rc, expected 2" >&2; exit 1; }
 grep -q "heated borehole" "$work/refused.err" || { cat "$work/refused.err"; exit 1; }
 [ ! -e "$work/refused" ] || { echo "the refused study created its folder" >&2; exit 1; }
 
-"$exe" study borehole "$examples/borehole_homogeneous_small.toml" \
-    "$examples/borehole_heterogeneous_small.toml" --seeds 1 --jobs 2 -o "$work/study" --quiet
+"$exe" study borehole "$app/borehole_homogeneous_test.toml" \
+    "$app/borehole_heterogeneous_test.toml" --seeds 1 --jobs 2 -o "$work/study" --quiet
 /usr/bin/python3 - "$work/study" <<'PY'
 import csv, json, os, sys
 out = sys.argv[1]
