@@ -23,6 +23,7 @@ add_library(thermodem_core
   dem/broad_phase3.cpp
   dem/guard.cpp
   dem/laws/law_table.cpp
+  dem/laws/law_kernels3.cpp
   dem/broad_phase.cpp
   dem/time_step.cpp
   measure/measurements.cpp
@@ -57,9 +58,11 @@ set_target_properties(thermodem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The 3D step's units round every product on its own (no fused multiply-add contraction):
 # with contraction, where the compiler fuses a*b + c depends on how it inlined the code, so
 # an edit that leaves the arithmetic alone could still change the bits of 3D results. Without
-# it, a restructuring of the 3D engine is proven by byte-identical outputs, as in 2D.
+# it, a restructuring of the 3D engine is proven by byte-identical outputs, as in 2D. (An
+# inline helper that a compiler emits out of line in both a contracted 2D unit and one of
+# these could still be taken from either by the linker; at -O3 they are inlined.)
 set_source_files_properties(dem/polyhedron_contact.cpp dem/world3.cpp dem/broad_phase3.cpp
-  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  dem/laws/law_kernels3.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(thermodem_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

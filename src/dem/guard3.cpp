@@ -54,7 +54,8 @@ double core_distance(const CoreView3& core, const Vec3& p) {
 /// distance from a convex core is at least every face-plane distance h_f (a point outside
 /// the plane of f is at least h_f from every point behind it), so a face with h_f >= limit
 /// settles "no" exactly after one dot product; most vertices of a candidate pair meet such
-/// a face among the first few of the other core.
+/// a face among the first few of the other core. A negative limit (max_overlap > 1: a depth
+/// inside is allowed) is settled the same way: inside, the distance is the largest h_f.
 bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit) {
     for (int f = 0; f < core.face_count; ++f)
         if ((p - core.vertex[core.face_vertex[core.face_begin[f]]]).dot(core.face_normal[f]) >=

@@ -16,10 +16,14 @@ namespace {
 constexpr double kEndTolerance = 1e-9;
 
 /// Relative margin of the face-plane rejections over r_a + r_b: far above the rounding of a
-/// plane distance (≈ 1e-16 of the coordinates), far below any overlap that carries force.
+/// plane distance (≈ 1e-16 of the coordinates) while the sweep radius is above ~1e-6 of the
+/// coordinates' magnitude, far below any overlap that carries force.
 constexpr double kPlaneMargin = 1e-9;
 
-/// Margin of the quick edge–edge rejection over the parameter range [0, 1].
+/// Margin of the quick edge–edge rejection over the parameter range [0, 1]. Its exactness
+/// rests on its s and t being the same expressions as geometry::segment_segment's, in this
+/// unit compiled without contraction; the margin covers what rounding differences remain
+/// where the edges are far from parallel (the quick test is taken only there).
 constexpr double kParameterMargin = 1e-6;
 
 bool interior(double s) {
@@ -40,7 +44,7 @@ bool crossing_edges(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& 
     if (a <= 0.0 || e <= 0.0) return false;
     const double b = d1.dot(d2), c = d1.dot(w), f = d2.dot(w);
     const double denom = a * e - b * b;
-    if (denom > 2e-14 * a * e) {
+    if (denom > 1e-6 * a * e) { // nearly parallel edges take the full computation
         // Rejected only clearly outside, by far more than the rounding of s and t (the full
         // computation may contract its products otherwise and must not see another pair).
         const auto outside = [](double u) {
@@ -262,7 +266,7 @@ class FeatureSearch {
         const Vec3 lo_b = b_.vertex[b0].cwiseMin(b_.vertex[b1]);
         const Vec3 hi_b = b_.vertex[b0].cwiseMax(b_.vertex[b1]);
         if ((hi_a.array() < lo_b.array()).any() || (hi_b.array() < lo_a.array()).any()) return;
-        geometry::SegmentSegmentResult r;
+        geometry::SegmentSegmentResult r{};
         if (!crossing_edges(a_.vertex[a0], a_.vertex[a1], b_.vertex[b0], b_.vertex[b1], r) ||
             r.distance >= reach_ || r.distance <= 0.0)
             return;

@@ -364,7 +364,8 @@ class CoupledRun final : public GrainRun {
                        {"probe_steps", probe_.steps},
                        {"probe_converged", probe_.converged ? 1 : 0},
                        {"increments_subdivided", subdivisions_},
-                       {"dem_steps_undone", relax_steps_undone_}};
+                       {"dem_steps_undone", relax_steps_undone_},
+                       {"recorded_step", recorded_step_}};
         st.values = {{"thermal_time_s", driver_.time()},
                      {"wall_time_thermal_s", thermal_wall_},
                      {"probe_modulus_Pa", probe_.modulus},
@@ -402,6 +403,10 @@ class CoupledRun final : public GrainRun {
         probe_.converged = st.counter("probe_converged") != 0;
         subdivisions_ = st.counter("increments_subdivided");
         relax_steps_undone_ = st.counter("dem_steps_undone");
+        // the step of the history's last row, so that a resume ended at once does not write a
+        // dynamic run's checkpoint step twice (-1 from a checkpoint that did not say)
+        const auto recorded = st.counters.find("recorded_step");
+        recorded_step_ = recorded == st.counters.end() ? -1 : recorded->second;
         driver_.restore_time(st.value("thermal_time_s"));
         thermal_wall_ = st.value("wall_time_thermal_s");
         probe_.modulus = st.value("probe_modulus_Pa");

@@ -25,16 +25,22 @@ template <class Prepared> class GrainRunOf : public Driver {
     const io::Scenario& scenario() const final { return sc_; }
     StopReason stop_reason() const final { return stop_reason_; }
     dem::World* world() final {
-        if constexpr (dimension == 2) return prepared_.world.get();
-        return nullptr;
+        if constexpr (dimension == 2)
+            return prepared_.world.get();
+        else
+            return nullptr;
     }
     dem::World3* world3() final {
-        if constexpr (dimension == 3) return prepared_.world.get();
-        return nullptr;
+        if constexpr (dimension == 3)
+            return prepared_.world.get();
+        else
+            return nullptr;
     }
     const std::map<std::string, std::vector<int>>* groups() const final {
-        if constexpr (dimension == 2) return &prepared_.groups;
-        return nullptr;
+        if constexpr (dimension == 2)
+            return &prepared_.groups;
+        else
+            return nullptr;
     }
 
     void start() final;
@@ -62,7 +68,6 @@ template <class Prepared> class GrainRunOf : public Driver {
 };
 
 using GrainRun = GrainRunOf<PreparedWorld>;
-using GrainRun3 = GrainRunOf<PreparedWorld3>;
 
 extern template class GrainRunOf<PreparedWorld>;
 extern template class GrainRunOf<PreparedWorld3>;

@@ -123,8 +123,8 @@ void add_curve_summary(nlohmann::json& summary, const CompressionCurve& curve,
     }
 }
 
-/// The 2D summary.json keys: a test's results (with two platens), an inherited specimen's,
-/// the plausibility warnings.
+/// The 2D summary.json keys: the grain sizes, the contacts in the list, a test's results
+/// (with two platens), an inherited specimen's, the plausibility warnings.
 void add_specimen_summary(nlohmann::json& summary, const CompressionCurve& curve,
                           const io::Scenario& sc, const PreparedWorld& prepared) {
     summary["grain_size"] = grain_size_json(prepared.grain_sizes);
@@ -220,7 +220,8 @@ void add_test_summary3(nlohmann::json& summary, const CompressionCurve& curve,
     if (curve.specimen_strains()) summary["specimen_strain_at_peak"] = curve.axial[curve.peak];
 }
 
-/// The 3D summary.json keys: the dimension, the specimen's volume, a test's results.
+/// The 3D summary.json keys: the dimension, the grain sizes (equivalent spheres), the
+/// specimen's volume, the candidate grain pairs, a test's results.
 void add_specimen_summary(nlohmann::json& summary, const CompressionCurve& curve,
                           const io::Scenario& sc, const PreparedWorld3& prepared) {
     nlohmann::json grain_size = grain_size_json(prepared.grain_sizes);
@@ -233,6 +234,14 @@ void add_specimen_summary(nlohmann::json& summary, const CompressionCurve& curve
 }
 
 // ---- both ----
+
+/// The step of the last history row a checkpoint's history holds (its run may have stopped
+/// after or before writing the row of the checkpoint's step), so that a resumed run ended at
+/// once does not write that row twice; -1 for a checkpoint that did not say.
+long recorded_step(const io::RunLoopState& st) {
+    const auto it = st.counters.find("recorded_step");
+    return it == st.counters.end() ? -1 : static_cast<long>(it->second);
+}
 
 /// The progress line of a mechanical run and its completed fraction. A [test] ends by its
 /// stop rules, not its step cap: its line tells the strain against the strain cap (its ETA
@@ -342,6 +351,7 @@ template <class Prepared> class MechanicalRun final : public GrainRunOf<Prepared
         st.vtk_index = out_->vtk_index();
         st.pvd = out_->pvd();
         save_curve(curve_, st);
+        st.counters["recorded_step"] = recorded_step_;
         if constexpr (Prepared::dimension == 2)
             st.reference_temperature =
                 prepared_.reference_temperature.value_or(std::numeric_limits<double>::quiet_NaN());
@@ -359,10 +369,7 @@ template <class Prepared> class MechanicalRun final : public GrainRunOf<Prepared
         const io::RunLoopState st = io::read_checkpoint(checkpoint_path(), world, sc_.digest);
         out_->resume(st.history_bytes, history_.size(), st.vtk_index, st.pvd);
         restore_curve(curve_, st);
-        // The checkpoint of an output step follows that step's row; any other checkpoint
-        // precedes the row its run adds when it stops (one_step), so that row is not kept.
-        const long step = world.step_count();
-        recorded_step_ = step % sc_.output_interval == 0 || step == sc_.steps ? step : -1;
+        recorded_step_ = recorded_step(st);
         out_->log(fmt::format("resumed from the checkpoint at step {}", world.step_count()));
         this->checkpoint_written(world.step_count());
         if (!st.stop_reason.empty()) { // the run had ended: write its results again

@@ -126,8 +126,9 @@ def test_three_d_resume_views_the_restored_world(tmp_path):
 
 def test_resume_then_finish_writes_each_row_once(tmp_path):
     """A run cut at an output step (its row is in the checkpoint), resumed and finished at
-    once, keeps one row per step; resumed again, it ends as the uninterrupted run."""
-    for name, cut in (("toy_ucs.toml", 300), ("ucs3d_cubic.toml", 500)):
+    once, keeps one row per step; resumed again, it ends as the uninterrupted run (2D, 3D and
+    a dynamic coupled run)."""
+    for name, cut in (("toy_ucs.toml", 300), ("ucs3d_cubic.toml", 500), ("small_dynamic.toml", 15000)):
         path = os.path.join(APP, name)
         cli_run(path, tmp_path / name / "full")
         out = tmp_path / name / "cut"
@@ -137,7 +138,8 @@ def test_resume_then_finish_writes_each_row_once(tmp_path):
         sim = thermodem.Simulation(path, out, threads=1, resume=True)
         assert len(sim.positions) > 0  # a view starts the run: the checkpoint is read
         assert sim.step_count == cut and sim.finish() == 4
-        steps = np.genfromtxt(out / "history.csv", delimiter=",", names=True)["step"]
+        history = np.genfromtxt(out / "history.csv", delimiter=",", names=True)
+        steps = history["step" if "step" in history.dtype.names else "dem_steps"]
         assert steps[-1] == cut and len(set(steps)) == len(steps), name
         again = thermodem.Simulation(path, out, threads=1, resume=True)
         assert again.run() == 0
