@@ -10,7 +10,6 @@
 #pragma once
 
 #include "dem/face_bond3.hpp"
-#include "dem/kernels3_decl.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/platen3.hpp"
 #include "dem/polyhedron_contact.hpp"

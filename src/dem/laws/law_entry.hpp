@@ -1,10 +1,10 @@
 // The table entries of a law (law_table.hpp), made from the law's struct: the functions that
 // read, mix and cast its Params and run the kernels (dem/kernels.hpp) instantiated for it; the
-// 3D kernels' instances are in dem/laws/law_kernels3.cpp.
+// built-in laws' 3D kernels are instantiated in dem/laws/law_kernels3.cpp.
 #pragma once
 
 #include "dem/kernels.hpp"
-#include "dem/kernels3_decl.hpp"
+#include "dem/kernels3.hpp"
 #include "dem/laws/law_table.hpp"
 
 #include <type_traits>

@@ -1,11 +1,7 @@
-// The 3D kernels of every law of the table (dem/laws/law_table.cpp), instantiated in this unit
-// compiled without fused multiply-add contraction (dem/kernels3_decl.hpp). A new law adds its
-// lines here; a missing one is a link error.
-#include "dem/kernels3.hpp"
-#include "dem/laws/linear_spring_contact.hpp"
-#include "dem/laws/mechsys_bond.hpp"
-#include "dem/laws/strain_bond.hpp"
-#include "dem/laws/tension_shear_bond.hpp"
+// The 3D kernels of the built-in laws (dem/laws/law_table.cpp), instantiated in this unit
+// compiled without fused multiply-add contraction (dem/laws/law_kernels3.hpp). A new built-in
+// law adds its lines here and there.
+#include "dem/laws/law_kernels3.hpp"
 
 namespace thermodem::dem {
 

@@ -2,6 +2,7 @@
 
 #include "common/errors.hpp"
 #include "dem/laws/law_entry.hpp"
+#include "dem/laws/law_kernels3.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/laws/mechsys_bond.hpp"
 #include "dem/laws/strain_bond.hpp"
