@@ -456,7 +456,7 @@ PYBIND11_MODULE(_core, m) {
             "net interaction force of the last step (grains x 2 or 3) (N)")
         .def_property_readonly(
             "angles",
-            [](py::handle self) { return vector_view(world_of(self).grains().angle, self); })
+            [](py::handle self) { return vector_view(world_of(self).grains().orientation, self); })
         .def_property_readonly("angular_velocities",
                                [](py::handle self) {
                                    return vector_view(world_of(self).grains().angular_velocity,

@@ -18,7 +18,7 @@ std::uint64_t pair_key(int a, int b) {
 /// Grains::rotation, which the step computed before it integrated the angle: a resumed run,
 /// whose rotations are recomputed from the angles, would see other values).
 Vec2 to_world(const dem::Grains& grains, int g, const Vec2& v) {
-    return rotate(v, std::cos(grains.angle[g]), std::sin(grains.angle[g]));
+    return rotate(v, std::cos(grains.orientation[g]), std::sin(grains.orientation[g]));
 }
 
 /// World position of an anchor (body frame of grain g).

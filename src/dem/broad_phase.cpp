@@ -60,10 +60,11 @@ bool BroadPhase::needs_rebuild(const Grains& grains, const std::vector<Platen>& 
     const int n = grains.size();
 #pragma omp parallel for schedule(static) reduction(max : grain_max)
     for (int g = 0; g < n; ++g) {
-        const double moved = (grains.position[g] - ref_position_[g]).norm() +
-                             std::abs(grains.angle[g] - ref_angle_[g]) * grains.bound_radius[g] +
-                             std::abs(grains.radius[g] - ref_radius_[g]) +
-                             std::abs(grains.bound_radius[g] - ref_bound_radius_[g]);
+        const double moved =
+            (grains.position[g] - ref_position_[g]).norm() +
+            std::abs(grains.orientation[g] - ref_angle_[g]) * grains.bound_radius[g] +
+            std::abs(grains.radius[g] - ref_radius_[g]) +
+            std::abs(grains.bound_radius[g] - ref_bound_radius_[g]);
         grain_max = std::max(grain_max, moved);
     }
     double platen_max = 0.0;
@@ -74,7 +75,7 @@ bool BroadPhase::needs_rebuild(const Grains& grains, const std::vector<Platen>& 
 
 void BroadPhase::remember(const Grains& grains, const std::vector<Platen>& platens) {
     ref_position_ = grains.position;
-    ref_angle_ = grains.angle;
+    ref_angle_ = grains.orientation;
     ref_radius_ = grains.radius;
     ref_bound_radius_ = grains.bound_radius;
     ref_platen_.clear();

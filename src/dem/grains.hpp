@@ -3,6 +3,7 @@
 #pragma once
 
 #include "common/vec.hpp"
+#include "dem/rigid_bodies.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -12,34 +13,23 @@ namespace thermodem::dem {
 /// Which degrees of freedom of a grain follow a prescribed velocity instead of Newton's law.
 enum DofMask : std::uint8_t { kFree = 0, kPrescribeX = 1, kPrescribeY = 2, kPrescribeRotation = 4 };
 
-struct Grains {
-    // --- hot state: integrated every step --------------------------------------------------
-    std::vector<Vec2> position;           ///< mass centre x (m)
-    std::vector<Vec2> velocity;           ///< v (m/s)
-    std::vector<double> angle;            ///< θ (rad), rotation of the body frame
-    std::vector<double> angular_velocity; ///< ω (rad/s)
-    std::vector<Vec2> force;              ///< net interaction force of this step (N), undamped
-    std::vector<double> torque;           ///< net torque of this step (N m)
-    std::vector<double> radius;           ///< current sweep radius r (m)
+/// The 2D grains: the rigid-body state (dem/rigid_bodies.hpp; orientation θ in rad, mass
+/// m = ρ t A, inertia I = ρ t J s² at the current scale) and the sphero-polygon shapes.
+struct Grains : RigidBodies<Space2> {
+    // --- hot state beyond the rigid bodies' ------------------------------------------------
     std::vector<double> scale; ///< homothetic factor s of the shape about its mass centre (1 at
                                ///< the reference state; thermal expansion, World::set_shapes)
     std::vector<double> temperature; ///< T (°C) projected from the heat solver; empty
                                      ///< when the run has no thermal coupling
 
     // --- cold per-grain constants ------------------------------------------------------------
-    std::vector<double> mass;           ///< m = ρ t A (kg), constant under heating
-    std::vector<double> inertia;        ///< I = ρ t J s² (kg m²), at the current scale
-    std::vector<double> inertia0;       ///< I at scale 1 (kg m²)
-    std::vector<double> radius0;        ///< r at the reference temperature (m)
-    std::vector<double> area;           ///< sphero-polygon area at r0, scale 1 (m²)
-    std::vector<double> cell_area;      ///< area of the tessellation cell at scale 1 (m²)
-    std::vector<double> char_length;    ///< L_c = 2A/P of the uneroded cell (m)
-    std::vector<double> bound_radius;   ///< max distance of a core vertex from the centre (m)
-    std::vector<double> bound_radius0;  ///< bound_radius at scale 1 (m)
-    std::vector<int> material;          ///< index into the materials table
-    std::vector<std::uint8_t> dof_mask; ///< DofMask bits
-    std::vector<Vec2> prescribed_velocity;
-    std::vector<double> prescribed_angular_velocity;
+    std::vector<double> inertia0;      ///< I at scale 1 (kg m²)
+    std::vector<double> radius0;       ///< r at the reference temperature (m)
+    std::vector<double> area;          ///< sphero-polygon area at r0, scale 1 (m²)
+    std::vector<double> cell_area;     ///< area of the tessellation cell at scale 1 (m²)
+    std::vector<double> char_length;   ///< L_c = 2A/P of the uneroded cell (m)
+    std::vector<double> bound_radius;  ///< max distance of a core vertex from the centre (m)
+    std::vector<double> bound_radius0; ///< bound_radius at scale 1 (m)
 
     // --- vertices of all grains, flat -----------------------------------------------------
     std::vector<int> vertex_begin{0};         ///< CSR offsets, size grains + 1
@@ -49,12 +39,7 @@ struct Grains {
     std::vector<double> edge_inverse_length0; ///< edge_inverse_length at scale 1 (1/m)
     std::vector<Vec2> world_vertex; ///< core vertices in the world frame, updated each step
     std::vector<Vec2> rotation;     ///< (cos θ, sin θ) per grain, updated with world_vertex
-    /// Sum over the world-vertex updates of the largest displacement of a core vertex (m): a
-    /// bound on how far any point of the core has moved since an earlier update (the motion
-    /// is rigid, so no core point moves farther than the farthest vertex).
-    std::vector<double> travel;
 
-    int size() const { return static_cast<int>(position.size()); }
     int vertex_count(int g) const { return vertex_begin[g + 1] - vertex_begin[g]; }
     /// Global index of the vertex after global vertex k of grain g (wrapping).
     int next_vertex(int g, int k) const {

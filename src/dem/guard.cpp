@@ -45,7 +45,7 @@ namespace {
 const char* non_finite_quantity(const Grains& g, int i) {
     return !finite(g.position[i])                  ? "position"
            : !finite(g.velocity[i])                ? "velocity"
-           : !std::isfinite(g.angle[i])            ? "angle"
+           : !std::isfinite(g.orientation[i])      ? "angle"
            : !std::isfinite(g.angular_velocity[i]) ? "angular velocity"
            : !finite(g.force[i])                   ? "force"
            : !std::isfinite(g.torque[i])           ? "torque"

@@ -92,11 +92,15 @@ void Guard3::check_displacement(const World3& world) const {
 void Guard3::check_overlap(const World3& world) const {
     const Grains3& g = world.grains();
     const ContactCandidates3& c = world.candidates();
-    const auto worst = [&](int k, int& vertex_grain, int& vertex, double& overlap) {
+    const auto spheres_apart = [&](int k) {
         const int a = c.grain_a[k], b = c.grain_b[k];
         const double reach = g.bound_radius[a] + g.bound_radius[b];
+        return (g.position[a] - g.position[b]).squaredNorm() >= reach * reach;
+    };
+    // The deepest vertex of a failing pair (its spheres overlap), for the message.
+    const auto worst = [&](int k, int& vertex_grain, int& vertex, double& overlap) {
+        const int a = c.grain_a[k], b = c.grain_b[k];
         overlap = -std::numeric_limits<double>::infinity();
-        if ((g.position[a] - g.position[b]).squaredNorm() >= reach * reach) return;
         for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}})
             for (int v = 0; v < g.vertex_begin[from + 1] - g.vertex_begin[from]; ++v) {
                 const double d = vertex_overlap(world, from, v, to);
@@ -109,9 +113,8 @@ void Guard3::check_overlap(const World3& world) const {
     // δ > max_overlap (r_a + r_b) ⇔ d < (1 − max_overlap)(r_a + r_b): the exact test of
     // core_nearer_than, without the distance of every vertex; `worst` then names the vertex.
     const auto fails = [&](int k) {
+        if (spheres_apart(k)) return false;
         const int a = c.grain_a[k], b = c.grain_b[k];
-        const double reach = g.bound_radius[a] + g.bound_radius[b];
-        if ((g.position[a] - g.position[b]).squaredNorm() >= reach * reach) return false;
         const double nearer = g.radius[a] + g.radius[b] - limit(k);
         for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
             const CoreView3 core = g.core(to);

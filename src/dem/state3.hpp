@@ -5,6 +5,7 @@
 #pragma once
 
 #include "dem/polyhedron_contact.hpp"
+#include "dem/rigid_bodies.hpp"
 #include "dem/space.hpp"
 #include "dem/wrench.hpp"
 
@@ -16,30 +17,15 @@
 
 namespace thermodem::dem {
 
-struct Grains3 {
-    // --- hot state ---------------------------------------------------------------------------
-    std::vector<Vec3> position;                  ///< mass centre x (m)
-    std::vector<Vec3> velocity;                  ///< v (m/s)
-    std::vector<Eigen::Quaterniond> orientation; ///< q: body (principal) frame → world
-    std::vector<Vec3> angular_velocity;          ///< ω, world frame (rad/s)
-    std::vector<Vec3> force;                     ///< net interaction force of this step (N)
-    std::vector<Vec3> torque;                    ///< net torque about x, world frame (N m)
-    std::vector<double> radius;                  ///< sweep radius r (m)
-    std::vector<Mat3> rotation;                  ///< R(q) of this step (World3::update_geometry)
-    /// Bound on how far any point of the grain's core has moved since the broad phase's last
-    /// build (m): the sum over steps of its vertices' largest displacement.
-    std::vector<double> travel;
-
-    // --- per-grain constants -----------------------------------------------------------------
-    std::vector<double> mass;  ///< m = ρ V (kg)
-    std::vector<Vec3> moments; ///< principal moments of inertia (kg m²)
+/// The 3D grains: the rigid-body state (dem/rigid_bodies.hpp; orientation the unit quaternion
+/// of the principal frame, mass m = ρ V, inertia the principal moments) and the
+/// sphero-polyhedron cores.
+struct Grains3 : RigidBodies<Space3> {
+    std::vector<Mat3> rotation; ///< R(q) of this step (World3::update_geometry)
     /// max distance of a core vertex from x plus r (m): the grain lies inside this sphere
-    /// whatever its orientation, so the broad phase follows the mass centres only.
+    /// whatever its orientation, so the broad phase follows the mass centres only. The
+    /// travels (RigidBodies::travel) are reset at each build of the broad phase.
     std::vector<double> bound_radius;
-    std::vector<int> material;
-    std::vector<std::uint8_t> dof_mask; ///< translation_bit(d) | kRotationBit (rigid_motion.hpp)
-    std::vector<Vec3> prescribed_velocity;
-    std::vector<Vec3> prescribed_angular_velocity;
 
     // --- cores of all grains, flat: per grain CSR offsets, local indices inside ------------
     std::vector<int> vertex_begin{0};
@@ -53,7 +39,6 @@ struct Grains3 {
     std::vector<int> edge_begin{0};
     std::vector<std::array<int, 2>> edge; ///< vertex indices local to the grain
 
-    int size() const { return static_cast<int>(position.size()); }
     /// Grain g's core in the world frame, as the contact search reads it.
     CoreView3 core(int g) const {
         const int f0 = face_begin[g];
@@ -66,9 +51,6 @@ struct Grains3 {
                 edge.data() + edge_begin[g],
                 edge_begin[g + 1] - edge_begin[g],
                 radius[g]};
-    }
-    Vec3 point_velocity(int g, const Vec3& p) const {
-        return velocity[g] + angular_velocity[g].cross(p - position[g]);
     }
 };
 

@@ -39,7 +39,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         grains_.vertex_begin.push_back(static_cast<int>(grains_.local_vertex.size()));
         grains_.position.push_back(s.centroid);
         grains_.velocity.push_back(Vec2::Zero());
-        grains_.angle.push_back(0.0);
+        grains_.orientation.push_back(0.0);
         grains_.angular_velocity.push_back(0.0);
         grains_.force.push_back(Vec2::Zero());
         grains_.torque.push_back(0.0);
@@ -120,16 +120,9 @@ void World::set_prescription(int g, std::uint8_t mask, const Vec2& velocity,
 }
 
 void World::prescribe(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity) {
-    grains_.dof_mask[g] |= mask;
-    for (int d = 0; d < 2; ++d)
-        if (mask & (1 << d)) {
-            grains_.prescribed_velocity[g][d] = velocity[d];
-            grains_.velocity[g][d] = velocity[d];
-        }
-    if (mask & kPrescribeRotation) {
-        grains_.prescribed_angular_velocity[g] = angular_velocity;
-        grains_.angular_velocity[g] = angular_velocity;
-    }
+    static_assert(translation_bit(0) == kPrescribeX && translation_bit(1) == kPrescribeY &&
+                  kRotationBit == kPrescribeRotation);
+    grains_.prescribe(g, mask, velocity, angular_velocity);
 }
 
 void World::displace(const std::vector<int>& grains, const Vec2& displacement) {
@@ -208,7 +201,7 @@ void World::update_world_vertices() {
     const int n = grains_.size();
 #pragma omp parallel for schedule(static)
     for (int g = 0; g < n; ++g) {
-        const double c = std::cos(grains_.angle[g]), s = std::sin(grains_.angle[g]);
+        const double c = std::cos(grains_.orientation[g]), s = std::sin(grains_.orientation[g]);
         grains_.rotation[g] = Vec2(c, s);
         double moved2 = 0.0; // largest squared vertex displacement (m²)
         for (int v = grains_.vertex_begin[g]; v < grains_.vertex_begin[g + 1]; ++v) {
@@ -257,45 +250,25 @@ void World::build_gather_lists() {
 // integrated. Nothing else reads or writes a grain between the two.
 void World::gather_and_integrate() {
     const int n = grains_.size();
-#pragma omp parallel for schedule(static)
-    for (int g = 0; g < n; ++g) {
-        gather_forces(g);
-        damp_and_integrate(g);
-    }
-}
-
-void World::gather_forces(int g) {
-    Vec2 f = Vec2::Zero();
-    double t = 0.0;
-    const auto sum = [&](const IndexCsr& list, const Wrench* wrench) {
-        for (int e = list.begin[g]; e < list.begin[g + 1]; ++e) {
-            const Wrench& w = wrench[list.index[e]];
-            f += w.force;
-            t += w.torque;
-        }
-    };
-    sum(gather_.contact, contacts_.wrench.data());
-    for (int e = gather_.platen.begin[g]; e < gather_.platen.begin[g + 1]; ++e) {
-        const int c = gather_.platen.index[e];
-        f += platen_contacts_.force[c];
-        t += platen_contacts_.torque[c];
-    }
-    sum(gather_.bond, bonds_.wrench.data());
-    grains_.force[g] = f;
-    grains_.torque[g] = t;
-}
-
-// Local non-viscous damping and semi-implicit Euler (velocity first, then position).
-void World::damp_and_integrate(int g) {
-    static_assert(translation_bit(0) == kPrescribeX && translation_bit(1) == kPrescribeY &&
-                  kRotationBit == kPrescribeRotation);
     const double dt = config_.time_step;
     const double eta = config_.local_damping;
-    const std::uint8_t mask = grains_.dof_mask[g];
-    advance_translation<Space2>(grains_.position[g], grains_.velocity[g], grains_.force[g],
-                                grains_.mass[g], grains_.prescribed_velocity[g], mask, dt, eta);
-    advance_rotation(Space2{}, grains_.angle[g], grains_.angular_velocity[g], grains_.torque[g],
-                     grains_.inertia[g], grains_.prescribed_angular_velocity[g], mask, dt, eta);
+#pragma omp parallel for schedule(static)
+    for (int g = 0; g < n; ++g)
+        grains_.advance(g, gathered_wrench(g), dt, eta);
+}
+
+// What grain g receives, summed in the order of build_gather_lists: its contacts, platen
+// contacts and bonds.
+Wrench World::gathered_wrench(int g) const {
+    Wrench sum;
+    add_listed_wrenches(sum, gather_.contact, g, contacts_.wrench.data());
+    for (int e = gather_.platen.begin[g]; e < gather_.platen.begin[g + 1]; ++e) {
+        const int c = gather_.platen.index[e];
+        sum.force += platen_contacts_.force[c];
+        sum.torque += platen_contacts_.torque[c];
+    }
+    add_listed_wrenches(sum, gather_.bond, g, bonds_.wrench.data());
+    return sum;
 }
 
 void World::move_platens() {
@@ -392,7 +365,7 @@ void World::save(StateSink& sink) const {
     const Grains& g = grains_;
     sink.put("grains/position", flatten(g.position));
     sink.put("grains/velocity", flatten(g.velocity));
-    sink.put("grains/angle", g.angle);
+    sink.put("grains/angle", g.orientation);
     sink.put("grains/angular_velocity", g.angular_velocity);
     sink.put("grains/radius", g.radius);
     sink.put("grains/scale", g.scale);
@@ -486,7 +459,7 @@ void World::restore(StateSource& source) {
     const long n = g.size();
     g.position = unflatten(source.doubles("grains/position", 2 * n));
     g.velocity = unflatten(source.doubles("grains/velocity", 2 * n));
-    g.angle = source.doubles("grains/angle", n);
+    g.orientation = source.doubles("grains/angle", n);
     g.angular_velocity = source.doubles("grains/angular_velocity", n);
     const std::vector<double> radius = source.doubles("grains/radius", n);
     set_shapes({radius, source.doubles("grains/scale", n)});
@@ -552,7 +525,7 @@ void World::inherit(StateSource& source, const std::string& what) {
                                          "[[material]] tables, [specimen] and [run] seed needed)",
                                          what, i, material[i], g.material[i]));
     g.position = unflatten(source.doubles("grains/position", 2 * n));
-    g.angle = angle;
+    g.orientation = angle;
     std::fill(g.velocity.begin(), g.velocity.end(), Vec2::Zero());
     std::fill(g.angular_velocity.begin(), g.angular_velocity.end(), 0.0);
     set_shapes({source.doubles("grains/radius", n), source.doubles("grains/scale", n)});

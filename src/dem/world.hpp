@@ -136,8 +136,7 @@ class World {
     void update_world_vertices();
     void rebuild_contacts_if_needed();
     void gather_and_integrate();
-    void gather_forces(int g);
-    void damp_and_integrate(int g);
+    Wrench gathered_wrench(int g) const;
     void move_platens();
     void record_breakage();
     void build_gather_lists();

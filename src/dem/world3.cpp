@@ -76,7 +76,7 @@ void World3::add_grains(const specimen::Specimen3& spec, const std::vector<int>&
         g.rotation.push_back(s.orientation.toRotationMatrix());
         g.travel.push_back(0.0);
         g.mass.push_back(m.density * s.volume);
-        g.moments.push_back(m.density * s.principal_moments);
+        g.inertia.push_back(m.density * s.principal_moments);
         g.bound_radius.push_back(bound + s.sweep_radius);
         g.material.push_back(grain_material[i]);
         g.dof_mask.push_back(0);
@@ -133,16 +133,7 @@ void World3::add_bonds(const specimen::Specimen3& spec) {
 
 void World3::prescribe(int g, std::uint8_t mask, const Vec3& velocity,
                        const Vec3& angular_velocity) {
-    grains_.dof_mask[g] |= mask;
-    for (int d = 0; d < 3; ++d)
-        if (mask & translation_bit(d)) {
-            grains_.prescribed_velocity[g][d] = velocity[d];
-            grains_.velocity[g][d] = velocity[d];
-        }
-    if (mask & kRotationBit) {
-        grains_.prescribed_angular_velocity[g] = angular_velocity;
-        grains_.angular_velocity[g] = angular_velocity;
-    }
+    grains_.prescribe(g, mask, velocity, angular_velocity);
 }
 
 int World3::add_platen(Platen3 platen, int material) {
@@ -183,7 +174,7 @@ double World3::kinetic_energy() const {
     for (int g = 0; g < grains_.size(); ++g)
         e += 0.5 * grains_.mass[g] * grains_.velocity[g].squaredNorm() +
              rotational_energy(grains_.orientation[g], grains_.angular_velocity[g],
-                               grains_.moments[g]);
+                               grains_.inertia[g]);
     return e;
 }
 
@@ -268,31 +259,17 @@ void World3::build_bond_gather_list() {
 // platens, its intact bonds by index), so any thread count gives the same bits; then it is
 // damped and integrated.
 void World3::gather_and_integrate() {
-    Grains3& g = grains_;
-    const int n = g.size();
+    const int n = grains_.size();
     const double dt = config_.time_step;
     const double eta = config_.local_damping;
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
         Wrench3 sum;
-        const auto add = [&](const IndexCsr& list, const std::vector<Wrench3>& wrench) {
-            for (int e = list.begin[i]; e < list.begin[i + 1]; ++e) {
-                const Wrench3& w = wrench[list.index[e]];
-                sum.force += w.force;
-                sum.torque += w.torque;
-            }
-        };
-        add(contact_gather_, candidates_.wrench);
+        add_listed_wrenches(sum, contact_gather_, i, candidates_.wrench.data());
         sum.force += platen_wrench_[i].force;
         sum.torque += platen_wrench_[i].torque;
-        add(bond_gather_, bonds_.wrench);
-        g.force[i] = sum.force;
-        g.torque[i] = sum.torque;
-        const std::uint8_t mask = g.dof_mask[i];
-        advance_translation<Space3>(g.position[i], g.velocity[i], sum.force, g.mass[i],
-                                    g.prescribed_velocity[i], mask, dt, eta);
-        advance_rotation(Space3{}, g.orientation[i], g.angular_velocity[i], sum.torque,
-                         g.moments[i], g.prescribed_angular_velocity[i], mask, dt, eta);
+        add_listed_wrenches(sum, bond_gather_, i, bonds_.wrench.data());
+        grains_.advance(i, sum, dt, eta);
     }
 }
 

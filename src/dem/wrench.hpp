@@ -1,6 +1,7 @@
 // What one interaction applies to one grain in one step: the unit the gather sums.
 #pragma once
 
+#include "dem/index_csr.hpp"
 #include "dem/space.hpp"
 
 namespace thermodem::dem {
@@ -11,5 +12,15 @@ template <class S> struct WrenchIn {
 };
 using Wrench = WrenchIn<Space2>;
 using Wrench3 = WrenchIn<Space3>;
+
+/// Adds to `sum` the wrenches that the gather list assigns to grain g, in list order.
+template <class S>
+void add_listed_wrenches(WrenchIn<S>& sum, const IndexCsr& list, int g, const WrenchIn<S>* wrench) {
+    for (int e = list.begin[g]; e < list.begin[g + 1]; ++e) {
+        const WrenchIn<S>& w = wrench[list.index[e]];
+        sum.force += w.force;
+        sum.torque += w.torque;
+    }
+}
 
 } // namespace thermodem::dem

@@ -421,7 +421,7 @@ TEST(CrackConduction, WedgeOpeningGivesEachFaceItsAperture) {
     b.broken[0] = 1;
     const int right = g.position[0].x() > h ? 0 : 1;
     const Vec2 hinge(h, 0.0);
-    g.angle[right] = -theta; // clockwise: the top of the face opens
+    g.orientation[right] = -theta; // clockwise: the top of the face opens
     g.position[right] =
         hinge + rotate(g.position[right] - hinge, std::cos(theta), -std::sin(theta));
     const coupling::CrackConductance air;

@@ -50,7 +50,7 @@ TEST(Bond, RigidRotationOfThePairLeavesNoStrain) {
     for (int g = 0; g < 2; ++g) {
         const Vec2 rel = w.grains().position[g] - Vec2(0.5, 0.5);
         w.grains().position[g] = Vec2(0.5, 0.5) + rotate(rel, c, s);
-        w.grains().angle[g] = 0.3;
+        w.grains().orientation[g] = 0.3;
     }
     w.step();
     EXPECT_NEAR(w.bonds().normal_strain[0][0], 0.0, 1e-12);
@@ -97,7 +97,7 @@ TEST(Bond, RelativeRotationIsResistedByAMoment) {
     const Vec2 mid(0.5, 1.0);
     const Vec2 rel = w.grains().position[1] - mid;
     w.grains().position[1] = mid + rotate(rel, std::cos(theta), std::sin(theta));
-    w.grains().angle[1] = theta;
+    w.grains().orientation[1] = theta;
     w.step();
     const double moment_about_mid =
         w.grains().torque[1] + cross(w.grains().position[1] - mid, w.grains().force[1]);
@@ -117,7 +117,7 @@ double moment_of_a_relative_rotation(double theta, const std::string& bond_law,
     const Vec2 mid(0.5, 1.0);
     const Vec2 rel = w.grains().position[1] - mid;
     w.grains().position[1] = mid + rotate(rel, std::cos(theta), std::sin(theta));
-    w.grains().angle[1] = theta;
+    w.grains().orientation[1] = theta;
     w.step();
     if (out) *out = w;
     return w.grains().torque[1] + cross(w.grains().position[1] - mid, w.grains().force[1]);

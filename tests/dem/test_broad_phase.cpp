@@ -20,7 +20,7 @@ dem::World jostled_disc(double jitter, unsigned seed) {
     std::uniform_real_distribution<double> u(-jitter, jitter);
     for (int g = 0; g < w.grains().size(); ++g) {
         w.grains().position[g] += Vec2(u(rng), u(rng));
-        w.grains().angle[g] += u(rng) / 0.005;
+        w.grains().orientation[g] += u(rng) / 0.005;
     }
     return w;
 }

@@ -200,7 +200,7 @@ TEST(SkippedApartPairs, AJumpAnAngleOrAGrowthOutsideTheIntegratorIsSeen) {
 
     // B turned about its centre: its lower-left corner dips by (sin θ + cos θ − 1)/2 ≈ g + δ.
     dem::World turned = skipped_squares();
-    turned.grains().angle[1] = 0.00302;
+    turned.grains().orientation[1] = 0.00302;
     step_without_rebuild(turned);
     EXPECT_EQ(touching(turned), 1);
     EXPECT_GT(turned.grains().force[1].y(), 0.0);

@@ -113,7 +113,7 @@ TEST(World3, UndampedCollisionKeepsMomentumAndEnergy) {
         Vec3 l = Vec3::Zero();
         for (int i = 0; i < 2; ++i)
             l += g.mass[i] * g.position[i].cross(g.velocity[i]) +
-                 angular_momentum(g.orientation[i], g.angular_velocity[i], g.moments[i]);
+                 angular_momentum(g.orientation[i], g.angular_velocity[i], g.inertia[i]);
         return l;
     };
     const Vec3 p0 = momentum(), l0 = angular();
