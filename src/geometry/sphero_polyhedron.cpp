@@ -321,16 +321,21 @@ ConvexPolyhedron checked_convex_polyhedron(ConvexPolyhedron p, const std::string
                                              p.vertices.size()));
     }
     orient_faces_outward(p);
+    // Planarity and convexity to 1e-7 of the cell's size: voro++'s vertices of nearly
+    // cospherical seeds carry rounding of that order (measured: one face of a 10^5-cell
+    // cylinder 5.9e-9 of its cell's size off its plane); a warped face is far beyond it (the
+    // mesh readers check their faces to 1e-9 first).
+    const double tolerance = 1e-7 * size;
     for (std::size_t f = 0; f < p.faces.size(); ++f) {
         const Vec3 n = face_normal(p, f);
         if (!n.allFinite())
             throw InputError(fmt::format("{}: face {} has no area (degenerate)", what, f));
         const Vec3 c = face_centroid(p, f);
         for (int v : p.faces[f])
-            if (std::abs(n.dot(p.vertices[v] - c)) > 1e-9 * size)
+            if (std::abs(n.dot(p.vertices[v] - c)) > tolerance)
                 throw InputError(fmt::format("{}: face {} is not planar", what, f));
         for (std::size_t v = 0; v < p.vertices.size(); ++v)
-            if (n.dot(p.vertices[v] - c) > 1e-9 * size)
+            if (n.dot(p.vertices[v] - c) > tolerance)
                 throw InputError(fmt::format("{}: not convex (vertex {} lies outside the plane "
                                              "of face {})",
                                              what, v, f));

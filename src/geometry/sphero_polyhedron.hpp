@@ -65,9 +65,9 @@ ConvexPolyhedron intersect_half_spaces(const std::vector<HalfSpace>& planes, con
                                        const Vec3& hi, const std::string& what);
 
 /// A convex polyhedron from its vertices and face loops (any orientation), checked: at least
-/// 4 vertices, finite, every face planar (within 1e-9 of the size) and a closed surface, the
-/// solid convex (every vertex on the inner side of every face plane), positive volume. Face
-/// loops are turned counter-clockwise seen from outside. Throws InputError naming `what`.
+/// 4 vertices, finite, every face planar (within 1e-7 of the size) and a closed surface, the
+/// solid convex (every vertex on the inner side of every face plane, to 1e-7), positive volume.
+/// Face loops are turned counter-clockwise seen from outside. Throws InputError naming `what`.
 ConvexPolyhedron checked_convex_polyhedron(ConvexPolyhedron p, const std::string& what);
 
 /// Erodes a convex cell by r: the intersection of its faces' half-spaces moved inward by r.

@@ -137,6 +137,17 @@ TEST(Polyhedron, ChecksItsInput) {
     ConvexPolyhedron warped = cube;
     warped.vertices[warped.faces[0][0]] += 0.1 * face_normal(cube, 0);
     EXPECT_THROW(checked_convex_polyhedron(warped, "warped"), InputError);
+    // The tolerance, 1e-7 of the size: a corner 1e-5 off its face's plane is warped; 1e-8 off
+    // is the rounding voro++ leaves in its vertices (5.9e-9 of the cell in a 10^5-cell
+    // cylinder), accepted.
+    for (const double off : {1e-5, 1e-8}) {
+        ConvexPolyhedron lifted = cube;
+        lifted.vertices[lifted.faces[0][0]] += off * face_normal(cube, 0);
+        if (off > 1e-7)
+            EXPECT_THROW(checked_convex_polyhedron(lifted, "lifted"), InputError);
+        else
+            EXPECT_NO_THROW(checked_convex_polyhedron(lifted, "lifted"));
+    }
     ConvexPolyhedron few = cube;
     few.vertices.resize(3);
     EXPECT_THROW(checked_convex_polyhedron(few, "few"), InputError);
