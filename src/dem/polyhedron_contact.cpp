@@ -35,8 +35,9 @@ bool interior(double s) {
 /// whenever the unconstrained minimiser of |p1 + s d1 − p2 − t d2|² is not interior in s, or
 /// its t is not: so both are interior exactly when s = (b f − c e)/(a e − b²) and
 /// t = (b s + f)/e are, the values segment_segment takes there. Parallel edges (no unique
-/// minimiser) never cross. Most candidate edge pairs end at the test of s or t; the few that
-/// pass are recomputed by segment_segment itself, so that a pair's points keep its bits.
+/// minimiser) never cross. Most candidate edge pairs end at the quick test of s and t, made
+/// without divisions and branches (s = s_num/denom, t = t_num/(e denom), denom > 0); the few
+/// that pass are recomputed by segment_segment itself, so that a pair's points keep its bits.
 bool crossing_edges(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2,
                     geometry::SegmentSegmentResult& r) {
     const Vec3 d1 = q1 - p1, d2 = q2 - p2, w = p1 - p2;
@@ -44,15 +45,15 @@ bool crossing_edges(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& 
     if (a <= 0.0 || e <= 0.0) return false;
     const double b = d1.dot(d2), c = d1.dot(w), f = d2.dot(w);
     const double denom = a * e - b * b;
-    if (denom > 1e-6 * a * e) { // nearly parallel edges take the full computation
-        // Rejected only clearly outside, by far more than the rounding of s and t (the full
-        // computation may contract its products otherwise and must not see another pair).
-        const auto outside = [](double u) {
-            return u < -kParameterMargin || u > 1.0 + kParameterMargin;
-        };
-        const double s = (b * f - c * e) / denom;
-        if (outside(s) || outside((b * s + f) / e)) return false;
-    }
+    const double s_num = b * f - c * e, t_num = b * s_num + f * denom;
+    // Rejected only clearly outside [0, 1], by far more than the rounding of s and t (the
+    // full computation may round otherwise and must not see another pair), and only where
+    // the edges are far from parallel (nearly parallel ones take the full computation).
+    constexpr double lo = -kParameterMargin, hi = 1.0 + kParameterMargin;
+    const double te = e * denom;
+    const bool outside =
+        (s_num < lo * denom) | (s_num > hi * denom) | (t_num < lo * te) | (t_num > hi * te);
+    if ((denom > 1e-6 * a * e) & outside) return false;
     r = geometry::segment_segment(p1, q1, p2, q2);
     return interior(r.s) && interior(r.t);
 }
