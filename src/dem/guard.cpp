@@ -10,14 +10,6 @@
 
 namespace thermodem::dem {
 
-namespace {
-
-bool finite(const Vec2& v) {
-    return std::isfinite(v.x()) && std::isfinite(v.y());
-}
-
-} // namespace
-
 void throw_non_finite(long step, int grain, const char* quantity) {
     throw RunError(fmt::format("step {}: grain {} has a non-finite {} (the time step is too "
                                "large or the input inconsistent)",
@@ -40,23 +32,9 @@ void Guard::check(const World& world) {
     check_energy(world);
 }
 
-namespace {
-
-const char* non_finite_quantity(const Grains& g, int i) {
-    return !finite(g.position[i])                  ? "position"
-           : !finite(g.velocity[i])                ? "velocity"
-           : !std::isfinite(g.orientation[i])      ? "angle"
-           : !std::isfinite(g.angular_velocity[i]) ? "angular velocity"
-           : !finite(g.force[i])                   ? "force"
-           : !std::isfinite(g.torque[i])           ? "torque"
-           : !std::isfinite(g.radius[i])           ? "sweep radius"
-                                                   : nullptr;
-}
-
-} // namespace
-
 void Guard::check_finite(const World& world) const {
-    check_finite_state(world.grains(), world.step_count(), non_finite_quantity);
+    check_finite_state(world.grains(), world.step_count(),
+                       [](const Grains& g, int i) { return g.non_finite_quantity(i); });
 }
 
 void Guard::check_displacement(const World& world) const {
@@ -83,12 +61,7 @@ void Guard::check_overlap(const World& world) const {
 }
 
 void Guard::check_energy(const World& world) {
-    const Grains& g = world.grains();
-    double energy = 0.0;
-    for (int i = 0; i < g.size(); ++i)
-        energy += 0.5 * g.mass[i] * g.velocity[i].squaredNorm() +
-                  0.5 * g.inertia[i] * g.angular_velocity[i] * g.angular_velocity[i];
-    energy_.observe(energy, world.step_count(), settings_);
+    energy_.observe(world.grains().kinetic_energy(), world.step_count(), settings_);
 }
 
 void EnergyGrowthCheck::observe(double energy, long step, const GuardSettings& settings) {

@@ -12,22 +12,6 @@ namespace thermodem::dem {
 
 namespace {
 
-bool finite(const Vec3& v) {
-    return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
-
-const char* non_finite_quantity(const Grains3& g, int i) {
-    const Eigen::Quaterniond& q = g.orientation[i];
-    return !finite(g.position[i])                             ? "position"
-           : !finite(g.velocity[i])                           ? "velocity"
-           : !(std::isfinite(q.w()) && finite(Vec3(q.vec()))) ? "orientation"
-           : !finite(g.angular_velocity[i])                   ? "angular velocity"
-           : !finite(g.force[i])                              ? "force"
-           : !finite(g.torque[i])                             ? "torque"
-           : !std::isfinite(g.radius[i])                      ? "sweep radius"
-                                                              : nullptr;
-}
-
 /// Signed distance (m) of point p from the convex core: the largest face-plane distance when
 /// inside (negative), else the distance to the nearest face p lies in front of.
 double core_distance(const CoreView3& core, const Vec3& p) {
@@ -81,7 +65,8 @@ void Guard3::check(const World3& world) {
 }
 
 void Guard3::check_finite(const World3& world) const {
-    check_finite_state(world.grains(), world.step_count(), non_finite_quantity);
+    check_finite_state(world.grains(), world.step_count(),
+                       [](const Grains3& g, int i) { return g.non_finite_quantity(i); });
 }
 
 void Guard3::check_displacement(const World3& world) const {

@@ -8,10 +8,23 @@
 #include "dem/space.hpp"
 #include "dem/wrench.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 namespace thermodem::dem {
+
+inline bool all_finite(double x) {
+    return std::isfinite(x);
+}
+template <class Derived> bool all_finite(const Eigen::MatrixBase<Derived>& v) {
+    for (int i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i])) return false;
+    return true;
+}
+inline bool all_finite(const Eigen::Quaterniond& q) {
+    return all_finite(q.coeffs());
+}
 
 template <class S> struct RigidBodies {
     using Vector = typename S::Vector;
@@ -71,6 +84,28 @@ template <class S> struct RigidBodies {
                                mask, dt, eta);
         advance_rotation(S{}, orientation[g], angular_velocity[g], net.torque, inertia[g],
                          prescribed_angular_velocity[g], mask, dt, eta);
+    }
+
+    /// Translational plus rotational kinetic energy of all grains, Σ ½ m v² + ½ ω·L (J).
+    double kinetic_energy() const {
+        double e = 0.0;
+        for (int g = 0; g < size(); ++g)
+            e += 0.5 * mass[g] * velocity[g].squaredNorm() +
+                 rotational_energy(S{}, orientation[g], angular_velocity[g], inertia[g]);
+        return e;
+    }
+
+    /// The name of the first of grain g's quantities that is not finite (position, velocity,
+    /// orientation, angular velocity, force, torque, sweep radius), or nullptr.
+    const char* non_finite_quantity(int g) const {
+        return !all_finite(position[g])           ? "position"
+               : !all_finite(velocity[g])         ? "velocity"
+               : !all_finite(orientation[g])      ? (S::dim == 2 ? "angle" : "orientation")
+               : !all_finite(angular_velocity[g]) ? "angular velocity"
+               : !all_finite(force[g])            ? "force"
+               : !all_finite(torque[g])           ? "torque"
+               : !std::isfinite(radius[g])        ? "sweep radius"
+                                                  : nullptr;
     }
 
     /// The velocity of the point p moving with grain g: v + ω × (p − x) (m/s).

@@ -93,12 +93,21 @@ inline void advance_rotation(Space3, Eigen::Quaterniond& q, Vec3& w, const Vec3&
     w = q * body_momentum.cwiseQuotient(moments);
 }
 
+/// 2D rotational kinetic energy ½ I ω² (J).
+inline double rotational_energy(Space2, double /*angle*/, double w, double inertia) {
+    return 0.5 * inertia * w * w;
+}
+
 /// Rotational kinetic energy ½ ω·L (J) and angular momentum L = R I Rᵀ ω (N m s), world frame.
 inline Vec3 angular_momentum(const Eigen::Quaterniond& q, const Vec3& w, const Vec3& moments) {
     return q * moments.cwiseProduct(q.inverse() * w);
 }
 inline double rotational_energy(const Eigen::Quaterniond& q, const Vec3& w, const Vec3& moments) {
     return 0.5 * w.dot(angular_momentum(q, w, moments));
+}
+inline double rotational_energy(Space3, const Eigen::Quaterniond& q, const Vec3& w,
+                                const Vec3& moments) {
+    return rotational_energy(q, w, moments);
 }
 
 } // namespace thermodem::dem

@@ -170,12 +170,7 @@ double World3::stable_time_step(double fraction) const {
 }
 
 double World3::kinetic_energy() const {
-    double e = 0.0;
-    for (int g = 0; g < grains_.size(); ++g)
-        e += 0.5 * grains_.mass[g] * grains_.velocity[g].squaredNorm() +
-             rotational_energy(grains_.orientation[g], grains_.angular_velocity[g],
-                               grains_.inertia[g]);
-    return e;
+    return grains_.kinetic_energy();
 }
 
 // ---------------------------------------------------------------------------------------------

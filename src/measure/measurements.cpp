@@ -98,9 +98,7 @@ Snapshot snapshot(const dem::World& world) {
     Snapshot s{};
     s.step = world.step_count();
     s.time = world.time();
-    for (int i = 0; i < g.size(); ++i)
-        s.kinetic_energy += 0.5 * g.mass[i] * g.velocity[i].squaredNorm() +
-                            0.5 * g.inertia[i] * g.angular_velocity[i] * g.angular_velocity[i];
+    s.kinetic_energy = g.kinetic_energy();
     s.unbalanced_force_ratio = unbalanced_force_ratio(world);
     for (int k = 0; k < world.contacts().size(); ++k)
         s.contacts_touching += world.contacts().touching[k];
