@@ -76,7 +76,7 @@ template <class S> struct RigidBodies {
     /// Stores grain g's net wrench of this step and advances it by Δt: local damping with η,
     /// then the kick–drift step of dem/rigid_motion.hpp (prescribed degrees of freedom follow
     /// their velocity).
-    void advance(int g, const WrenchIn<S>& net, double dt, double eta) {
+    void advance(int g, const WrenchIn<S> net, double dt, double eta) {
         force[g] = net.force;
         torque[g] = net.torque;
         const std::uint8_t mask = dof_mask[g];

@@ -261,13 +261,13 @@ void World::gather_and_integrate() {
 // contacts and bonds.
 Wrench World::gathered_wrench(int g) const {
     Wrench sum;
-    add_listed_wrenches(sum, gather_.contact, g, contacts_.wrench.data());
+    sum = plus_listed_wrenches(sum, gather_.contact, g, contacts_.wrench.data());
     for (int e = gather_.platen.begin[g]; e < gather_.platen.begin[g + 1]; ++e) {
         const int c = gather_.platen.index[e];
         sum.force += platen_contacts_.force[c];
         sum.torque += platen_contacts_.torque[c];
     }
-    add_listed_wrenches(sum, gather_.bond, g, bonds_.wrench.data());
+    sum = plus_listed_wrenches(sum, gather_.bond, g, bonds_.wrench.data());
     return sum;
 }
 

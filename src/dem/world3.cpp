@@ -260,10 +260,10 @@ void World3::gather_and_integrate() {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
         Wrench3 sum;
-        add_listed_wrenches(sum, contact_gather_, i, candidates_.wrench.data());
+        sum = plus_listed_wrenches(sum, contact_gather_, i, candidates_.wrench.data());
         sum.force += platen_wrench_[i].force;
         sum.torque += platen_wrench_[i].torque;
-        add_listed_wrenches(sum, bond_gather_, i, bonds_.wrench.data());
+        sum = plus_listed_wrenches(sum, bond_gather_, i, bonds_.wrench.data());
         grains_.advance(i, sum, dt, eta);
     }
 }

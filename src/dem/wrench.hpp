@@ -13,14 +13,18 @@ template <class S> struct WrenchIn {
 using Wrench = WrenchIn<Space2>;
 using Wrench3 = WrenchIn<Space3>;
 
-/// Adds to `sum` the wrenches that the gather list assigns to grain g, in list order.
+/// `sum` plus the wrenches that the gather list assigns to grain g, added in list order. The
+/// sum is a local value (not a reference that could alias `wrench`), so that it stays in
+/// registers through the loop.
 template <class S>
-void add_listed_wrenches(WrenchIn<S>& sum, const IndexCsr& list, int g, const WrenchIn<S>* wrench) {
+WrenchIn<S> plus_listed_wrenches(WrenchIn<S> sum, const IndexCsr& list, int g,
+                                 const WrenchIn<S>* wrench) {
     for (int e = list.begin[g]; e < list.begin[g + 1]; ++e) {
         const WrenchIn<S>& w = wrench[list.index[e]];
         sum.force += w.force;
         sum.torque += w.torque;
     }
+    return sum;
 }
 
 } // namespace thermodem::dem
