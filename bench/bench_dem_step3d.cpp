@@ -4,35 +4,30 @@
 // platens (then held), so that contacts, bonds and platen contacts are all active. Counter
 // us_per_grain_step = wall time per step / grains. DemStep3D/fractured2500: the same cylinder
 // with 90% of its bonds broken (fixed seed) before the squeeze. DemStep3DScaling/grains:N:
-// the same cylinder shape with about N grains (10^3 to 1.6·10^4), one thread; bytes_per_grain is
-// the resident memory of the world divided by its grains.
+// the same cylinder shape with about N grains (10^3 to 10^5), loaded alike everywhere by an
+// affine pre-strain, one thread; bytes_per_grain is the heap the world holds (its tessellation
+// freed) divided by its grains. DemStep3D/mechsys_beam1250: a bonded Voronoi beam like MechSys'
+// test_beam (tdem/tbeam.inp: 5 × 50 × 5 cells of unit volume, sweep radius 0.1 of the cell
+// size, 1250 cells), clamped at one end and bent by a prescribed velocity of the other.
 #include "common/random.hpp"
+#include "dem/rigid_motion.hpp"
 #include "dem/world3.hpp"
 #include "specimen/specimen_builder3d.hpp"
 #include "specimen/voronoi3d.hpp"
 
 #include <benchmark/benchmark.h>
 #include <cmath>
-#include <fstream>
+#include <malloc.h>
 #include <omp.h>
-#include <string>
 
 using namespace thermodem;
 
 namespace {
 
-double resident_bytes3() {
-    std::ifstream status("/proc/self/status");
-    std::string key;
-    while (status >> key) {
-        if (key == "VmRSS:") {
-            double kib = 0;
-            status >> kib;
-            return kib * 1024.0;
-        }
-        status.ignore(1 << 20, '\n');
-    }
-    return 0.0;
+/// Bytes the heap holds in use now (glibc's mallinfo2: small blocks plus mmapped ones).
+double heap_bytes_in_use() {
+    const struct mallinfo2 m = mallinfo2();
+    return static_cast<double>(m.uordblks + m.hblkhd);
 }
 
 /// A bonded Voronoi cylinder (H = 4R) of about `grains` grains, squeezed by its platens for
@@ -76,6 +71,56 @@ dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1
     return w;
 }
 
+/// The cylinder of make_cylinder with about `grains` grains, every grain centre moved toward the
+/// axis-midpoint by a relative 1e-4 before the first step (an affine pre-strain: every bonded
+/// face is compressed alike, whatever the size), then 20 steps.
+dem::World3 make_prestrained_cylinder(int grains) {
+    dem::World3 w = make_cylinder(grains, 0.0, 0);
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& x : w.grains().position)
+        centre += x;
+    centre /= w.grains().size();
+    for (Vec3& x : w.grains().position)
+        x = centre + (1.0 - 1e-4) * (x - centre);
+    for (int p = 0; p < 2; ++p)
+        w.set_platen_velocity(p, Vec3::Zero());
+    for (int i = 0; i < 20; ++i)
+        w.step();
+    return w;
+}
+
+/// MechSys' Voronoi beam (tdem/test_beam.cpp with tdem/tbeam.inp, ptype voronoi): 5 × 50 × 5
+/// cells of 1 cm³ (here voro++ seeds at a minimum spacing, d = (6/π)^⅓ cm), sweep radius 0.1 of
+/// the cell size, every shared face bonded; the grains within one cell of y = 0 clamped, those
+/// within one cell of the far end moved along z at 0.05 m/s (a bending test), 200 steps first.
+dem::World3 make_mechsys_beam() {
+    const double cell = 0.01;
+    specimen::VoronoiSettings v;
+    v.grain_size = std::cbrt(6.0 / M_PI) * cell;
+    v.seed = 1;
+    const specimen::Specimen3 s = specimen::build_specimen3(
+        specimen::voronoi_tessellation3d(specimen::box_domain(5 * cell, 50 * cell, 5 * cell), v),
+        0.1 * cell);
+    dem::Material m;
+    m.name = "granite";
+    m.contact = dem::LinearSpringContact::Params{1e8, 1e8, 0.3, 0.0};
+    m.bond = dem::StrainBond::Params{2e9, 4.17e9, 0.024};
+    dem::World3Config c;
+    c.local_damping = 0.7;
+    dem::World3 w(s, std::vector<int>(s.grains.size(), 0), {m}, c);
+    const std::uint8_t all = dem::translation_bit(0) | dem::translation_bit(1) |
+                             dem::translation_bit(2) | dem::kRotationBit;
+    for (int g = 0; g < w.grains().size(); ++g) {
+        const double y = w.grains().position[g].y();
+        if (y < cell) w.prescribe(g, all, Vec3::Zero(), Vec3::Zero());
+        if (y > 49 * cell) w.prescribe(g, all, Vec3(0, 0, 0.05), Vec3::Zero());
+    }
+    w.set_time_step(w.stable_time_step(0.2));
+    for (int i = 0; i < 200; ++i)
+        w.step();
+    return w;
+}
+
 void report(benchmark::State& state, const dem::World3& w) {
     state.counters["grains"] = w.grains().size();
     state.counters["candidates"] = w.candidates().size();
@@ -111,10 +156,16 @@ void DemStep3DFractured(benchmark::State& state) {
     time_steps(state, w);
 }
 
+void DemStep3DBeam(benchmark::State& state) {
+    static const dem::World3 loaded = make_mechsys_beam();
+    dem::World3 w = loaded;
+    time_steps(state, w);
+}
+
 void DemStep3DScaling(benchmark::State& state) {
-    const double before = resident_bytes3();
-    dem::World3 w = make_cylinder(static_cast<int>(state.range(0)), 0.0, 200);
-    const double bytes = resident_bytes3() - before;
+    const double before = heap_bytes_in_use();
+    dem::World3 w = make_prestrained_cylinder(static_cast<int>(state.range(0)));
+    const double bytes = heap_bytes_in_use() - before;
     omp_set_num_threads(1);
     for (auto _ : state)
         w.step();
@@ -136,12 +187,15 @@ void at_one_and_two_threads(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(DemStep3DCylinder)->Name("DemStep3D/cylinder2500")->Apply(at_one_and_two_threads);
 BENCHMARK(DemStep3DFractured)->Name("DemStep3D/fractured2500")->Apply(at_one_and_two_threads);
+BENCHMARK(DemStep3DBeam)->Name("DemStep3D/mechsys_beam1250")->Apply(at_one_and_two_threads);
 BENCHMARK(DemStep3DScaling)
     ->Name("DemStep3DScaling/cylinder")
     ->ArgName("grains")
     ->Arg(1000)
     ->Arg(4000)
     ->Arg(16000)
-    ->MinTime(2.0)
+    ->Arg(64000)
+    ->Arg(100000)
+    ->MinTime(5.0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
