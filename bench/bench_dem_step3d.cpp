@@ -30,6 +30,18 @@ double heap_bytes_in_use() {
     return static_cast<double>(m.uordblks + m.hblkhd);
 }
 
+/// The specimen as one granite-like material (contact and bond stiffnesses of the benchmarks,
+/// the given friction), local damping 0.7.
+dem::World3 granite_world(const specimen::Specimen3& s, double friction) {
+    dem::Material m;
+    m.name = "granite";
+    m.contact = dem::LinearSpringContact::Params{1e8, 1e8, friction, 0.0};
+    m.bond = dem::StrainBond::Params{2e9, 4.17e9, 0.024};
+    dem::World3Config c;
+    c.local_damping = 0.7;
+    return dem::World3(s, std::vector<int>(s.grains.size(), 0), {m}, c);
+}
+
 /// A bonded Voronoi cylinder (H = 4R) of about `grains` grains, squeezed by its platens for
 /// `squeeze_steps` steps and then held; `broken` of its bonds broken first.
 dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1000) {
@@ -42,13 +54,7 @@ dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1
         specimen::voronoi_tessellation3d(
             specimen::cylinder_domain(radius, height, 0.5 * grain_size), v),
         0.02 * grain_size);
-    dem::Material m;
-    m.name = "granite";
-    m.contact = dem::LinearSpringContact::Params{1e8, 1e8, 0.5, 0.0};
-    m.bond = dem::StrainBond::Params{2e9, 4.17e9, 0.024};
-    dem::World3Config c;
-    c.local_damping = 0.7;
-    dem::World3 w(s, std::vector<int>(s.grains.size(), 0), {m}, c);
+    dem::World3 w = granite_world(s, 0.5);
     for (int side = 0; side < 2; ++side) {
         dem::Platen3 p;
         p.name = side ? "top" : "bottom";
@@ -71,8 +77,8 @@ dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1
     return w;
 }
 
-/// The cylinder of make_cylinder with about `grains` grains, every grain centre moved toward the
-/// axis-midpoint by a relative 1e-4 before the first step (an affine pre-strain: every bonded
+/// The cylinder of make_cylinder with about `grains` grains, every grain centre moved toward
+/// their mean by a relative 1e-4 before the first step (an affine pre-strain: every bonded
 /// face is compressed alike, whatever the size), then 20 steps.
 dem::World3 make_prestrained_cylinder(int grains) {
     dem::World3 w = make_cylinder(grains, 0.0, 0);
@@ -101,13 +107,7 @@ dem::World3 make_mechsys_beam() {
     const specimen::Specimen3 s = specimen::build_specimen3(
         specimen::voronoi_tessellation3d(specimen::box_domain(5 * cell, 50 * cell, 5 * cell), v),
         0.1 * cell);
-    dem::Material m;
-    m.name = "granite";
-    m.contact = dem::LinearSpringContact::Params{1e8, 1e8, 0.3, 0.0};
-    m.bond = dem::StrainBond::Params{2e9, 4.17e9, 0.024};
-    dem::World3Config c;
-    c.local_damping = 0.7;
-    dem::World3 w(s, std::vector<int>(s.grains.size(), 0), {m}, c);
+    dem::World3 w = granite_world(s, 0.3);
     const std::uint8_t all = dem::translation_bit(0) | dem::translation_bit(1) |
                              dem::translation_bit(2) | dem::kRotationBit;
     for (int g = 0; g < w.grains().size(); ++g) {
