@@ -14,16 +14,15 @@
 
 namespace thermodem::dem {
 
+/// Whether a scalar, an Eigen vector or a quaternion has only finite values.
 inline bool all_finite(double x) {
     return std::isfinite(x);
 }
 template <class Derived> bool all_finite(const Eigen::MatrixBase<Derived>& v) {
-    for (int i = 0; i < v.size(); ++i)
-        if (!std::isfinite(v[i])) return false;
-    return true;
+    return v.allFinite();
 }
 inline bool all_finite(const Eigen::Quaterniond& q) {
-    return all_finite(q.coeffs());
+    return q.coeffs().allFinite();
 }
 
 template <class S> struct RigidBodies {
