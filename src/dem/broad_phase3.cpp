@@ -182,13 +182,17 @@ void BroadPhase3::list_features(const Grains3& grains, ContactCandidates3& candi
         const int queries = static_cast<int>(all.queries.size());
         const int ids = static_cast<int>(all.ids.size());
         const int edges = static_cast<int>(all.edge_pairs.size());
-        for (FeatureCandidates3::Query q : chunk.features.queries) {
+        const FeatureCandidates3& part = chunk.features;
+        for (FeatureCandidates3::Query q : part.queries) {
             q.begin += ids;
             all.queries.push_back(q);
         }
-        all.ids.insert(all.ids.end(), chunk.features.ids.begin(), chunk.features.ids.end());
-        all.edge_pairs.insert(all.edge_pairs.end(), chunk.features.edge_pairs.begin(),
-                              chunk.features.edge_pairs.end());
+        all.query_distance.insert(all.query_distance.end(), part.query_distance.begin(),
+                                  part.query_distance.end());
+        all.ids.insert(all.ids.end(), part.ids.begin(), part.ids.end());
+        all.edge_pairs.insert(all.edge_pairs.end(), part.edge_pairs.begin(), part.edge_pairs.end());
+        all.edge_pair_distance.insert(all.edge_pair_distance.end(), part.edge_pair_distance.begin(),
+                                      part.edge_pair_distance.end());
         for (std::size_t k = 0; k < chunk.kept.size(); ++k) {
             const int c = chunk.kept[k];
             const CandidateRange& r = chunk.range[k];

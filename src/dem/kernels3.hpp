@@ -110,7 +110,7 @@ void feature_contact_kernel(const Grains3& g, ContactCandidates3& candidates,
                 if ((g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
                     s.features.clear();
                     touching_features(g.core(a), g.core(b), candidates.features,
-                                      candidates.range[c], s.features);
+                                      candidates.range[c], g.travel[a] + g.travel[b], s.features);
                     if (!s.features.empty()) {
                         std::sort(s.features.begin(), s.features.end(), detail::feature_order);
                         const typename Law::Params& p = params[candidates.pair_params[c]];

@@ -96,9 +96,13 @@ class FeatureSearch {
                 edge_edge(ea, eb);
     }
 
-    /// The search of the candidates of one grain pair only.
-    void run(const FeatureCandidates3& c, const CandidateRange& range) {
+    /// The search of the candidates of one grain pair only, skipping those whose distance at
+    /// the build exceeds reach + moved (with the margin of the plane rejections: the search
+    /// would round its distance to no less than reach).
+    void run(const FeatureCandidates3& c, const CandidateRange& range, double moved) {
+        const double out_of_reach = moved + reach_ * (1.0 + kPlaneMargin);
         for (int q = range.query_begin; q < range.query_end; ++q) {
+            if (c.query_distance[q] > out_of_reach) continue;
             const FeatureCandidates3::Query& query = c.queries[q];
             const int* ids = c.ids.data() + query.begin;
             vertex_against_core(query.vertex, query.of_a,
@@ -106,7 +110,8 @@ class FeatureSearch {
                                  ids + query.faces + query.edges, query.vertices});
         }
         for (int e = range.edge_begin; e < range.edge_end; ++e)
-            edge_edge(c.edge_pairs[e][0], c.edge_pairs[e][1]);
+            if (c.edge_pair_distance[e] <= out_of_reach)
+                edge_edge(c.edge_pairs[e][0], c.edge_pairs[e][1]);
     }
 
     /// Culling (exact: it skips only what cannot be within `reach`). Along the unit direction
@@ -296,11 +301,15 @@ thread_local ActiveFeatures FeatureSearch::features_a_;
 thread_local ActiveFeatures FeatureSearch::features_b_;
 
 /// One query of candidate_features: the features of `other` (among the culled ones) within
-/// `reach` of p. Returns false when there are none.
+/// `reach` of p, and in `distance` the nearest one's distance: p's distance to the other core
+/// (its closest point lies on a culled feature when it is within reach). Returns false when
+/// there are none.
 bool vertex_query(const Vec3& p, const CoreView3& other, const ActiveFeatures& features,
-                  double reach, std::vector<int>& ids, FeatureCandidates3::Query& query) {
+                  double reach, std::vector<int>& ids, FeatureCandidates3::Query& query,
+                  double& distance) {
     query.begin = static_cast<int>(ids.size());
     query.faces = query.edges = query.vertices = 0;
+    double nearest2 = std::numeric_limits<double>::infinity();
     for (int f : features.faces) {
         const int* loop = other.face_vertex + other.face_begin[f];
         const int count = other.face_begin[f + 1] - other.face_begin[f];
@@ -310,23 +319,30 @@ bool vertex_query(const Vec3& p, const CoreView3& other, const ActiveFeatures& f
         if (polygon.distance < reach) {
             ids.push_back(f);
             ++query.faces;
+            nearest2 = std::min(nearest2, polygon.distance * polygon.distance);
         }
     }
     for (int e : features.edges) {
         Vec3 c;
         double s;
         const auto& [e0, e1] = other.edge[e];
-        if (geometry::point_segment_squared(p, other.vertex[e0], other.vertex[e1], c, s) <
-            reach * reach) {
+        const double d2 =
+            geometry::point_segment_squared(p, other.vertex[e0], other.vertex[e1], c, s);
+        if (d2 < reach * reach) {
             ids.push_back(e);
             ++query.edges;
+            nearest2 = std::min(nearest2, d2);
         }
     }
-    for (int u : features.vertices)
-        if ((p - other.vertex[u]).squaredNorm() < reach * reach) {
+    for (int u : features.vertices) {
+        const double d2 = (p - other.vertex[u]).squaredNorm();
+        if (d2 < reach * reach) {
             ids.push_back(u);
             ++query.vertices;
+            nearest2 = std::min(nearest2, d2);
         }
+    }
+    distance = std::sqrt(nearest2);
     if (query.faces + query.edges + query.vertices > 0) return true;
     ids.resize(query.begin);
     return false;
@@ -339,8 +355,9 @@ void touching_features(const CoreView3& a, const CoreView3& b, std::vector<Featu
 }
 
 void touching_features(const CoreView3& a, const CoreView3& b, const FeatureCandidates3& c,
-                       const CandidateRange& range, std::vector<FeatureContact>& out) {
-    FeatureSearch(a, b, out).run(c, range);
+                       const CandidateRange& range, double moved,
+                       std::vector<FeatureContact>& out) {
+    FeatureSearch(a, b, out).run(c, range, moved);
 }
 
 void candidate_features(const CoreView3& a, const CoreView3& b, double skin,
@@ -350,24 +367,30 @@ void candidate_features(const CoreView3& a, const CoreView3& b, double skin,
     ActiveFeatures& fb = FeatureSearch::features_b_;
     if (!FeatureSearch::culled_features(a, b, reach, fa, fb)) return;
     FeatureCandidates3::Query q;
+    double distance = 0.0;
     for (int v : fa.vertices)
-        if (vertex_query(a.vertex[v], b, fb, reach, out.ids, q)) {
+        if (vertex_query(a.vertex[v], b, fb, reach, out.ids, q, distance)) {
             q.vertex = v;
             q.of_a = true;
             out.queries.push_back(q);
+            out.query_distance.push_back(distance);
         }
     for (int v : fb.vertices)
-        if (vertex_query(b.vertex[v], a, fa, reach, out.ids, q)) {
+        if (vertex_query(b.vertex[v], a, fa, reach, out.ids, q, distance)) {
             q.vertex = v;
             q.of_a = false;
             out.queries.push_back(q);
+            out.query_distance.push_back(distance);
         }
     for (int ea : fa.edges)
         for (int eb : fb.edges) {
             const auto r =
                 geometry::segment_segment(a.vertex[a.edge[ea][0]], a.vertex[a.edge[ea][1]],
                                           b.vertex[b.edge[eb][0]], b.vertex[b.edge[eb][1]]);
-            if (r.distance < reach) out.edge_pairs.push_back({ea, eb});
+            if (r.distance < reach) {
+                out.edge_pairs.push_back({ea, eb});
+                out.edge_pair_distance.push_back(r.distance);
+            }
         }
 }
 

@@ -78,6 +78,13 @@ void touching_features(const CoreView3& a, const CoreView3& b, std::vector<Featu
 /// (a query), and the edge pairs within it. Searching only these finds the same closest
 /// features, and so the same pairs, as touching_features: a feature within r_a + r_b now was
 /// within r_a + r_b + skin when the lists were built.
+///
+/// Each query and edge pair also keeps its distance at the build: the vertex's distance to the
+/// other core, the edges' distance. No point of a core moves farther than its grain's travel
+/// since the build (RigidBodies::travel), so that distance can have shrunk by at most
+/// m = travel_a + travel_b: a query or edge pair whose build distance exceeds r_a + r_b + m
+/// cannot touch and is skipped without reading its geometry (exact: it gives no pair now).
+/// In a slowly loaded specimen, most of the lists are such near misses.
 struct FeatureCandidates3 {
     struct Query {
         int vertex; ///< of grain a when of_a, else of grain b
@@ -86,13 +93,17 @@ struct FeatureCandidates3 {
         int faces, edges, vertices;
     };
     std::vector<Query> queries;
+    std::vector<double> query_distance; ///< per query: its vertex's distance to the core (m)
     std::vector<int> ids;
     std::vector<std::array<int, 2>> edge_pairs; ///< (edge of a, edge of b)
+    std::vector<double> edge_pair_distance;     ///< per edge pair: the edges' distance (m)
 
     void clear() {
         queries.clear();
+        query_distance.clear();
         ids.clear();
         edge_pairs.clear();
+        edge_pair_distance.clear();
     }
 };
 
@@ -108,9 +119,11 @@ struct CandidateRange {
 };
 
 /// touching_features restricted to the candidates: the same pairs in the same order while the
-/// candidates are valid.
+/// candidates are valid. `moved` (m) bounds how far the two cores' points have moved since the
+/// build (travel_a + travel_b): the queries and edge pairs it cannot have brought within reach
+/// are skipped.
 void touching_features(const CoreView3& a, const CoreView3& b, const FeatureCandidates3& c,
-                       const CandidateRange& range, std::vector<FeatureContact>& out);
+                       const CandidateRange& range, double moved, std::vector<FeatureContact>& out);
 
 /// The weights w_k = δ_k/Σ_j δ_j of the feature pairs of one grain pair (see above).
 void feature_weights(const std::vector<FeatureContact>& features, std::vector<double>& weights);

@@ -493,7 +493,9 @@ void World3::save(StateSink& sink) const {
     sink.put("candidates3/pairs", pairs);
     sink.put("candidates3/queries", queries);
     sink.put("candidates3/ids", widen(c.features.ids));
+    sink.put("candidates3/query_distance", c.features.query_distance);
     sink.put("candidates3/edge_pairs", edge_pairs);
+    sink.put("candidates3/edge_pair_distance", c.features.edge_pair_distance);
     sink.put("candidates3/wrench", pack(c.wrench));
 
     save_contacts(sink, "contacts3", contacts_);
@@ -612,6 +614,8 @@ void World3::restore(StateSource& source) {
     for (long k = 0; k < ne; ++k)
         c.features.edge_pairs.push_back(
             {static_cast<int>(edge_pairs[2 * k]), static_cast<int>(edge_pairs[2 * k + 1])});
+    c.features.query_distance = in.reals("candidates3/query_distance", nq);
+    c.features.edge_pair_distance = in.reals("candidates3/edge_pair_distance", ne);
     for (std::size_t k = 0; k < pairs.size(); k += 7) {
         const std::int64_t* e = pairs.data() + k;
         if (e[0] < 0 || e[0] >= e[1] || e[1] >= n || e[3] < 0 || e[3] > e[4] || e[4] > nq ||

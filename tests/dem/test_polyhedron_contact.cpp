@@ -6,9 +6,11 @@
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/polyhedron_contact.hpp"
 #include "dem/rigid_motion.hpp"
+#include "geometry/distance3.hpp"
 #include "geometry/sphero_polyhedron.hpp"
 
 #include <gtest/gtest.h>
+#include <limits>
 #include <numbers>
 
 using namespace thermodem;
@@ -346,14 +348,17 @@ Eigen::Quaterniond random_turn(SplitMix64& random, double angle) {
 } // namespace
 
 // The feature-level Verlet list (candidate_features) against the full search: after moving
-// both cores by translations and turns that move their points by up to 0.96 skin between
-// them, the candidates give exactly the pairs of the full search (same kinds, features,
-// overlaps).
+// both cores by translations and turns that move their points by up to 4 × step × skin
+// between them (0.96 skin, the most the world allows, and 0.2 skin, where many of the listed
+// near misses are skipped by their build distance), the candidates give exactly the pairs of
+// the full search (same kinds, features, overlaps).
 TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
     SplitMix64 random{11};
     const double size = 1e-3, r = 5e-5, skin = 2.5e-5;
     int touching_trials = 0, pairs = 0;
-    for (int trial = 0; trial < 300; ++trial) {
+    std::size_t skipped = 0, listed_items = 0;
+    for (int trial = 0; trial < 600; ++trial) {
+        const double step = trial % 2 ? 0.24 : 0.05;
         const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
         OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
         const Eigen::Quaterniond qa = random_turn(random, 3.0 * random.uniform());
@@ -373,21 +378,27 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
         candidate_features(a.view(), b.view(), skin, c);
         const CandidateRange range{0, static_cast<int>(c.queries.size()), 0,
                                    static_cast<int>(c.edge_pairs.size())};
-        // Move both: each by a translation of 0.24 skin and a turn that moves none of its
-        // points more than 0.24 skin (ρ its farthest vertex): together up to 0.96 skin, inside
-        // what the world allows (each grain's travel below half the skin).
+        // Move both: each by a translation of step × skin and a turn that moves none of its
+        // points more than that (ρ its farthest vertex): together up to 4 × step × skin, at
+        // most 0.96 skin, inside what the world allows (each grain's travel below half the skin).
         const auto farthest = [](const OwnedCore& core) {
             double rho = 0.0;
             for (const Vec3& v : core.local)
                 rho = std::max(rho, v.norm());
             return rho;
         };
-        const double turn_a = 0.24 * skin / farthest(a), turn_b = 0.24 * skin / farthest(b);
-        a.place(random_turn(random, turn_a) * qa, 0.24 * skin * random_direction(random));
-        b.place(random_turn(random, turn_b) * qb, xb + 0.24 * skin * random_direction(random));
+        const double turn_a = step * skin / farthest(a), turn_b = step * skin / farthest(b);
+        a.place(random_turn(random, turn_a) * qa, step * skin * random_direction(random));
+        b.place(random_turn(random, turn_b) * qb, xb + step * skin * random_direction(random));
         const std::vector<FeatureContact> full = contacts(a, b);
         std::vector<FeatureContact> listed;
-        touching_features(a.view(), b.view(), c, range, listed);
+        const double moved = 4 * step * skin; // bounds the two cores' displacements together
+        touching_features(a.view(), b.view(), c, range, moved, listed);
+        for (double d : c.query_distance)
+            skipped += d > 2 * r + moved;
+        for (double d : c.edge_pair_distance)
+            skipped += d > 2 * r + moved;
+        listed_items += c.queries.size() + c.edge_pairs.size();
         ASSERT_EQ(full.size(), listed.size()) << "trial " << trial;
         for (std::size_t k = 0; k < full.size(); ++k) {
             EXPECT_EQ(full[k].kind, listed[k].kind);
@@ -398,6 +409,60 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
         touching_trials += !full.empty();
         pairs += static_cast<int>(full.size());
     }
-    EXPECT_GT(touching_trials, 200) << "most trials must touch for the test to mean something";
-    EXPECT_GT(pairs, 400);
+    EXPECT_GT(touching_trials, 400) << "most trials must touch for the test to mean something";
+    EXPECT_GT(pairs, 800);
+    // The skip of near misses (build distance beyond 2r + moved) must have been exercised.
+    EXPECT_GT(skipped, listed_items / 10) << skipped << " of " << listed_items;
+}
+
+// Each query's build distance is its vertex's distance to the other core: the nearest face
+// polygon, computed over all faces of the core (no culling), as geometry::point_convex_polygon
+// measures it; each edge pair's is the edges' distance.
+TEST(PolyhedronContact, CandidateDistancesAreTheBuildDistances) {
+    SplitMix64 random{12};
+    const double size = 1e-3, r = 5e-5, skin = 2.5e-5;
+    int checked = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+        const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
+        OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
+        a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
+        const Vec3 dir = random_direction(random);
+        const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
+        double lo = 0.0, hi = 4 * size;
+        for (int k = 0; k < 60; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            b.place(qb, mid * dir);
+            (contacts(a, b).empty() ? hi : lo) = mid;
+        }
+        b.place(qb, (lo - r * random.uniform()) * dir);
+        FeatureCandidates3 c;
+        candidate_features(a.view(), b.view(), skin, c);
+        ASSERT_EQ(c.query_distance.size(), c.queries.size());
+        ASSERT_EQ(c.edge_pair_distance.size(), c.edge_pairs.size());
+        const CoreView3 va = a.view(), vb = b.view();
+        for (std::size_t k = 0; k < c.queries.size(); ++k) {
+            const FeatureCandidates3::Query& q = c.queries[k];
+            const CoreView3& own = q.of_a ? va : vb;
+            const CoreView3& other = q.of_a ? vb : va;
+            double nearest = std::numeric_limits<double>::infinity();
+            for (int f = 0; f < other.face_count; ++f) {
+                const int* loop = other.face_vertex + other.face_begin[f];
+                const auto d = geometry::point_convex_polygon(
+                    own.vertex[q.vertex], other.face_begin[f + 1] - other.face_begin[f],
+                    [&](std::size_t i) -> const Vec3& { return other.vertex[loop[i]]; },
+                    other.face_normal[f]);
+                nearest = std::min(nearest, d.distance);
+            }
+            EXPECT_NEAR(c.query_distance[k], nearest, 1e-12 * size) << "trial " << trial;
+            ++checked;
+        }
+        for (std::size_t k = 0; k < c.edge_pairs.size(); ++k) {
+            const auto [ea, eb] = c.edge_pairs[k];
+            const auto s =
+                geometry::segment_segment(va.vertex[va.edge[ea][0]], va.vertex[va.edge[ea][1]],
+                                          vb.vertex[vb.edge[eb][0]], vb.vertex[vb.edge[eb][1]]);
+            EXPECT_NEAR(c.edge_pair_distance[k], s.distance, 1e-12 * size);
+        }
+    }
+    EXPECT_GT(checked, 100);
 }

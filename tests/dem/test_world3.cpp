@@ -318,6 +318,8 @@ void expect_same_state(const World3& a, const World3& b, const std::string& when
     }
     EXPECT_EQ(ca.features.ids, cb.features.ids);
     EXPECT_EQ(ca.features.edge_pairs, cb.features.edge_pairs);
+    EXPECT_TRUE(same_bits(ca.features.query_distance, cb.features.query_distance));
+    EXPECT_TRUE(same_bits(ca.features.edge_pair_distance, cb.features.edge_pair_distance));
     EXPECT_TRUE(same_bits(ca.wrench, cb.wrench)) << "candidate wrenches";
     for (const auto& [ka, kb] : {std::pair{&a.contacts(), &b.contacts()},
                                  std::pair{&a.platen_contacts(), &b.platen_contacts()}}) {
