@@ -1,7 +1,7 @@
 // Seed placement of the Voronoi specimens in 2D (voronoi.cpp) and 3D (voronoi3d.cpp), one
 // template over the dimension: random sequential addition of seeds with a seeded SplitMix64,
-// and the hash grid of points it (and the 2D node welding) searches. Internal to
-// src/specimen, header-only.
+// the hash grid of points it (and the 2D node welding) searches, and the Z-order (Morton)
+// numbering of seeds. Internal to src/specimen, header-only.
 #pragma once
 
 #include "common/errors.hpp"
@@ -9,6 +9,7 @@
 #include "common/vec.hpp"
 #include "specimen/voronoi.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -117,6 +118,40 @@ std::vector<Vec<D>> throw_seeds(const Vec<D>& lo, const Vec<D>& hi, double spaci
                                      "or the grain size",
                                      name, seeds.size(), count));
     return seeds;
+}
+
+/// The Morton (Z-order) key of p in the box [lo, hi]: each coordinate quantized to 21 bits,
+/// the bits interleaved from the most significant. Points near each other in the box mostly
+/// have keys near each other.
+template <int D> std::uint64_t morton_key(const Vec<D>& p, const Vec<D>& lo, const Vec<D>& hi) {
+    static_assert(D == 2 || D == 3);
+    constexpr int bits = 21;
+    constexpr double top = (1 << bits) - 1;
+    std::array<std::uint64_t, D> q{};
+    for (int k = 0; k < D; ++k) {
+        const double t = hi[k] > lo[k] ? (p[k] - lo[k]) / (hi[k] - lo[k]) : 0.0;
+        q[k] = static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * top);
+    }
+    std::uint64_t key = 0;
+    for (int b = bits - 1; b >= 0; --b)
+        for (int k = 0; k < D; ++k)
+            key = (key << 1) | ((q[k] >> b) & 1u);
+    return key;
+}
+
+/// Sorts the seeds along the Z-order curve of the box [lo, hi] (ties keep their order), so that
+/// the cells, numbered as their seeds, are neighbours in memory where they are in space: the
+/// step's reads of neighbouring grains then hit the caches whatever the specimen's size.
+template <int D>
+void sort_along_z_curve(std::vector<Vec<D>>& seeds, const Vec<D>& lo, const Vec<D>& hi) {
+    std::vector<std::pair<std::uint64_t, Vec<D>>> keyed;
+    keyed.reserve(seeds.size());
+    for (const Vec<D>& p : seeds)
+        keyed.emplace_back(morton_key<D>(p, lo, hi), p);
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+        seeds[i] = keyed[i].second;
 }
 
 } // namespace thermodem::specimen::detail

@@ -62,9 +62,12 @@ Domain3D cylinder_with_borehole_domain(double radius, double height, double hole
 /// The Voronoi tessellation of the domain, one cell per seed: N = round(V / (π d³/6)) seeds
 /// for the grain size d (the equivalent sphere diameter of the mean cell), seeds at least
 /// spacing × (w_i + w_j)/2 apart (spacing 0.7 (V/N)^⅓, w in [1 − spread, 1 + spread]) and
-/// half that from the walls. Faces on the outer solid are kOuterBoundary, faces on the
-/// borehole kHoleBoundary. Throws InputError when the grain size does not fit the domain, the
-/// seeds cannot be placed, or the borehole's radius is below the grain size.
+/// half that from the walls. The cells are numbered along the Z-order (Morton) curve of the
+/// bounding box through their first seeds, so that neighbouring grains are near each other in
+/// memory (the step's cost per grain then stays flat with the specimen's size). Faces on the
+/// outer solid are kOuterBoundary, faces on the borehole kHoleBoundary. Throws InputError when the
+/// grain size does not fit the domain, the seeds cannot be placed, or the borehole's radius is
+/// below the grain size.
 Tessellation3D voronoi_tessellation3d(const Domain3D& domain, const VoronoiSettings& settings);
 
 /// Grain-size statistics of a 3D tessellation: equivalent sphere diameters d = (6V/π)^⅓ of

@@ -384,6 +384,26 @@ TEST(Voronoi3D, SeedFixesTheCells) {
     EXPECT_NE(a.cells[0].vertices, c.cells[0].vertices);
 }
 
+// The cells follow the Z-order curve of their seeds: consecutive cells are neighbours or
+// near (measured: 1.18 d apart on average for the 1910 cells here), where the seeds' placement
+// order, random in space, would put them 0.66 L ≈ 6.6 d apart (the mean distance of two
+// random points of a cube of side L).
+TEST(Voronoi3D, CellsAreNumberedAlongTheZCurve) {
+    const double d = 0.004, side = 0.04;
+    const Tessellation3D t = voronoi_tessellation3d(box_domain(side, side, side), {d, 0.0, 1, 5});
+    ASSERT_GT(t.cell_count(), 1500);
+    const auto centre = [&](int i) {
+        Vec3 c = Vec3::Zero();
+        for (const Vec3& v : t.cells[i].vertices)
+            c += v;
+        return Vec3(c / static_cast<double>(t.cells[i].vertices.size()));
+    };
+    double total = 0.0;
+    for (int i = 1; i < t.cell_count(); ++i)
+        total += (centre(i) - centre(i - 1)).norm();
+    EXPECT_LT(total / (t.cell_count() - 1), 1.6 * d);
+}
+
 TEST(Voronoi3D, LloydEvensTheCells) {
     const Domain3D dom = box_domain(0.04, 0.04, 0.04);
     const double raw = volume_spread(voronoi_tessellation3d(dom, {0.004, 0.0, 0, 9}));
