@@ -1,7 +1,9 @@
 // 3D DEM step benchmarks. Run: build/release/thermodem-bench --benchmark_filter=DemStep3D
 // DemStep3D/cylinder2500/threads:N times one World3 step of a bonded Voronoi cylinder of about
 // 2500 sphero-polyhedra (radius 2.5 cm, height 10 cm, grain size 5.3 mm) squeezed between two
-// platens (then held), so that contacts, bonds and platen contacts are all active. Counter
+// platens (then held), so that contacts, bonds and platen contacts are all active. Counters
+// queries_searched and edge_pairs_searched: the shares of the feature lists the last step
+// searched (the rest skipped by their build distance). Counter
 // us_per_grain_step = wall time per step / grains. DemStep3D/fractured2500: the same cylinder
 // with 90% of its bonds broken (fixed seed) before the squeeze. DemStep3DScaling/grains:N:
 // the same cylinder shape with about N grains (10^3 to 10^5), loaded alike everywhere by an
@@ -121,6 +123,29 @@ dem::World3 make_mechsys_beam() {
     return w;
 }
 
+/// The shares of the listed queries and edge pairs that the world's last step searched: those
+/// of grain pairs whose bounding spheres overlap and whose build distance the grains' travels
+/// could have brought within r_a + r_b (dem/polyhedron_contact.hpp; the others are skipped).
+std::pair<double, double> searched_shares(const dem::World3& w) {
+    const dem::Grains3& g = w.grains();
+    const dem::ContactCandidates3& c = w.candidates();
+    const dem::FeatureCandidates3& f = c.features;
+    long queries = 0, edge_pairs = 0;
+    for (int k = 0; k < c.size(); ++k) {
+        const int a = c.grain_a[k], b = c.grain_b[k];
+        const double bound = g.bound_radius[a] + g.bound_radius[b];
+        if ((g.position[a] - g.position[b]).squaredNorm() >= bound * bound) continue;
+        const double reach = (g.radius[a] + g.radius[b]) * (1.0 + 1e-9) + g.travel[a] + g.travel[b];
+        const dem::CandidateRange& r = c.range[k];
+        for (int q = r.query_begin; q < r.query_end; ++q)
+            queries += f.query_distance[q] <= reach;
+        for (int e = r.edge_begin; e < r.edge_end; ++e)
+            edge_pairs += f.edge_pair_distance[e] <= reach;
+    }
+    return {static_cast<double>(queries) / std::max<std::size_t>(f.queries.size(), 1),
+            static_cast<double>(edge_pairs) / std::max<std::size_t>(f.edge_pairs.size(), 1)};
+}
+
 void report(benchmark::State& state, const dem::World3& w) {
     state.counters["grains"] = w.grains().size();
     state.counters["candidates"] = w.candidates().size();
@@ -128,6 +153,9 @@ void report(benchmark::State& state, const dem::World3& w) {
     state.counters["candidate_queries"] = static_cast<double>(f.queries.size());
     state.counters["candidate_query_features"] = static_cast<double>(f.ids.size());
     state.counters["candidate_edge_pairs"] = static_cast<double>(f.edge_pairs.size());
+    const auto [queries_searched, edge_pairs_searched] = searched_shares(w);
+    state.counters["queries_searched"] = queries_searched;
+    state.counters["edge_pairs_searched"] = edge_pairs_searched;
     state.counters["rebuilds"] = w.broad_phase_rebuilds();
     state.counters["feature_pairs"] = w.contacts().size();
     state.counters["platen_pairs"] = w.platen_contacts().size();
