@@ -135,12 +135,13 @@ std::pair<double, double> searched_shares(const dem::World3& w) {
         const int a = c.grain_a[k], b = c.grain_b[k];
         const double bound = g.bound_radius[a] + g.bound_radius[b];
         if ((g.position[a] - g.position[b]).squaredNorm() >= bound * bound) continue;
-        const double reach = (g.radius[a] + g.radius[b]) * (1.0 + 1e-9) + g.travel[a] + g.travel[b];
+        const double limit =
+            dem::listed_search_limit(g.radius[a] + g.radius[b], g.travel[a] + g.travel[b]);
         const dem::CandidateRange& r = c.range[k];
         for (int q = r.query_begin; q < r.query_end; ++q)
-            queries += f.query_distance[q] <= reach;
+            queries += f.query_distance[q] <= limit;
         for (int e = r.edge_begin; e < r.edge_end; ++e)
-            edge_pairs += f.edge_pair_distance[e] <= reach;
+            edge_pairs += f.edge_pair_distance[e] <= limit;
     }
     return {static_cast<double>(queries) / std::max<std::size_t>(f.queries.size(), 1),
             static_cast<double>(edge_pairs) / std::max<std::size_t>(f.edge_pairs.size(), 1)};

@@ -100,7 +100,7 @@ class FeatureSearch {
     /// the build exceeds reach + moved (with the margin of the plane rejections: the search
     /// would round its distance to no less than reach).
     void run(const FeatureCandidates3& c, const CandidateRange& range, double moved) {
-        const double out_of_reach = moved + reach_ * (1.0 + kPlaneMargin);
+        const double out_of_reach = listed_search_limit(reach_, moved);
         for (int q = range.query_begin; q < range.query_end; ++q) {
             if (c.query_distance[q] > out_of_reach) continue;
             const FeatureCandidates3::Query& query = c.queries[q];
@@ -352,6 +352,10 @@ bool vertex_query(const Vec3& p, const CoreView3& other, const ActiveFeatures& f
 
 void touching_features(const CoreView3& a, const CoreView3& b, std::vector<FeatureContact>& out) {
     FeatureSearch(a, b, out).run();
+}
+
+double listed_search_limit(double reach, double moved) {
+    return moved + reach * (1.0 + kPlaneMargin);
 }
 
 void touching_features(const CoreView3& a, const CoreView3& b, const FeatureCandidates3& c,

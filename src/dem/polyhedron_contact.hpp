@@ -118,6 +118,12 @@ struct CandidateRange {
     int query_begin, query_end, edge_begin, edge_end;
 };
 
+/// The build distance beyond which touching_features skips a listed query or edge pair of two
+/// cores `moved` (m) apart from their build positions at most: reach + moved, reach = r_a + r_b,
+/// with the margin of the plane rejections (the search would round the distance of such a pair
+/// to no less than reach).
+double listed_search_limit(double reach, double moved);
+
 /// touching_features restricted to the candidates: the same pairs in the same order while the
 /// candidates are valid. `moved` (m) bounds how far the two cores' points have moved since the
 /// build (travel_a + travel_b): the queries and edge pairs it cannot have brought within reach
