@@ -11,12 +11,17 @@
 // freed) divided by its grains. DemStep3D/mechsys_beam1250: a bonded Voronoi beam like MechSys'
 // test_beam (tdem/tbeam.inp: 5 × 50 × 5 cells of unit volume, sweep radius 0.1 of the cell
 // size, 1250 cells), clamped at one end and bent by a prescribed velocity of the other.
+// Bonded grains touch at their bonds' quadrature points (World3Config::bonded_face_contact);
+// the _feature_pairs variants of the cylinder and the beam search them for feature pairs like
+// every other pair, for the ratio of the two in one run. Counter bonded_face_pairs: the
+// contacts at bonds' quadrature points.
 #include "common/random.hpp"
 #include "dem/rigid_motion.hpp"
 #include "dem/world3.hpp"
 #include "specimen/specimen_builder3d.hpp"
 #include "specimen/voronoi3d.hpp"
 
+#include <algorithm>
 #include <benchmark/benchmark.h>
 #include <cmath>
 #include <malloc.h>
@@ -33,20 +38,23 @@ double heap_bytes_in_use() {
 }
 
 /// The specimen as one granite-like material (contact and bond stiffnesses of the benchmarks,
-/// the given friction), local damping 0.7.
-dem::World3 granite_world(const specimen::Specimen3& s, double friction) {
+/// the given friction), local damping 0.7; bonded grains touch at their bonds' quadrature
+/// points unless `bonded_face_contact` is false (World3Config).
+dem::World3 granite_world(const specimen::Specimen3& s, double friction, bool bonded_face_contact) {
     dem::Material m;
     m.name = "granite";
     m.contact = dem::LinearSpringContact::Params{1e8, 1e8, friction, 0.0};
     m.bond = dem::StrainBond::Params{2e9, 4.17e9, 0.024};
     dem::World3Config c;
     c.local_damping = 0.7;
+    c.bonded_face_contact = bonded_face_contact;
     return dem::World3(s, std::vector<int>(s.grains.size(), 0), {m}, c);
 }
 
 /// A bonded Voronoi cylinder (H = 4R) of about `grains` grains, squeezed by its platens for
 /// `squeeze_steps` steps and then held; `broken` of its bonds broken first.
-dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1000) {
+dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1000,
+                          bool bonded_face_contact = true) {
     const double radius = 0.025, height = 4 * radius;
     const double grain_size = std::cbrt(24.0 * radius * radius * radius / grains);
     specimen::VoronoiSettings v;
@@ -56,7 +64,7 @@ dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1
         specimen::voronoi_tessellation3d(
             specimen::cylinder_domain(radius, height, 0.5 * grain_size), v),
         0.02 * grain_size);
-    dem::World3 w = granite_world(s, 0.5);
+    dem::World3 w = granite_world(s, 0.5, bonded_face_contact);
     for (int side = 0; side < 2; ++side) {
         dem::Platen3 p;
         p.name = side ? "top" : "bottom";
@@ -101,7 +109,7 @@ dem::World3 make_prestrained_cylinder(int grains) {
 /// cells of 1 cm³ (here voro++ seeds at a minimum spacing, d = (6/π)^⅓ cm), sweep radius 0.1 of
 /// the cell size, every shared face bonded; the grains within one cell of y = 0 clamped, those
 /// within one cell of the far end moved along z at 0.05 m/s (a bending test), 200 steps first.
-dem::World3 make_mechsys_beam() {
+dem::World3 make_mechsys_beam(bool bonded_face_contact = true) {
     const double cell = 0.01;
     specimen::VoronoiSettings v;
     v.grain_size = std::cbrt(6.0 / M_PI) * cell;
@@ -109,7 +117,7 @@ dem::World3 make_mechsys_beam() {
     const specimen::Specimen3 s = specimen::build_specimen3(
         specimen::voronoi_tessellation3d(specimen::box_domain(5 * cell, 50 * cell, 5 * cell), v),
         0.1 * cell);
-    dem::World3 w = granite_world(s, 0.3);
+    dem::World3 w = granite_world(s, 0.3, bonded_face_contact);
     const std::uint8_t all = dem::translation_bit(0) | dem::translation_bit(1) |
                              dem::translation_bit(2) | dem::kRotationBit;
     for (int g = 0; g < w.grains().size(); ++g) {
@@ -124,8 +132,9 @@ dem::World3 make_mechsys_beam() {
 }
 
 /// The shares of the listed queries and edge pairs that the world's last step searched: those
-/// of grain pairs whose bounding spheres overlap and whose build distance the grains' travels
-/// could have brought within r_a + r_b (dem/polyhedron_contact.hpp; the others are skipped).
+/// of grain pairs without an intact bond (those touch at its quadrature points) whose bounding
+/// spheres overlap and whose build distance the grains' travels could have brought within
+/// r_a + r_b (dem/polyhedron_contact.hpp; the others are skipped).
 std::pair<double, double> searched_shares(const dem::World3& w) {
     const dem::Grains3& g = w.grains();
     const dem::ContactCandidates3& c = w.candidates();
@@ -133,6 +142,7 @@ std::pair<double, double> searched_shares(const dem::World3& w) {
     long queries = 0, edge_pairs = 0;
     for (int k = 0; k < c.size(); ++k) {
         const int a = c.grain_a[k], b = c.grain_b[k];
+        if (c.bond[k] >= 0 && !w.bonds().broken[c.bond[k]]) continue;
         const double bound = g.bound_radius[a] + g.bound_radius[b];
         if ((g.position[a] - g.position[b]).squaredNorm() >= bound * bound) continue;
         const double limit =
@@ -159,6 +169,9 @@ void report(benchmark::State& state, const dem::World3& w) {
     state.counters["edge_pairs_searched"] = edge_pairs_searched;
     state.counters["rebuilds"] = w.broad_phase_rebuilds();
     state.counters["feature_pairs"] = w.contacts().size();
+    state.counters["bonded_face_pairs"] = static_cast<double>(
+        std::count_if(w.contacts().key.begin(), w.contacts().key.end(),
+                      [](const auto& k) { return k.kind == dem::FeaturePair::bonded_face; }));
     state.counters["platen_pairs"] = w.platen_contacts().size();
     state.counters["bonds_intact"] = w.bonds_intact();
     state.counters["us_per_grain_step"] =
@@ -191,6 +204,19 @@ void DemStep3DBeam(benchmark::State& state) {
     time_steps(state, w);
 }
 
+// The same two specimens with their bonded grains searched for feature pairs too.
+void DemStep3DCylinderFeaturePairs(benchmark::State& state) {
+    static const dem::World3 loaded = make_cylinder(2500, 0.0, 1000, false);
+    dem::World3 w = loaded;
+    time_steps(state, w);
+}
+
+void DemStep3DBeamFeaturePairs(benchmark::State& state) {
+    static const dem::World3 loaded = make_mechsys_beam(false);
+    dem::World3 w = loaded;
+    time_steps(state, w);
+}
+
 void DemStep3DScaling(benchmark::State& state) {
     const double before = heap_bytes_in_use();
     dem::World3 w = make_prestrained_cylinder(static_cast<int>(state.range(0)));
@@ -217,6 +243,12 @@ void at_one_and_two_threads(benchmark::internal::Benchmark* b) {
 BENCHMARK(DemStep3DCylinder)->Name("DemStep3D/cylinder2500")->Apply(at_one_and_two_threads);
 BENCHMARK(DemStep3DFractured)->Name("DemStep3D/fractured2500")->Apply(at_one_and_two_threads);
 BENCHMARK(DemStep3DBeam)->Name("DemStep3D/mechsys_beam1250")->Apply(at_one_and_two_threads);
+BENCHMARK(DemStep3DCylinderFeaturePairs)
+    ->Name("DemStep3D/cylinder2500_feature_pairs")
+    ->Apply(at_one_and_two_threads);
+BENCHMARK(DemStep3DBeamFeaturePairs)
+    ->Name("DemStep3D/mechsys_beam1250_feature_pairs")
+    ->Apply(at_one_and_two_threads);
 BENCHMARK(DemStep3DScaling)
     ->Name("DemStep3DScaling/cylinder")
     ->ArgName("grains")

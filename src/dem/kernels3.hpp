@@ -93,11 +93,40 @@ void weighted_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const
 }
 } // namespace detail
 
-/// Contacts of the candidate grain pairs: a pair whose bounding spheres overlap is searched
-/// for touching feature pairs (dem/polyhedron_contact.hpp); each pair's force from the law
-/// with its own spring, weighted by w_k = δ_k/Σδ, makes the pair's wrenches.
+/// The contact of candidate grains a and b across their intact bond k, sampled at the bond's
+/// four quadrature points (dem/face_bond3.hpp): at point q, with the anchors p_a,q on a's core
+/// and p_b,q on b's core and n the bond normal turned to point from b toward a, the two
+/// sphero-surfaces overlap by δ_q = r_a + r_b − (p_a,q − p_b,q)·n. Each point with δ_q > 0 is a
+/// feature pair (FeaturePair::bonded_face) at the midpoint of the two surfaces along n,
+/// appended in the order of q.
+inline void bonded_face_features(const Grains3& g, const Bonds3& bonds, int k, int a, int b,
+                                 std::vector<FeatureContact>& out) {
+    const int ia = bonds.grain_a[k], ib = bonds.grain_b[k];
+    const Mat3& rot_a = g.rotation[ia];
+    const Mat3& rot_b = g.rotation[ib];
+    const Vec3 a_to_b = (rot_a * bonds.normal_a[k] - rot_b * bonds.normal_b[k]).normalized();
+    const bool same_order = ia == a;
+    const Vec3 n = same_order ? Vec3(-a_to_b) : a_to_b;
+    const double reach = g.radius[a] + g.radius[b];
+    for (int q = 0; q < 4; ++q) {
+        const Vec3 anchor_a = g.position[ia] + rot_a * bonds.anchor_a[k][q];
+        const Vec3 anchor_b = g.position[ib] + rot_b * bonds.anchor_b[k][q];
+        const Vec3& on_a = same_order ? anchor_a : anchor_b;
+        const Vec3& on_b = same_order ? anchor_b : anchor_a;
+        const double overlap = reach - (on_a - on_b).dot(n);
+        if (overlap <= 0.0) continue;
+        const Vec3 point = 0.5 * (on_a + on_b) + 0.5 * (g.radius[b] - g.radius[a]) * n;
+        out.push_back({FeaturePair::bonded_face, q, q, point, n, overlap});
+    }
+}
+
+/// Contacts of the candidate grain pairs. A pair with an intact bond (ContactCandidates3::bond)
+/// touches across its bonded face only, at the bond's quadrature points (bonded_face_features);
+/// any other pair whose bounding spheres overlap is searched for touching feature pairs
+/// (dem/polyhedron_contact.hpp). Each pair's force from the law with its own spring, weighted
+/// by w_k = δ_k/Σδ, makes the pair's wrenches.
 template <class Law>
-void feature_contact_kernel(const Grains3& g, ContactCandidates3& candidates,
+void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandidates3& candidates,
                             const FeatureContacts3& previous, FeatureContacts3& current,
                             const std::vector<typename Law::Params>& params, double dt,
                             std::vector<FeatureScratch3>& scratch) {
@@ -107,10 +136,16 @@ void feature_contact_kernel(const Grains3& g, ContactCandidates3& candidates,
                 const int a = candidates.grain_a[c], b = candidates.grain_b[c];
                 Wrench3 on_a, on_b;
                 const double reach = g.bound_radius[a] + g.bound_radius[b];
-                if ((g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
+                const int bond = candidates.bond[c];
+                const bool bonded = bond >= 0 && !bonds.broken[bond];
+                if (bonded || (g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
                     s.features.clear();
-                    touching_features(g.core(a), g.core(b), candidates.features,
-                                      candidates.range[c], g.travel[a] + g.travel[b], s.features);
+                    if (bonded)
+                        bonded_face_features(g, bonds, bond, a, b, s.features);
+                    else
+                        touching_features(g.core(a), g.core(b), candidates.features,
+                                          candidates.range[c], g.travel[a] + g.travel[b],
+                                          s.features);
                     if (!s.features.empty()) {
                         std::sort(s.features.begin(), s.features.end(), detail::feature_order);
                         const typename Law::Params& p = params[candidates.pair_params[c]];

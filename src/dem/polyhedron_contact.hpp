@@ -56,12 +56,15 @@ enum class FeaturePair : std::uint8_t {
     edge_edge,
     vertex_edge,
     edge_vertex,
-    vertex_vertex
+    vertex_vertex,
+    /// A quadrature point of an intact bond's face (feature_a = feature_b = the point's
+    /// index 0–3): the contact of two bonded grains while their bond holds (kernels3.hpp).
+    bonded_face
 };
 
 struct FeatureContact {
     FeaturePair kind;
-    int feature_a;  ///< vertex, edge or face index of grain a (local)
+    int feature_a;  ///< vertex, edge or face index of grain a (local); a bond's point index
     int feature_b;  ///< of grain b
     Vec3 point;     ///< midway between the two sphero-surfaces along the normal (m)
     Vec3 normal;    ///< unit, from b toward a: the direction of the force on a

@@ -86,6 +86,10 @@ struct ContactCandidates3 {
     std::vector<int> grain_a, grain_b;
     std::vector<int> pair_params;      ///< material pair a·n + b
     std::vector<CandidateRange> range; ///< its part of `features`
+    /// The bond between its grains (broken or not), or −1: a pair whose bond is intact touches
+    /// at the bond's quadrature points (kernels3.hpp). Set by World3 after every rebuild (all
+    /// −1 when World3Config::bonded_face_contact is off).
+    std::vector<int> bond;
     FeatureCandidates3 features;
     std::vector<Wrench3> wrench; ///< [2c] on grain_a, [2c+1] on grain_b
 

@@ -129,6 +129,10 @@ void World3::add_bonds(const specimen::Specimen3& spec) {
     just_broken_.assign(nb, 0);
     bonds_intact_ = static_cast<int>(nb);
     build_bond_gather_list();
+    for (int k = 0; k < static_cast<int>(nb); ++k)
+        bond_of_pair_.push_back(
+            {std::min(b.grain_a[k], b.grain_b[k]), std::max(b.grain_a[k], b.grain_b[k]), k});
+    std::sort(bond_of_pair_.begin(), bond_of_pair_.end());
 }
 
 void World3::prescribe(int g, std::uint8_t mask, const Vec3& velocity,
@@ -188,8 +192,8 @@ void World3::step() {
     update_geometry();
     rebuild_candidates_if_needed();
     std::swap(contacts_, previous_contacts_);
-    contact_law_->contacts3(grains_, candidates_, previous_contacts_, contacts_, contact_pairs_,
-                            config_.time_step, scratch_);
+    contact_law_->contacts3(grains_, bonds_, candidates_, previous_contacts_, contacts_,
+                            contact_pairs_, config_.time_step, scratch_);
     bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_);
     std::swap(platen_contacts_, previous_platen_contacts_);
     contact_law_->platens3(grains_, platens_, previous_platen_contacts_, platen_contacts_,
@@ -228,7 +232,19 @@ void World3::update_geometry() {
 void World3::rebuild_candidates_if_needed() {
     if (!broad_phase_.needs_rebuild(grains_)) return;
     broad_phase_.rebuild(grains_, static_cast<int>(materials_.size()), candidates_);
+    attach_bonds_to_candidates();
     build_contact_gather_list();
+}
+
+void World3::attach_bonds_to_candidates() {
+    candidates_.bond.assign(candidates_.size(), -1);
+    if (!config_.bonded_face_contact) return;
+    for (int c = 0; c < candidates_.size(); ++c) {
+        const std::array<int, 3> lowest{candidates_.grain_a[c], candidates_.grain_b[c], -1};
+        const auto it = std::lower_bound(bond_of_pair_.begin(), bond_of_pair_.end(), lowest);
+        if (it != bond_of_pair_.end() && (*it)[0] == lowest[0] && (*it)[1] == lowest[1])
+            candidates_.bond[c] = (*it)[2];
+    }
 }
 
 void World3::build_contact_gather_list() {
@@ -430,7 +446,7 @@ FeatureContacts3 read_contacts(StateReader& in, const std::string& prefix, int g
     for (long k = 0; k < n; ++k) {
         const std::int64_t* e = key.data() + 5 * k;
         if (e[0] < 0 || e[0] >= grains || e[1] < 0 || e[1] >= others || e[2] < 0 ||
-            e[2] > static_cast<std::int64_t>(FeaturePair::vertex_vertex))
+            e[2] > static_cast<std::int64_t>(FeaturePair::bonded_face))
             inconsistent(
                 fmt::format("'{}/key' {} names no grain, platen or feature pair", prefix, k));
         c.key.push_back({static_cast<int>(e[0]), static_cast<int>(e[1]),
@@ -697,6 +713,7 @@ void World3::restore(StateSource& source) {
     config_.time_step = time[1];
     guard_.set_state(guard);
     std::fill(just_broken_.begin(), just_broken_.end(), 0);
+    attach_bonds_to_candidates();
     build_contact_gather_list();
     build_bond_gather_list();
 }

@@ -28,6 +28,10 @@ struct World3Config {
     std::string contact_law = "linear_spring";
     std::string bond_law = "strain_threshold";
     GuardSettings guard; ///< the numerical guards (dem/guard3.hpp), checked by step()
+    /// Two grains whose bond is intact touch across their bonded face only, at the bond's four
+    /// quadrature points (dem/kernels3.hpp, bonded_face_features); false: they are searched for
+    /// touching feature pairs as every other pair is (as after the bond breaks).
+    bool bonded_face_contact = true;
 };
 
 /// Record left by a broken 3D bond.
@@ -107,6 +111,8 @@ class World3 {
     void add_bonds(const specimen::Specimen3& spec);
     void update_geometry();
     void rebuild_candidates_if_needed();
+    /// ContactCandidates3::bond of every candidate, from bond_of_pair_.
+    void attach_bonds_to_candidates();
     void build_contact_gather_list();
     void build_bond_gather_list();
     void gather_and_integrate();
@@ -133,6 +139,8 @@ class World3 {
     std::vector<Crack3> cracks_;
     int bonds_intact_ = 0;
 
+    /// (lower grain, higher grain, bond) of every bond, sorted: the bond of a grain pair.
+    std::vector<std::array<int, 3>> bond_of_pair_;
     IndexCsr contact_gather_; ///< per grain, into candidates_.wrench (rebuilt with them)
     IndexCsr bond_gather_;    ///< per grain, into bonds_.wrench (intact bonds)
 

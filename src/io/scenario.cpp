@@ -263,6 +263,11 @@ void read_mechanics(Section s, Scenario& sc) {
     sc.bond_law = s.choice("bond_law", bond, bond.front());
     sc.local_damping = s.number("local_damping", 0.7, Bounds::fraction());
     sc.verlet_skin = s.number("verlet_skin_m", 0.0, Bounds::non_negative());
+    if (s.has("bonded_contact") && sc.specimen.dimension != 3)
+        s.fail("bonded_contact", "chooses how bonded sphero-polyhedra touch: 3D specimens only "
+                                 "([specimen] dimension = 3)");
+    sc.bonded_face_contact = s.choice("bonded_contact", {"face_quadrature", "feature_pairs"},
+                                      "face_quadrature") == "face_quadrature";
     s.finish();
 }
 

@@ -278,6 +278,9 @@ struct Scenario {
     std::string bond_law = "strain_threshold";
     double local_damping = 0.7;
     double verlet_skin = 0.0;
+    /// [mechanics] bonded_contact (3D): intact bonds' grains touch at the bond's quadrature
+    /// points ("face_quadrature", true) or by the feature-pair search ("feature_pairs")
+    bool bonded_face_contact = true;
     // [[group]], [[boundary]], [[platen]]
     std::vector<specimen::GroupSelector> groups;
     std::vector<std::pair<std::string, std::string>> group_materials; ///< (group, material)

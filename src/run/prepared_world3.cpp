@@ -119,6 +119,7 @@ PreparedWorld3 prepare_world3(const io::Scenario& sc) {
     dem::World3Config config;
     config.verlet_skin = sc.verlet_skin;
     config.local_damping = sc.local_damping;
+    config.bonded_face_contact = sc.bonded_face_contact;
     config.contact_law = sc.contact_law;
     config.bond_law = sc.bond_law;
     config.guard = sc.guard;

@@ -1,7 +1,8 @@
-// The 3D world (dem/world3.hpp): platen contacts against K_n δ, an undamped collision that keeps
-// momentum and energy, the elastic modulus of a bonded cubic lattice against its closed form
-// at two loading rates, bond breakage leaving cracks, bitwise identical runs at 1 and 2
-// threads, and exact restarts from a saved state (in memory and through an HDF5 checkpoint).
+// The 3D world (dem/world3.hpp): platen contacts and bonded-face contacts against K_n δ, an
+// undamped collision that keeps momentum and energy, the elastic modulus of a bonded cubic
+// lattice against its closed form at two loading rates, bond breakage leaving cracks, bitwise
+// identical runs at 1 and 2 threads, and exact restarts from a saved state (in memory and
+// through an HDF5 checkpoint).
 #include "common/errors.hpp"
 #include "dem/rigid_motion.hpp"
 #include "dem/world3.hpp"
@@ -85,6 +86,52 @@ TEST(World3, PlatenPressesAFlatFaceWithKnDelta) {
         EXPECT_NEAR(w.platens()[0].reaction.z(), expected, 1e-9 * expected) << "turn " << turn;
         EXPECT_NEAR(w.platens()[0].reaction.head<2>().norm(), 0.0, 1e-9 * expected);
         EXPECT_EQ(w.platen_contacts().size(), 4);
+    }
+}
+
+// Two bonded cubes side by side along x, both held, grain 1 pushed δ = 0.3 r toward grain 0 and
+// turned about the face normal (x) by `turn`: the bonded face's four quadrature points all
+// overlap by δ (weights 1/4), so the contact pushes grain 0 by K_n δ along −x, whatever the
+// turn. The feature-pair search (the option off, or the bond broken) finds the same K_n δ for
+// the aligned faces: their 4 vertex–face and 4 face–vertex pairs have δ each.
+Vec3 bonded_cubes_contact_force(double turn, bool bonded_face_contact, bool break_bond,
+                                int* bonded_pairs) {
+    const specimen::Specimen3 spec =
+        specimen::build_specimen3(specimen::cubic_grid(2, 1, 1, kSide, Vec3::Zero()), kRadius);
+    World3Config config;
+    config.bonded_face_contact = bonded_face_contact;
+    World3 w(spec, {0, 0}, {rock()}, config);
+    w.set_time_step(w.stable_time_step(0.1));
+    for (int i = 0; i < 2; ++i)
+        w.prescribe(i, kAll, Vec3::Zero(), Vec3::Zero());
+    if (break_bond) w.break_bond(0);
+    Grains3& g = w.grains();
+    g.position[1].x() -= 0.3 * kRadius;
+    g.orientation[1] =
+        Eigen::Quaterniond(Eigen::AngleAxisd(turn, Vec3::UnitX())) * g.orientation[1];
+    w.step();
+    *bonded_pairs = 0;
+    for (const FeatureContacts3::Key& k : w.contacts().key)
+        *bonded_pairs += k.kind == FeaturePair::bonded_face;
+    EXPECT_EQ(w.candidates().size(), 1);
+    return w.candidates().wrench[0].force;
+}
+
+TEST(World3, BondedFaceContactIsKnDeltaWhateverTheTurnAndAsTheFeatureSearch) {
+    const double expected = kNormalStiffness * 0.3 * kRadius;
+    for (const double turn : {0.0, 0.3, 0.785}) {
+        int bonded = 0;
+        const Vec3 f = bonded_cubes_contact_force(turn, true, false, &bonded);
+        EXPECT_EQ(bonded, 4) << "turn " << turn;
+        EXPECT_NEAR(f.x(), -expected, 1e-9 * expected) << "turn " << turn;
+        EXPECT_NEAR(f.tail<2>().norm(), 0.0, 1e-9 * expected) << "turn " << turn;
+    }
+    for (const bool option_off : {true, false}) {
+        int bonded = 0;
+        const Vec3 f = bonded_cubes_contact_force(0.0, !option_off, !option_off, &bonded);
+        EXPECT_EQ(bonded, 0) << (option_off ? "option off" : "bond broken");
+        EXPECT_NEAR(f.x(), -expected, 1e-9 * expected);
+        EXPECT_NEAR(f.tail<2>().norm(), 0.0, 1e-9 * expected);
     }
 }
 

@@ -59,10 +59,11 @@ template <class Law> ContactLawEntry contact_law_entry() {
         [](const Grains& g, PlatenContactList& c, const std::vector<Platen>& platens,
            const LawParameters& table,
            double dt) { platen_kernel<Law>(g, c, platens, table.get<Table>(), dt); },
-        [](const Grains3& g, ContactCandidates3& c, const FeatureContacts3& previous,
-           FeatureContacts3& current, const LawParameters& pairs, double dt,
-           std::vector<FeatureScratch3>& scratch) {
-            feature_contact_kernel<Law>(g, c, previous, current, pairs.get<Table>(), dt, scratch);
+        [](const Grains3& g, const Bonds3& bonds, ContactCandidates3& c,
+           const FeatureContacts3& previous, FeatureContacts3& current, const LawParameters& pairs,
+           double dt, std::vector<FeatureScratch3>& scratch) {
+            feature_contact_kernel<Law>(g, bonds, c, previous, current, pairs.get<Table>(), dt,
+                                        scratch);
         },
         [](const Grains3& g, std::vector<Platen3>& platens, const FeatureContacts3& previous,
            FeatureContacts3& current, std::vector<Wrench3>& wrench, double dt,

@@ -6,7 +6,7 @@
 namespace thermodem::dem {
 
 template void feature_contact_kernel<LinearSpringContact>(
-    const Grains3&, ContactCandidates3&, const FeatureContacts3&, FeatureContacts3&,
+    const Grains3&, const Bonds3&, ContactCandidates3&, const FeatureContacts3&, FeatureContacts3&,
     const std::vector<LinearSpringContact::Params>&, double, std::vector<FeatureScratch3>&);
 template void platen_kernel3<LinearSpringContact>(const Grains3&, std::vector<Platen3>&,
                                                   const FeatureContacts3&, FeatureContacts3&,
