@@ -53,29 +53,47 @@ inline bool feature_order(const FeatureContact& x, const FeatureContact& y) {
     return std::tie(x.kind, x.feature_a, x.feature_b) < std::tie(y.kind, y.feature_a, y.feature_b);
 }
 
+/// The springs of the previous step's contacts (sorted by key), found by a forward walk: a
+/// kernel's thread asks for keys in increasing order (its grain pairs or grains in order, their
+/// features sorted), so each walk goes on from the last key found; the first is found by a
+/// binary search.
+class SpringCursor {
+  public:
+    explicit SpringCursor(const FeatureContacts3& previous) : previous_(previous) {}
+
+    /// The spring saved under `key`, or zero. Keys must come in increasing order.
+    Vec3 find(const FeatureContacts3::Key& key) {
+        const auto& keys = previous_.key;
+        if (!started_) {
+            at_ = std::lower_bound(keys.begin(), keys.end(), key);
+            started_ = true;
+        } else {
+            while (at_ != keys.end() && *at_ < key)
+                ++at_;
+        }
+        return at_ != keys.end() && *at_ == key ? previous_.spring[at_ - keys.begin()]
+                                                : Vec3::Zero();
+    }
+
+  private:
+    const FeatureContacts3& previous_;
+    std::vector<FeatureContacts3::Key>::const_iterator at_{};
+    bool started_ = false;
+};
+
 /// The law's force of each feature pair of one grain (or grain pair) weighted by w_k, summed
 /// into the wrenches on a (about x_a) and, when `on_b`, on b; appended to `out` under its key.
-/// The features come sorted by key: their springs are found by one binary search for the
-/// first and a forward walk through `previous` (sorted too) for the others.
+/// The features come sorted by key; their springs come from `springs`.
 template <class Law, class RelativeVelocity>
 void weighted_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const Vec3& x_a,
                              const Vec3* x_b, const typename Law::Params& p, double m_eff,
-                             double dt, RelativeVelocity relative_velocity,
-                             const FeatureContacts3& previous, Wrench3& on_a, Wrench3* on_b) {
+                             double dt, RelativeVelocity relative_velocity, SpringCursor& springs,
+                             Wrench3& on_a, Wrench3* on_b) {
     feature_weights(s.features, s.weights);
-    const auto& keys = previous.key;
-    auto cursor = keys.end();
     for (std::size_t k = 0; k < s.features.size(); ++k) {
         const FeatureContact& fc = s.features[k];
         const FeatureContacts3::Key key{grain_a, grain_b, fc.kind, fc.feature_a, fc.feature_b};
-        if (k == 0)
-            cursor = std::lower_bound(keys.begin(), keys.end(), key);
-        else
-            while (cursor != keys.end() && *cursor < key)
-                ++cursor;
-        Vec3 spring = cursor != keys.end() && *cursor == key
-                          ? previous.spring[cursor - keys.begin()]
-                          : Vec3::Zero();
+        Vec3 spring = springs.find(key);
         const ContactKinematics<3> kin{fc.normal, fc.overlap, relative_velocity(fc.point), m_eff,
                                        dt};
         const Vec3 f = s.weights[k] * Law::evaluate(kin, p, spring).force;
@@ -132,6 +150,7 @@ void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandid
                             std::vector<FeatureScratch3>& scratch) {
     ordered_chunks(
         candidates.size(), scratch, current, [&](int begin, int end, FeatureScratch3& s) {
+            detail::SpringCursor springs(previous);
             for (int c = begin; c < end; ++c) {
                 const int a = candidates.grain_a[c], b = candidates.grain_b[c];
                 Wrench3 on_a, on_b;
@@ -156,7 +175,7 @@ void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandid
                             return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
                         };
                         detail::weighted_feature_forces<Law>(s, a, b, g.position[a], &g.position[b],
-                                                             p, m_eff, dt, relative, previous, on_a,
+                                                             p, m_eff, dt, relative, springs, on_a,
                                                              &on_b);
                     }
                 }
@@ -179,6 +198,7 @@ void platen_kernel3(const Grains3& g, std::vector<Platen3>& platens,
     using Params = typename Law::Params;
     const int np = static_cast<int>(platens.size());
     ordered_chunks(g.size(), scratch, current, [&](int begin, int end, FeatureScratch3& s) {
+        detail::SpringCursor springs(previous);
         for (int i = begin; i < end; ++i) {
             Wrench3 on;
             for (int p = 0; p < np; ++p) {
@@ -200,7 +220,7 @@ void platen_kernel3(const Grains3& g, std::vector<Platen3>& platens,
                     return Vec3(g.point_velocity(i, x) - platen.velocity);
                 };
                 detail::weighted_feature_forces<Law>(s, i, p, g.position[i], nullptr, params,
-                                                     g.mass[i], dt, relative, previous, on,
+                                                     g.mass[i], dt, relative, springs, on,
                                                      nullptr);
             }
             platen_wrench[i] = on;
