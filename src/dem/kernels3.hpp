@@ -220,8 +220,7 @@ void platen_kernel3(const Grains3& g, std::vector<Platen3>& platens,
                     return Vec3(g.point_velocity(i, x) - platen.velocity);
                 };
                 detail::weighted_feature_forces<Law>(s, i, p, g.position[i], nullptr, params,
-                                                     g.mass[i], dt, relative, springs, on,
-                                                     nullptr);
+                                                     g.mass[i], dt, relative, springs, on, nullptr);
             }
             platen_wrench[i] = on;
         }

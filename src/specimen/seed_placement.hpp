@@ -120,38 +120,4 @@ std::vector<Vec<D>> throw_seeds(const Vec<D>& lo, const Vec<D>& hi, double spaci
     return seeds;
 }
 
-/// The Morton (Z-order) key of p in the box [lo, hi]: each coordinate quantized to 21 bits,
-/// the bits interleaved from the most significant. Points near each other in the box mostly
-/// have keys near each other.
-template <int D> std::uint64_t morton_key(const Vec<D>& p, const Vec<D>& lo, const Vec<D>& hi) {
-    static_assert(D == 2 || D == 3);
-    constexpr int bits = 21;
-    constexpr double top = (1 << bits) - 1;
-    std::array<std::uint64_t, D> q{};
-    for (int k = 0; k < D; ++k) {
-        const double t = hi[k] > lo[k] ? (p[k] - lo[k]) / (hi[k] - lo[k]) : 0.0;
-        q[k] = static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * top);
-    }
-    std::uint64_t key = 0;
-    for (int b = bits - 1; b >= 0; --b)
-        for (int k = 0; k < D; ++k)
-            key = (key << 1) | ((q[k] >> b) & 1u);
-    return key;
-}
-
-/// Sorts the seeds along the Z-order curve of the box [lo, hi] (ties keep their order), so that
-/// the cells, numbered as their seeds, are neighbours in memory where they are in space: the
-/// step's reads of neighbouring grains then hit the caches whatever the specimen's size.
-template <int D>
-void sort_along_z_curve(std::vector<Vec<D>>& seeds, const Vec<D>& lo, const Vec<D>& hi) {
-    std::vector<std::pair<std::uint64_t, Vec<D>>> keyed;
-    keyed.reserve(seeds.size());
-    for (const Vec<D>& p : seeds)
-        keyed.emplace_back(morton_key<D>(p, lo, hi), p);
-    std::stable_sort(keyed.begin(), keyed.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (std::size_t i = 0; i < seeds.size(); ++i)
-        seeds[i] = keyed[i].second;
-}
-
 } // namespace thermodem::specimen::detail

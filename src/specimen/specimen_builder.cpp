@@ -1,6 +1,7 @@
 #include "specimen/specimen_builder.hpp"
 
 #include "geometry/sphero_polygon.hpp"
+#include "specimen/z_order.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -11,38 +12,19 @@ namespace thermodem::specimen {
 
 namespace {
 
-/// Interleaves the bits of two 21-bit integers (Morton / Z-order code).
-std::uint64_t morton(std::uint32_t x, std::uint32_t y) {
-    const auto spread = [](std::uint64_t v) {
-        v &= 0x1fffff;
-        v = (v | v << 32) & 0x1f00000000ffffULL;
-        v = (v | v << 16) & 0x1f0000ff0000ffULL;
-        v = (v | v << 8) & 0x100f00f00f00f00fULL;
-        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-        v = (v | v << 2) & 0x1249249249249249ULL;
-        return v;
-    };
-    return spread(x) | spread(y) << 1;
-}
-
-/// Cell order along a Z-order curve of the cell centres, so that grains close in space are
-/// close in memory (the contact kernel reads neighbours' vertices).
+/// Cell order along a Z-order curve of the cell centres (the mean of each cell's vertices;
+/// specimen/z_order.hpp), so that grains close in space are close in memory (the contact
+/// kernel reads neighbours' vertices).
 std::vector<int> spatial_order(const Tessellation& tess, const Vec2& lower, const Vec2& upper) {
-    const Vec2 size = (upper - lower).cwiseMax(Vec2(1e-300, 1e-300));
-    std::vector<std::uint64_t> code(tess.cell_count());
+    std::vector<Vec2> centres(tess.cell_count());
     for (int c = 0; c < tess.cell_count(); ++c) {
         Vec2 centre = Vec2::Zero();
         const std::vector<Vec2> poly = tess.cell_polygon(c);
         for (const Vec2& p : poly)
             centre += p / static_cast<double>(poly.size());
-        const Vec2 q =
-            ((centre - lower).array() / size.array()).cwiseMax(0.0).cwiseMin(1.0) * 2097151.0;
-        code[c] = morton(static_cast<std::uint32_t>(q.x()), static_cast<std::uint32_t>(q.y()));
+        centres[c] = centre;
     }
-    std::vector<int> order(tess.cell_count());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return code[a] < code[b]; });
-    return order;
+    return z_order<2>(centres, lower, upper);
 }
 
 } // namespace

@@ -1,6 +1,9 @@
 #include "specimen/specimen_builder3d.hpp"
 
 #include "common/errors.hpp"
+#include "specimen/z_order.hpp"
+
+#include <algorithm>
 
 #include <cmath>
 #include <fmt/format.h>
@@ -39,23 +42,40 @@ Specimen3 build_specimen3(const Tessellation3D& tess, double sweep_radius) {
     Specimen3 spec;
     spec.source = tess.source;
     spec.physical_groups = tess.groups;
-    double total_volume = 0.0;
     spec.lower = Vec3::Constant(std::numeric_limits<double>::infinity());
     spec.upper = -spec.lower;
+    std::vector<Vec3> centres(tess.cell_count(), Vec3::Zero());
     for (int c = 0; c < tess.cell_count(); ++c) {
+        for (const Vec3& v : tess.cells[c].vertices) {
+            spec.lower = spec.lower.cwiseMin(v);
+            spec.upper = spec.upper.cwiseMax(v);
+            centres[c] += v;
+        }
+        centres[c] /= static_cast<double>(std::max<std::size_t>(1, tess.cells[c].vertices.size()));
+    }
+    const std::vector<int> order = z_order<3>(centres, spec.lower, spec.upper);
+    std::vector<int> grain_of_cell(tess.cell_count());
+    double total_volume = 0.0;
+    for (int g = 0; g < tess.cell_count(); ++g) {
+        const int c = order[g];
+        grain_of_cell[c] = g;
         const int group = c < static_cast<int>(tess.cell_group.size()) ? tess.cell_group[c] : -1;
         spec.grains.push_back(grain_from_cell(tess.cells[c], sweep_radius, group,
                                               fmt::format("{}: cell {}", tess.source, c)));
         total_volume += spec.grains.back().cell_volume;
-        for (const Vec3& v : tess.cells[c].vertices) {
-            spec.lower = spec.lower.cwiseMin(v);
-            spec.upper = spec.upper.cwiseMax(v);
-        }
     }
     const double mean_volume = total_volume / std::max(1, tess.cell_count());
     const double min_area = 1e-9 * std::pow(mean_volume, 2.0 / 3.0);
     for (const SharedFace3D& f : shared_faces(tess))
-        if (f.area > min_area) spec.bonds.push_back({f.cell_a, f.cell_b, f.polygon, f.normal});
+        if (f.area > min_area)
+            spec.bonds.push_back(
+                {grain_of_cell[f.cell_a], grain_of_cell[f.cell_b], f.polygon, f.normal});
+    // bonds by their grains, as the grains are numbered: neighbouring bonds read neighbouring
+    // grains
+    std::stable_sort(
+        spec.bonds.begin(), spec.bonds.end(), [](const BondSeed3& x, const BondSeed3& y) {
+            return std::minmax(x.grain_a, x.grain_b) < std::minmax(y.grain_a, y.grain_b);
+        });
     return spec;
 }
 

@@ -44,8 +44,10 @@ struct Specimen3 {
 
 /// Every cell is checked convex, eroded by `sweep_radius` and given exact mass properties;
 /// every face shared by two cells with an area above 1e-9 of the mean cell's face area² scale
-/// (V^(2/3)) becomes a bond seed (slivers of Voronoi rounding carry no bond). Grains keep the
-/// tessellation's cell order. Throws InputError naming the cell when one cannot be eroded.
+/// (V^(2/3)) becomes a bond seed (slivers of Voronoi rounding carry no bond). Grains are
+/// numbered along the Z-order curve of the cells' centres (the mean of their vertices;
+/// specimen/z_order.hpp), bonds sorted by their grains. Throws InputError naming the cell (its
+/// index in the tessellation) when one cannot be eroded.
 Specimen3 build_specimen3(const Tessellation3D& tess, double sweep_radius);
 
 } // namespace thermodem::specimen

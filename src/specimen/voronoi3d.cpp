@@ -289,7 +289,6 @@ Tessellation3D voronoi_tessellation3d(const Domain3D& d, const VoronoiSettings& 
                                      "seeds within one radius of it",
                                      d.name, d.borehole->radius, s.grain_size));
     std::vector<Vec3> seeds = throw_seeds(d, count, s);
-    detail::sort_along_z_curve<3>(seeds, d.lo, d.hi);
     const double spacing = std::cbrt(d.volume / count);
     std::vector<RawCell> cells = voronoi_cells(d, seeds, spacing);
     for (int it = 0; it < s.lloyd_iterations; ++it) {

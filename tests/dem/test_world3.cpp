@@ -185,7 +185,9 @@ double lattice_modulus(double pull_velocity) {
     const specimen::Specimen3 spec =
         specimen::build_specimen3(specimen::cubic_grid(2, 2, layers, kSide), kRadius);
     World3 w = make_world(spec, 0.7);
-    const auto layer = [](int i) { return i / 4; };
+    // grains are numbered along the Z-order curve: a grain's layer from its starting height
+    const std::vector<Vec3> start = w.grains().position;
+    const auto layer = [&](int i) { return static_cast<int>(std::floor(start[i].z() / kSide)); };
     for (int i = 0; i < w.grains().size(); ++i) {
         if (layer(i) == 0) w.prescribe(i, kAll, Vec3::Zero(), Vec3::Zero());
         if (layer(i) == layers - 1) w.prescribe(i, kAll, Vec3(0, 0, pull_velocity), Vec3::Zero());
@@ -224,8 +226,9 @@ TEST(World3, TensionBreaksOneLayerOfBondsIntoTensileCracks) {
         specimen::build_specimen3(specimen::cubic_grid(2, 2, 4, kSide), kRadius);
     World3 w = make_world(spec, 0.7, rock(0.5, 0.01));
     for (int i = 0; i < w.grains().size(); ++i) {
-        if (i / 4 == 0) w.prescribe(i, kAll, Vec3::Zero(), Vec3::Zero());
-        if (i / 4 == 3) w.prescribe(i, kAll, Vec3(0, 0, 0.05), Vec3::Zero());
+        const int layer = static_cast<int>(std::floor(w.grains().position[i].z() / kSide));
+        if (layer == 0) w.prescribe(i, kAll, Vec3::Zero(), Vec3::Zero());
+        if (layer == 3) w.prescribe(i, kAll, Vec3(0, 0, 0.05), Vec3::Zero());
     }
     while (w.cracks().empty() && w.step_count() < 200000)
         w.step();

@@ -3,6 +3,7 @@
 // specimen, Lloyd evens the cells, and .msh files are read back or refused with a reason.
 #include "common/errors.hpp"
 #include "specimen/gmsh_mesher3d.hpp"
+#include "specimen/specimen_builder3d.hpp"
 #include "specimen/voronoi3d.hpp"
 
 #include <Eigen/Geometry>
@@ -384,14 +385,14 @@ TEST(Voronoi3D, SeedFixesTheCells) {
     EXPECT_NE(a.cells[0].vertices, c.cells[0].vertices);
 }
 
-// The cells follow the Z-order curve of their seeds: consecutive cells are neighbours or
-// near (measured: 1.18 d apart on average for the 1910 cells here), where the seeds' placement
-// order, random in space, would put them 0.66 L ≈ 6.6 d apart (the mean distance of two
-// random points of a cube of side L).
-TEST(Voronoi3D, CellsAreNumberedAlongTheZCurve) {
-    const double d = 0.004, side = 0.04;
-    const Tessellation3D t = voronoi_tessellation3d(box_domain(side, side, side), {d, 0.0, 1, 5});
-    ASSERT_GT(t.cell_count(), 1500);
+// build_specimen3 numbers the grains along the Z-order curve of the cells' centres, whatever
+// the tessellation: consecutive grains are neighbours or near, where the order in which the
+// Voronoi seeds were placed (random in space) would put them 0.66 L ≈ 6.6 d apart (the mean
+// distance of two random points of a cube of side L). Measured: 1910 Voronoi cells 1.20 d
+// apart on average (d their grain size; 6.4 d in the tessellation's order), gmsh tetrahedra of
+// a box 0.92 h (h the element size; 5.7 h in gmsh's order); the bonds are the same shared
+// faces, between the renumbered grains, sorted by them.
+double mean_step_between_cells(const Tessellation3D& t) {
     const auto centre = [&](int i) {
         Vec3 c = Vec3::Zero();
         for (const Vec3& v : t.cells[i].vertices)
@@ -401,7 +402,50 @@ TEST(Voronoi3D, CellsAreNumberedAlongTheZCurve) {
     double total = 0.0;
     for (int i = 1; i < t.cell_count(); ++i)
         total += (centre(i) - centre(i - 1)).norm();
-    EXPECT_LT(total / (t.cell_count() - 1), 1.6 * d);
+    return total / (t.cell_count() - 1);
+}
+
+double mean_step_between_grains(const Specimen3& spec) {
+    double total = 0.0;
+    for (std::size_t i = 1; i < spec.grains.size(); ++i)
+        total += (spec.grains[i].centroid - spec.grains[i - 1].centroid).norm();
+    return total / static_cast<double>(spec.grains.size() - 1);
+}
+
+void expect_bonds_between_touching_grains(const Tessellation3D& t, const Specimen3& spec) {
+    EXPECT_EQ(spec.bonds.size(), shared_faces(t).size());
+    for (std::size_t k = 0; k < spec.bonds.size(); ++k) {
+        const BondSeed3& b = spec.bonds[k];
+        Vec3 centre = Vec3::Zero();
+        for (const Vec3& v : b.polygon)
+            centre += v / static_cast<double>(b.polygon.size());
+        // the face lies between its two grains: a's centroid behind it, b's in front
+        EXPECT_LT((spec.grains[b.grain_a].centroid - centre).dot(b.normal), 0.0) << k;
+        EXPECT_GT((spec.grains[b.grain_b].centroid - centre).dot(b.normal), 0.0) << k;
+        if (k > 0) {
+            EXPECT_LE(std::minmax(spec.bonds[k - 1].grain_a, spec.bonds[k - 1].grain_b),
+                      std::minmax(b.grain_a, b.grain_b));
+        }
+    }
+}
+
+TEST(Specimen3, GrainsAreNumberedAlongTheZCurveOfAnyTessellation) {
+    const double d = 0.004, side = 0.04;
+    const Tessellation3D voronoi =
+        voronoi_tessellation3d(box_domain(side, side, side), {d, 0.0, 1, 5});
+    ASSERT_GT(voronoi.cell_count(), 1500);
+    const Specimen3 cells = build_specimen3(voronoi, 0.02 * d);
+    EXPECT_GT(mean_step_between_cells(voronoi), 3 * d) << "the tessellation's own order";
+    EXPECT_LT(mean_step_between_grains(cells), 1.6 * d);
+    expect_bonds_between_touching_grains(voronoi, cells);
+
+    const double h = 0.004;
+    const Tessellation3D tetrahedra = mesh_box3d(0.04, 0.04, 0.02, h);
+    ASSERT_GT(tetrahedra.cell_count(), 1000);
+    const Specimen3 tets = build_specimen3(tetrahedra, 0.02 * h);
+    EXPECT_GT(mean_step_between_cells(tetrahedra), 3 * h) << "the mesh's own order";
+    EXPECT_LT(mean_step_between_grains(tets), 1.6 * h);
+    expect_bonds_between_touching_grains(tetrahedra, tets);
 }
 
 TEST(Voronoi3D, LloydEvensTheCells) {
