@@ -111,6 +111,25 @@ void weighted_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const
 }
 } // namespace detail
 
+/// Bond k in the world frame this step (dem/face_bond3.hpp): its anchors on the two cores, its
+/// normal from a to b (the mean of the two grains' rotated face normals), rest gap r_a + r_b,
+/// 1/L0 and the quadrature weight A/4.
+inline FaceBondState3 face_bond_state(const Grains3& g, const Bonds3& b, int k) {
+    const int ia = b.grain_a[k], ib = b.grain_b[k];
+    const Mat3& ra = g.rotation[ia];
+    const Mat3& rb = g.rotation[ib];
+    FaceBondState3 s;
+    for (int q = 0; q < 4; ++q) {
+        s.anchor_a[q] = g.position[ia] + ra * b.anchor_a[k][q];
+        s.anchor_b[q] = g.position[ib] + rb * b.anchor_b[k][q];
+    }
+    s.normal = (ra * b.normal_a[k] - rb * b.normal_b[k]).normalized();
+    s.rest_gap = g.radius[ia] + g.radius[ib];
+    s.inverse_length0 = b.inverse_length0[k];
+    s.weight = 0.25 * b.area[k];
+    return s;
+}
+
 /// The contact of candidate grains a and b across their intact bond k, sampled at the bond's
 /// four quadrature points (dem/face_bond3.hpp): at point q, with the anchors p_a,q on a's core
 /// and p_b,q on b's core and n the bond normal turned to point from b toward a, the two
@@ -119,18 +138,13 @@ void weighted_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const
 /// appended in the order of q.
 inline void bonded_face_features(const Grains3& g, const Bonds3& bonds, int k, int a, int b,
                                  std::vector<FeatureContact>& out) {
-    const int ia = bonds.grain_a[k], ib = bonds.grain_b[k];
-    const Mat3& rot_a = g.rotation[ia];
-    const Mat3& rot_b = g.rotation[ib];
-    const Vec3 a_to_b = (rot_a * bonds.normal_a[k] - rot_b * bonds.normal_b[k]).normalized();
-    const bool same_order = ia == a;
-    const Vec3 n = same_order ? Vec3(-a_to_b) : a_to_b;
+    const FaceBondState3 bond = face_bond_state(g, bonds, k);
+    const bool same_order = bonds.grain_a[k] == a;
+    const Vec3 n = same_order ? Vec3(-bond.normal) : bond.normal;
     const double reach = g.radius[a] + g.radius[b];
     for (int q = 0; q < 4; ++q) {
-        const Vec3 anchor_a = g.position[ia] + rot_a * bonds.anchor_a[k][q];
-        const Vec3 anchor_b = g.position[ib] + rot_b * bonds.anchor_b[k][q];
-        const Vec3& on_a = same_order ? anchor_a : anchor_b;
-        const Vec3& on_b = same_order ? anchor_b : anchor_a;
+        const Vec3& on_a = same_order ? bond.anchor_a[q] : bond.anchor_b[q];
+        const Vec3& on_b = same_order ? bond.anchor_b[q] : bond.anchor_a[q];
         const double overlap = reach - (on_a - on_b).dot(n);
         if (overlap <= 0.0) continue;
         const Vec3 point = 0.5 * (on_a + on_b) + 0.5 * (g.radius[b] - g.radius[a]) * n;
@@ -243,17 +257,7 @@ void face_bond_kernel(const Grains3& g, Bonds3& b, const std::vector<typename La
         just_broken[k] = 0;
         if (b.broken[k]) continue;
         const int ia = b.grain_a[k], ib = b.grain_b[k];
-        const Mat3& ra = g.rotation[ia];
-        const Mat3& rb = g.rotation[ib];
-        FaceBondState3 s;
-        for (int q = 0; q < 4; ++q) {
-            s.anchor_a[q] = g.position[ia] + ra * b.anchor_a[k][q];
-            s.anchor_b[q] = g.position[ib] + rb * b.anchor_b[k][q];
-        }
-        s.normal = (ra * b.normal_a[k] - rb * b.normal_b[k]).normalized();
-        s.rest_gap = g.radius[ia] + g.radius[ib];
-        s.inverse_length0 = b.inverse_length0[k];
-        s.weight = 0.25 * b.area[k];
+        const FaceBondState3 s = face_bond_state(g, b, k);
         const FaceBondResult3 r =
             evaluate_face_bond<Law>(s, g.position[ia], g.position[ib], params[b.pair_params[k]]);
         b.point[k] = r.point;
