@@ -98,7 +98,8 @@ struct ContactCandidates3 {
 
 /// The touching feature pairs of one step, each with its tangential spring: the contact
 /// history, found again next step by its key. The list is sorted by key (grain pairs in
-/// candidate order, their features sorted within), so a lookup is a binary search. Platen
+/// candidate order, their features sorted within), so the kernels find the springs by a
+/// forward walk (kernels3.hpp, SpringCursor). Platen
 /// contacts use the same list type with grain_b the platen and feature_a the vertex.
 struct FeatureContacts3 {
     struct Key {

@@ -16,6 +16,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -93,11 +94,18 @@ TEST(World3, PlatenPressesAFlatFaceWithKnDelta) {
 // turned about the face normal (x) by `turn`: the bonded face's four quadrature points all
 // overlap by δ (weights 1/4), so the contact pushes grain 0 by K_n δ along −x, whatever the
 // turn. The feature-pair search (the option off, or the bond broken) finds the same K_n δ for
-// the aligned faces: their 4 vertex–face and 4 face–vertex pairs have δ each.
+// the aligned faces: their 4 vertex–face and 4 face–vertex pairs have δ each. The bond made
+// from grain 1 to grain 0 instead (the other order of the candidate pair) gives the same.
 Vec3 bonded_cubes_contact_force(double turn, bool bonded_face_contact, bool break_bond,
-                                int* bonded_pairs) {
-    const specimen::Specimen3 spec =
+                                int* bonded_pairs, bool reversed_bond = false) {
+    specimen::Specimen3 spec =
         specimen::build_specimen3(specimen::cubic_grid(2, 1, 1, kSide, Vec3::Zero()), kRadius);
+    if (reversed_bond) { // the bond from grain 1 to grain 0: the other order of the candidate's
+        specimen::BondSeed3& seed = spec.bonds.at(0);
+        std::swap(seed.grain_a, seed.grain_b);
+        seed.normal = -seed.normal;
+        std::reverse(seed.polygon.begin(), seed.polygon.end());
+    }
     World3Config config;
     config.bonded_face_contact = bonded_face_contact;
     World3 w(spec, {0, 0}, {rock()}, config);
@@ -119,13 +127,14 @@ Vec3 bonded_cubes_contact_force(double turn, bool bonded_face_contact, bool brea
 
 TEST(World3, BondedFaceContactIsKnDeltaWhateverTheTurnAndAsTheFeatureSearch) {
     const double expected = kNormalStiffness * 0.3 * kRadius;
-    for (const double turn : {0.0, 0.3, 0.785}) {
-        int bonded = 0;
-        const Vec3 f = bonded_cubes_contact_force(turn, true, false, &bonded);
-        EXPECT_EQ(bonded, 4) << "turn " << turn;
-        EXPECT_NEAR(f.x(), -expected, 1e-9 * expected) << "turn " << turn;
-        EXPECT_NEAR(f.tail<2>().norm(), 0.0, 1e-9 * expected) << "turn " << turn;
-    }
+    for (const bool reversed : {false, true})
+        for (const double turn : {0.0, 0.3, 0.785}) {
+            int bonded = 0;
+            const Vec3 f = bonded_cubes_contact_force(turn, true, false, &bonded, reversed);
+            EXPECT_EQ(bonded, 4) << "turn " << turn << ", reversed " << reversed;
+            EXPECT_NEAR(f.x(), -expected, 1e-9 * expected) << "turn " << turn;
+            EXPECT_NEAR(f.tail<2>().norm(), 0.0, 1e-9 * expected) << "turn " << turn;
+        }
     for (const bool option_off : {true, false}) {
         int bonded = 0;
         const Vec3 f = bonded_cubes_contact_force(0.0, !option_off, !option_off, &bonded);
