@@ -3,10 +3,7 @@
 #include "geometry/sphero_polygon.hpp"
 #include "specimen/z_order.hpp"
 
-#include <algorithm>
-#include <cstdint>
 #include <fmt/format.h>
-#include <numeric>
 
 namespace thermodem::specimen {
 
@@ -63,14 +60,7 @@ Specimen build_specimen(const Tessellation& tess, double sweep_radius) {
     for (const SharedEdge& e : shared_edges(tess))
         spec.bonds.push_back({grain_of_cell[e.cell_a], grain_of_cell[e.cell_b],
                               tess.nodes[e.node_0], tess.nodes[e.node_1]});
-    // Bonds in the grains' space-filling-curve order (by their lower grain, then the other),
-    // so that the bond kernel and the gather visit neighbouring grains one after another.
-    const auto bond_key = [](const BondSeed& b) {
-        return std::pair(std::min(b.grain_a, b.grain_b), std::max(b.grain_a, b.grain_b));
-    };
-    std::stable_sort(
-        spec.bonds.begin(), spec.bonds.end(),
-        [&](const BondSeed& x, const BondSeed& y) { return bond_key(x) < bond_key(y); });
+    sort_bonds_by_grains(spec.bonds);
     return spec;
 }
 

@@ -4,7 +4,6 @@
 #include "specimen/z_order.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -70,12 +69,7 @@ Specimen3 build_specimen3(const Tessellation3D& tess, double sweep_radius) {
         if (f.area > min_area)
             spec.bonds.push_back(
                 {grain_of_cell[f.cell_a], grain_of_cell[f.cell_b], f.polygon, f.normal});
-    // bonds by their grains, as the grains are numbered: neighbouring bonds read neighbouring
-    // grains
-    std::stable_sort(
-        spec.bonds.begin(), spec.bonds.end(), [](const BondSeed3& x, const BondSeed3& y) {
-            return std::minmax(x.grain_a, x.grain_b) < std::minmax(y.grain_a, y.grain_b);
-        });
+    sort_bonds_by_grains(spec.bonds);
     return spec;
 }
 

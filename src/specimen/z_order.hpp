@@ -46,4 +46,13 @@ std::vector<int> z_order(const std::vector<Vec<D>>& centres, const Vec<D>& lo, c
     return order;
 }
 
+/// Sorts bond seeds (with grain_a, grain_b) by their pair of grains, lower grain first (equal
+/// pairs keep their order): with the grains in Z-order, the bond kernel and the gather then
+/// visit neighbouring grains one after another.
+template <class Bond> void sort_bonds_by_grains(std::vector<Bond>& bonds) {
+    std::stable_sort(bonds.begin(), bonds.end(), [](const Bond& x, const Bond& y) {
+        return std::minmax(x.grain_a, x.grain_b) < std::minmax(y.grain_a, y.grain_b);
+    });
+}
+
 } // namespace thermodem::specimen
