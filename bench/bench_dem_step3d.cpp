@@ -7,14 +7,14 @@
 // us_per_grain_step = wall time per step / grains. DemStep3D/fractured2500: the same cylinder
 // with 90% of its bonds broken (fixed seed) before the squeeze. DemStep3DScaling/grains:N:
 // the same cylinder shape with about N grains (10^3 to 10^5), loaded alike everywhere by an
-// affine pre-strain, one thread; bytes_per_grain is the heap the world holds (its tessellation
-// freed) divided by its grains. DemStep3D/mechsys_beam1250: a bonded Voronoi beam like MechSys'
-// test_beam (tdem/tbeam.inp: 5 × 50 × 5 cells of unit volume, sweep radius 0.1 of the cell
-// size, 1250 cells), clamped at one end and bent by a prescribed velocity of the other.
-// Bonded grains touch at their bonds' quadrature points (World3Config::bonded_face_contact);
-// the _feature_pairs variants of the cylinder and the beam search them for feature pairs like
-// every other pair, for the ratio of the two in one run. Counter bonded_face_pairs: the
-// contacts at bonds' quadrature points.
+// affine pre-strain and held there (the same work per bonded face at every size), one thread;
+// bytes_per_grain is the heap the world holds (its tessellation freed) divided by its grains.
+// DemStep3D/mechsys_beam1250: a bonded Voronoi beam like MechSys' test_beam (tdem/tbeam.inp: 5 × 50
+// × 5 cells of unit volume, sweep radius 0.1 of the cell size, 1250 cells), clamped at one end and
+// bent by a prescribed velocity of the other. Bonded grains touch at their bonds' quadrature points
+// (World3Config::bonded_face_contact); the _feature_pairs variants of the cylinder and the beam
+// search them for feature pairs like every other pair, for the ratio of the two in one run. Counter
+// bonded_face_pairs: the contacts at bonds' quadrature points.
 #include "common/random.hpp"
 #include "dem/rigid_motion.hpp"
 #include "dem/world3.hpp"
@@ -89,7 +89,10 @@ dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1
 
 /// The cylinder of make_cylinder with about `grains` grains, every grain centre moved toward
 /// their mean by a relative 1e-4 before the first step (an affine pre-strain: every bonded
-/// face is compressed alike, whatever the size), then 20 steps.
+/// face is compressed alike, whatever the size) and every grain then held there (all its
+/// degrees of freedom prescribed at rest), so that each step does the same work per bonded
+/// face at every size (free, the specimen springs back in a time that grows with its size, and
+/// the faces touching at a given step differ by 4x between sizes); then 2 steps.
 dem::World3 make_prestrained_cylinder(int grains) {
     dem::World3 w = make_cylinder(grains, 0.0, 0);
     Vec3 centre = Vec3::Zero();
@@ -100,7 +103,11 @@ dem::World3 make_prestrained_cylinder(int grains) {
         x = centre + (1.0 - 1e-4) * (x - centre);
     for (int p = 0; p < 2; ++p)
         w.set_platen_velocity(p, Vec3::Zero());
-    for (int i = 0; i < 20; ++i)
+    const std::uint8_t all = dem::translation_bit(0) | dem::translation_bit(1) |
+                             dem::translation_bit(2) | dem::kRotationBit;
+    for (int g = 0; g < w.grains().size(); ++g)
+        w.prescribe(g, all, Vec3::Zero(), Vec3::Zero());
+    for (int i = 0; i < 2; ++i)
         w.step();
     return w;
 }

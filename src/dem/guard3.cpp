@@ -33,18 +33,36 @@ double core_distance(const CoreView3& core, const Vec3& p) {
     return deepest <= 0.0 ? deepest : outside;
 }
 
+/// The face of `core` whose outward normal points most nearly toward `toward` from `from`
+/// (two mass centres): between two grains that shared a face, that face; the plane that
+/// separates most of the other grain's vertices from this core.
+int face_toward(const CoreView3& core, const Vec3& from, const Vec3& toward) {
+    const Vec3 d = toward - from;
+    int best = 0;
+    double most = -std::numeric_limits<double>::infinity();
+    for (int f = 0; f < core.face_count; ++f) {
+        const double along = core.face_normal[f].dot(d);
+        if (along > most) most = along, best = f;
+    }
+    return best;
+}
+
 /// Whether point p is nearer than `limit` (m) to the convex core, or inside it: the
 /// question of the overlap check, answered by core_distance only where it must be. The
 /// distance from a convex core is at least every face-plane distance h_f (a point outside
 /// the plane of f is at least h_f from every point behind it), so a face with h_f >= limit
-/// settles "no" exactly after one dot product; most vertices of a candidate pair meet such
-/// a face among the first few of the other core. A negative limit (max_overlap > 1: a depth
-/// inside is allowed) is settled the same way: inside, the distance is the largest h_f.
-bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit) {
+/// settles "no" exactly after one dot product. The faces are tried from `first` on (the
+/// face toward p's grain, which settles most vertices of a candidate pair at once); the
+/// answer does not depend on the order. A negative limit (max_overlap > 1: a depth inside
+/// is allowed) is settled the same way: inside, the distance is the largest h_f.
+bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit, int first) {
+    const auto separates = [&](int f) {
+        return (p - core.vertex[core.face_vertex[core.face_begin[f]]]).dot(core.face_normal[f]) >=
+               limit;
+    };
+    if (separates(first)) return false;
     for (int f = 0; f < core.face_count; ++f)
-        if ((p - core.vertex[core.face_vertex[core.face_begin[f]]]).dot(core.face_normal[f]) >=
-            limit)
-            return false;
+        if (f != first && separates(f)) return false;
     return core_distance(core, p) < limit;
 }
 
@@ -103,8 +121,9 @@ void Guard3::check_overlap(const World3& world) const {
         const double nearer = g.radius[a] + g.radius[b] - limit(k);
         for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
             const CoreView3 core = g.core(to);
+            const int first = face_toward(core, g.position[to], g.position[from]);
             for (int v = g.vertex_begin[from]; v < g.vertex_begin[from + 1]; ++v)
-                if (core_nearer_than(core, g.world_vertex[v], nearer)) return true;
+                if (core_nearer_than(core, g.world_vertex[v], nearer, first)) return true;
         }
         return false;
     };

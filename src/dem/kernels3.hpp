@@ -30,22 +30,33 @@ struct FeatureScratch3 {
 };
 
 /// Runs body(begin, end, scratch) on the chunk [n t/T, n (t+1)/T) of [0, n) of each thread t
-/// of T, then joins the threads' `out` lists into `joined` in thread order.
+/// of T, then joins the threads' `out` lists into `joined` in thread order: each thread copies
+/// its own list to its place (one thread: the list is swapped in).
 template <class Body>
 void ordered_chunks(int n, std::vector<FeatureScratch3>& scratch, FeatureContacts3& joined,
                     Body body) {
     scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
     for (FeatureScratch3& s : scratch)
         s.out.clear();
+    std::vector<int> offset(scratch.size() + 1, 0);
 #pragma omp parallel
     {
         const long t = omp_get_thread_num(), threads = omp_get_num_threads();
-        body(static_cast<int>(n * t / threads), static_cast<int>(n * (t + 1) / threads),
-             scratch[static_cast<std::size_t>(t)]);
+        FeatureScratch3& own = scratch[static_cast<std::size_t>(t)];
+        body(static_cast<int>(n * t / threads), static_cast<int>(n * (t + 1) / threads), own);
+        if (threads == 1) {
+            std::swap(joined, own.out);
+        } else {
+#pragma omp barrier
+#pragma omp single
+            {
+                for (long u = 0; u < threads; ++u)
+                    offset[u + 1] = offset[u] + scratch[static_cast<std::size_t>(u)].out.size();
+                joined.resize(offset[threads]);
+            }
+            joined.copy_in(own.out, offset[t]);
+        }
     }
-    joined.clear();
-    for (const FeatureScratch3& s : scratch)
-        joined.append(s.out);
 }
 
 namespace detail {
@@ -135,10 +146,11 @@ inline FaceBondState3 face_bond_state(const Grains3& g, const Bonds3& b, int k) 
 /// and p_b,q on b's core and n the bond normal turned to point from b toward a, the two
 /// sphero-surfaces overlap by δ_q = r_a + r_b − (p_a,q − p_b,q)·n. Each point with δ_q > 0 is a
 /// feature pair (FeaturePair::bonded_face) at the midpoint of the two surfaces along n,
-/// appended in the order of q.
+/// appended in the order of q (the order of their keys). The bond's world-frame state is
+/// this step's (Bonds3::world: face_bond_kernel runs before the contacts).
 inline void bonded_face_features(const Grains3& g, const Bonds3& bonds, int k, int a, int b,
                                  std::vector<FeatureContact>& out) {
-    const FaceBondState3 bond = face_bond_state(g, bonds, k);
+    const FaceBondState3& bond = bonds.world[k];
     const bool same_order = bonds.grain_a[k] == a;
     const Vec3 n = same_order ? Vec3(-bond.normal) : bond.normal;
     const double reach = g.radius[a] + g.radius[b];
@@ -180,7 +192,8 @@ void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandid
                                           candidates.range[c], g.travel[a] + g.travel[b],
                                           s.features);
                     if (!s.features.empty()) {
-                        std::sort(s.features.begin(), s.features.end(), detail::feature_order);
+                        if (!bonded) // bonded-face pairs come in key order
+                            std::sort(s.features.begin(), s.features.end(), detail::feature_order);
                         const typename Law::Params& p = params[candidates.pair_params[c]];
                         const double m_eff = Law::uses_effective_mass(p)
                                                  ? g.mass[a] * g.mass[b] / (g.mass[a] + g.mass[b])
@@ -246,8 +259,9 @@ void platen_kernel3(const Grains3& g, std::vector<Platen3>& platens,
 }
 
 /// Bonds at shared faces: the bond law at the face's four quadrature points
-/// (dem/face_bond3.hpp). `just_broken[b]` is set to 1 for a bond that breaks in this step (its
-/// wrenches are zero); Bonds3::tensile says how it broke.
+/// (dem/face_bond3.hpp); each intact bond's world-frame state is kept in Bonds3::world for
+/// the contacts of the same step. `just_broken[b]` is set to 1 for a bond that breaks in this step
+/// (its wrenches are zero); Bonds3::tensile says how it broke.
 template <class Law>
 void face_bond_kernel(const Grains3& g, Bonds3& b, const std::vector<typename Law::Params>& params,
                       std::vector<std::uint8_t>& just_broken) {
@@ -257,7 +271,7 @@ void face_bond_kernel(const Grains3& g, Bonds3& b, const std::vector<typename La
         just_broken[k] = 0;
         if (b.broken[k]) continue;
         const int ia = b.grain_a[k], ib = b.grain_b[k];
-        const FaceBondState3 s = face_bond_state(g, b, k);
+        const FaceBondState3& s = b.world[k] = face_bond_state(g, b, k);
         const FaceBondResult3 r =
             evaluate_face_bond<Law>(s, g.position[ia], g.position[ib], params[b.pair_params[k]]);
         b.point[k] = r.point;

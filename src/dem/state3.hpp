@@ -4,6 +4,7 @@
 // per-grain constants, the cores of all grains in CSR arrays.
 #pragma once
 
+#include "dem/face_bond3.hpp"
 #include "dem/polyhedron_contact.hpp"
 #include "dem/rigid_bodies.hpp"
 #include "dem/space.hpp"
@@ -69,6 +70,10 @@ struct Bonds3 {
     std::vector<std::uint8_t> broken;
 
     // per-step results
+    /// Each intact bond in the world frame this step (its anchors, normal, rest gap: written
+    /// by the bond kernel, which runs first, and read by the bonded-face contact of its
+    /// grains, kernels3.hpp); not kept between steps.
+    std::vector<FaceBondState3> world;
     std::vector<std::array<Vec3, 4>> point;
     std::vector<std::array<Vec3, 4>> force; ///< on b (N)
     std::vector<double> criterion;
@@ -122,11 +127,18 @@ struct FeatureContacts3 {
         point.clear();
         force.clear();
     }
-    void append(const FeatureContacts3& o) {
-        key.insert(key.end(), o.key.begin(), o.key.end());
-        spring.insert(spring.end(), o.spring.begin(), o.spring.end());
-        point.insert(point.end(), o.point.begin(), o.point.end());
-        force.insert(force.end(), o.force.begin(), o.force.end());
+    void resize(int n) {
+        key.resize(n);
+        spring.resize(n);
+        point.resize(n);
+        force.resize(n);
+    }
+    /// Copies `o` over the entries from `at` on (which must exist).
+    void copy_in(const FeatureContacts3& o, int at) {
+        std::copy(o.key.begin(), o.key.end(), key.begin() + at);
+        std::copy(o.spring.begin(), o.spring.end(), spring.begin() + at);
+        std::copy(o.point.begin(), o.point.end(), point.begin() + at);
+        std::copy(o.force.begin(), o.force.end(), force.begin() + at);
     }
 };
 

@@ -121,6 +121,7 @@ void World3::add_bonds(const specimen::Specimen3& spec) {
     }
     const std::size_t nb = b.grain_a.size();
     b.broken.assign(nb, 0);
+    b.world.assign(nb, {});
     b.point.assign(nb, {});
     b.force.assign(nb, {});
     b.criterion.assign(nb, 0.0);
@@ -182,7 +183,8 @@ double World3::kinetic_energy() const {
 //   1. rotations, world vertices and face normals from positions and orientations
 //   2. broad phase and feature lists (only when a grain's travel, the largest displacement of
 //   its core vertices since the last build, exceeds half the Verlet skin)
-//   3. contact forces (feature pairs, weighted), 4. bond forces (+ breakage test),
+//   3. bond forces (+ breakage test; each intact bond's world-frame anchors, which the
+//   bonded-face contacts read), 4. contact forces (feature pairs, weighted),
 //   5. platen forces, 6. breakage recorded as cracks (in the configuration the bonds saw),
 //   7. gather per grain in a fixed order, then in the same pass 8. local damping +
 //   integration (dem/rigid_motion.hpp; prescribed DOFs follow their velocity), 9. platens move,
@@ -191,10 +193,10 @@ double World3::kinetic_energy() const {
 void World3::step() {
     update_geometry();
     rebuild_candidates_if_needed();
+    bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_); // before the contacts
     std::swap(contacts_, previous_contacts_);
     contact_law_->contacts3(grains_, bonds_, candidates_, previous_contacts_, contacts_,
                             contact_pairs_, config_.time_step, scratch_);
-    bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_);
     std::swap(platen_contacts_, previous_platen_contacts_);
     contact_law_->platens3(grains_, platens_, previous_platen_contacts_, platen_contacts_,
                            platen_wrench_, config_.time_step, scratch_);
