@@ -4,6 +4,7 @@
 #include "dem/world3.hpp"
 #include "geometry/distance3.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -66,6 +67,44 @@ bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit, int fi
     return core_distance(core, p) < limit;
 }
 
+/// Whether the segment [p, q] has points deeper than `offset` behind every face plane of the
+/// core (h_f < offset for all f): the segment clipped by the planes moved out by `offset`
+/// (Cyrus–Beck), non-empty. For offset <= 0 those planes bound exactly the points at depth
+/// more than −offset inside the core.
+bool clip_is_inside(const CoreView3& core, const Vec3& p, const Vec3& q, double offset) {
+    double enter = 0.0, leave = 1.0;
+    for (int f = 0; f < core.face_count; ++f) {
+        const Vec3& on_plane = core.vertex[core.face_vertex[core.face_begin[f]]];
+        const double hp = (p - on_plane).dot(core.face_normal[f]) - offset;
+        const double hq = (q - on_plane).dot(core.face_normal[f]) - offset;
+        if (hp >= 0.0 && hq >= 0.0) return false;
+        if (hp >= 0.0)
+            enter = std::max(enter, hp / (hp - hq));
+        else if (hq >= 0.0)
+            leave = std::min(leave, hp / (hp - hq));
+        if (enter >= leave) return false;
+    }
+    return true;
+}
+
+/// Whether the segment [p, q] (a core edge of the other grain) has a point nearer than
+/// `limit` (m) to the convex core or inside it, for a segment whose end points have none (the
+/// vertex check answers for them): two cores crossing edge through edge. For limit <= 0 the
+/// clip is the answer. For a positive limit, the planes moved out by `limit` bound a
+/// superset of the points within `limit`; what passes is settled exactly: the segment enters
+/// the core, or it is nearer than `limit` to one of the core's edges (with its end points
+/// farther, a segment outside a convex core is nearest to it at an edge of the core).
+bool segment_nearer_than(const CoreView3& core, const Vec3& p, const Vec3& q, double limit) {
+    if (!clip_is_inside(core, p, q, limit)) return false;
+    if (limit <= 0.0 || clip_is_inside(core, p, q, 0.0)) return true;
+    for (int e = 0; e < core.edge_count; ++e)
+        if (geometry::segment_segment(p, q, core.vertex[core.edge[e][0]],
+                                      core.vertex[core.edge[e][1]])
+                .distance < limit)
+            return true;
+    return false;
+}
+
 } // namespace
 
 double vertex_overlap(const World3& world, int a, int v, int b) {
@@ -114,16 +153,48 @@ void Guard3::check_overlap(const World3& world) const {
         return settings_.max_overlap * (g.radius[c.grain_a[k]] + g.radius[c.grain_b[k]]);
     };
     // δ > max_overlap (r_a + r_b) ⇔ d < (1 − max_overlap)(r_a + r_b): the exact test of
-    // core_nearer_than, without the distance of every vertex; `worst` then names the vertex.
+    // core_nearer_than for the vertices of each grain against the other core, then of
+    // segment_nearer_than for its edges (cores crossing edge through edge, no vertex inside),
+    // without the distance of every vertex; `worst` then names the vertex. Every vertex behind
+    // the face toward this grain (by the distance allowed) puts every edge there too: most
+    // pairs have no edge to test.
+    const auto nearer = [&](int k) {
+        return g.radius[c.grain_a[k]] + g.radius[c.grain_b[k]] - limit(k);
+    };
+    // The first edge of `from` (its index, or −1) nearer than `near` to the core of `to`.
+    const auto crossing_edge = [&](int from, int to, double near, bool all_edges) {
+        const CoreView3 core = g.core(to);
+        const int first = face_toward(core, g.position[to], g.position[from]);
+        const Vec3& on_first = core.vertex[core.face_vertex[core.face_begin[first]]];
+        const Vec3& n_first = core.face_normal[first];
+        const Vec3* vertex = g.world_vertex.data() + g.vertex_begin[from];
+        const auto behind_first = [&](int v) {
+            return (vertex[v] - on_first).dot(n_first) >= near;
+        };
+        for (int e = g.edge_begin[from]; e < g.edge_begin[from + 1]; ++e) {
+            const auto [v, w] = g.edge[e];
+            if (!all_edges && behind_first(v) && behind_first(w)) continue;
+            if (segment_nearer_than(core, vertex[v], vertex[w], near))
+                return e - g.edge_begin[from];
+        }
+        return -1;
+    };
     const auto fails = [&](int k) {
         if (spheres_apart(k)) return false;
         const int a = c.grain_a[k], b = c.grain_b[k];
-        const double nearer = g.radius[a] + g.radius[b] - limit(k);
+        const double near = nearer(k);
         for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
             const CoreView3 core = g.core(to);
             const int first = face_toward(core, g.position[to], g.position[from]);
-            for (int v = g.vertex_begin[from]; v < g.vertex_begin[from + 1]; ++v)
-                if (core_nearer_than(core, g.world_vertex[v], nearer, first)) return true;
+            const Vec3& on_first = core.vertex[core.face_vertex[core.face_begin[first]]];
+            bool all_behind_first = true;
+            for (int v = g.vertex_begin[from]; v < g.vertex_begin[from + 1]; ++v) {
+                const Vec3& p = g.world_vertex[v];
+                if ((p - on_first).dot(core.face_normal[first]) >= near) continue;
+                all_behind_first = false;
+                if (core_nearer_than(core, p, near, first)) return true;
+            }
+            if (!all_behind_first && crossing_edge(from, to, near, false) >= 0) return true;
         }
         return false;
     };
@@ -133,11 +204,22 @@ void Guard3::check_overlap(const World3& world) const {
     double overlap = 0.0;
     worst(k, grain, vertex, overlap);
     const int other = grain == c.grain_a[k] ? c.grain_b[k] : c.grain_a[k];
+    if (overlap > limit(k))
+        throw PenetrationError(fmt::format(
+            "step {}: grain {} (its core vertex {}) overlaps grain {} by {:.4g} m, more than {:g} "
+            "x (r_a + r_b) = {:.4g} m: the vertex is entering the other core (stiffer contacts, a "
+            "smaller time step or a larger sweep radius)",
+            world.step_count(), grain, vertex, other, overlap, settings_.max_overlap, limit(k)));
+    const int a = c.grain_a[k], b = c.grain_b[k];
+    int from = a, to = b, edge = crossing_edge(a, b, nearer(k), true);
+    if (edge < 0) from = b, to = a, edge = crossing_edge(b, a, nearer(k), true);
+    const auto [v, w] = g.edge[g.edge_begin[from] + std::max(edge, 0)];
     throw PenetrationError(fmt::format(
-        "step {}: grain {} (its core vertex {}) overlaps grain {} by {:.4g} m, more than {:g} x "
-        "(r_a + r_b) = {:.4g} m: the vertex is entering the other core (stiffer contacts, a "
-        "smaller time step or a larger sweep radius)",
-        world.step_count(), grain, vertex, other, overlap, settings_.max_overlap, limit(k)));
+        "step {}: grain {} (its core edge from vertex {} to vertex {}) overlaps grain {} by more "
+        "than {:g} x (r_a + r_b) = {:.4g} m, no core vertex of either that far in: the cores "
+        "cross edge through edge (stiffer contacts, a smaller time step or a larger sweep "
+        "radius)",
+        world.step_count(), from, v, w, to, settings_.max_overlap, limit(k)));
 }
 
 } // namespace thermodem::dem

@@ -8,8 +8,10 @@
 //    meet: δ = r_a + r_b − d(vertex, core b) ≤ max_overlap × (r_a + r_b), with
 //    δ = r_a + r_b + depth for a vertex inside the other core (by default 1: a vertex must
 //    not enter the other core, where the feature pairs are no longer defined). d is exact
-//    for a convex core (the nearest of the faces the vertex sees). Two cores crossing edge
-//    through edge with no vertex inside the other are not caught by this check;
+//    for a convex core (the nearest of the faces the vertex sees). The same bound holds for
+//    every point of each core edge (cores crossing edge through edge, no vertex inside the
+//    other: the edge clipped by the other core's face planes, then its distance to that
+//    core's edges);
 //  - kinetic energy not growing geometrically (EnergyGrowthCheck).
 #pragma once
 

@@ -1,6 +1,7 @@
 // The 3D guards (dem/guard3.hpp): the overlap of a core vertex with another grain, exact for
 // a vertex inside and outside the other core (cubes in closed form), and the checks that stop
-// a run: a vertex entering the other core, a non-finite state, a grain ejected in one step.
+// a run: a vertex entering the other core, cores crossing edge through edge, a non-finite
+// state, a grain ejected in one step.
 #include "dem/guard3.hpp"
 #include "dem/world3.hpp"
 #include "specimen/specimen_builder3d.hpp"
@@ -99,6 +100,66 @@ TEST(Guard3, StopsAVertexEnteringTheOtherCore) {
     EXPECT_THROW(Guard3(loose).check(deep), PenetrationError);
     loose.max_overlap = 1.6;
     EXPECT_NO_THROW(Guard3(loose).check(deep));
+}
+
+namespace {
+
+/// A cube (grain 0, core [r, s − r]³) and a bar over it (grain 1: a cube's core stretched to
+/// three times its length along y, turned 45° about y), the bar's lowest core edge (along y,
+/// over the cube's centre) at `depth` below the cube's upper core face (negative: above it).
+/// For 0 < depth < h = s/2 − r the cores cross edge through edge: the bar's edge passes
+/// through the cube's core, its end points 2h beyond the cube's sides, and the cube's upper
+/// corners lie outside the bar (by (h − depth)/√2 from its lower faces): no core vertex of
+/// either grain inside the other.
+World3 bar_across_cube(double depth) {
+    specimen::Specimen3 spec =
+        specimen::build_specimen3(specimen::cubic_grid(2, 1, 1, kSide), kRadius);
+    spec.bonds.clear();
+    specimen::GrainShape3& bar = spec.grains[1];
+    for (Vec3& v : bar.core.vertices) {
+        v = bar.orientation * v; // the cube's core about its centre, world axes
+        v.y() *= 3.0;
+    }
+    bar.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitY()));
+    const double h = 0.5 * kSide - kRadius;
+    bar.centroid = spec.grains[0].centroid + Vec3(0.0, 0.0, h - depth + std::sqrt(2.0) * h);
+    return stepped_once(spec);
+}
+
+} // namespace
+
+// The bar's edge dipping 0.2 h into the cube's core, no vertex of either inside the other: the
+// vertex check alone would pass it; the edge check stops it and names an edge. Its edge 0.5 r
+// above the cube's core (the surfaces overlapping by 1.5 r = 0.75 (r_a + r_b)): allowed by
+// max_overlap 1 and 0.8, stopped by 0.7 (through the distance to the cube's core edges).
+TEST(Guard3, StopsCoresCrossingEdgeThroughEdge) {
+    const double h = 0.5 * kSide - kRadius;
+    World3 crossing = bar_across_cube(0.2 * h);
+    EXPECT_LT(std::max(largest_overlap(crossing, 0, 1), largest_overlap(crossing, 1, 0)),
+              2 * kRadius); // no core vertex inside the other core
+    try {
+        Guard3().check(crossing);
+        FAIL() << "no error";
+    } catch (const PenetrationError& e) {
+        // the bar's lowest edge crosses the cube's core and the cube's upper edges along x
+        // cross the bar's: either grain's edge may be named
+        EXPECT_NE(std::string(e.what()).find("step 1: grain "), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("(its core edge from vertex"), std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("by more than 1 x (r_a + r_b) = 0.0001 m"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("the cores cross edge through edge"),
+                  std::string::npos)
+            << e.what();
+    }
+    World3 above = bar_across_cube(-0.5 * kRadius);
+    EXPECT_NO_THROW(Guard3().check(above));
+    GuardSettings settings;
+    settings.max_overlap = 0.8;
+    EXPECT_NO_THROW(Guard3(settings).check(above));
+    settings.max_overlap = 0.7;
+    EXPECT_THROW(Guard3(settings).check(above), PenetrationError);
 }
 
 TEST(Guard3, StopsANonFiniteStateAndAnEjectedGrain) {
