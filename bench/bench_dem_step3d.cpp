@@ -92,7 +92,9 @@ dem::World3 make_cylinder(int grains, double broken = 0.0, int squeeze_steps = 1
 /// face is compressed alike, whatever the size) and every grain then held there (all its
 /// degrees of freedom prescribed at rest), so that each step does the same work per bonded
 /// face at every size (free, the specimen springs back in a time that grows with its size, and
-/// the faces touching at a given step differ by 4x between sizes); then 2 steps.
+/// the faces touching at a given step differ by 4x between sizes); then 2 steps. Held grains
+/// skip the free rotation's update and their travels stay zero (no rebuild): a little less
+/// than a free specimen's step.
 dem::World3 make_prestrained_cylinder(int grains) {
     dem::World3 w = make_cylinder(grains, 0.0, 0);
     Vec3 centre = Vec3::Zero();
@@ -224,13 +226,15 @@ void DemStep3DBeamFeaturePairs(benchmark::State& state) {
     time_steps(state, w);
 }
 
+// The heap is measured after the timed steps, when every list the steps cycle through has
+// grown to its size.
 void DemStep3DScaling(benchmark::State& state) {
+    omp_set_num_threads(1);
     const double before = heap_bytes_in_use();
     dem::World3 w = make_prestrained_cylinder(static_cast<int>(state.range(0)));
-    const double bytes = heap_bytes_in_use() - before;
-    omp_set_num_threads(1);
     for (auto _ : state)
         w.step();
+    const double bytes = heap_bytes_in_use() - before;
     report(state, w);
     state.counters["bytes_per_grain"] = bytes / w.grains().size();
 }

@@ -52,10 +52,10 @@ int face_toward(const CoreView3& core, const Vec3& from, const Vec3& toward) {
 /// question of the overlap check, answered by core_distance only where it must be. The
 /// distance from a convex core is at least every face-plane distance h_f (a point outside
 /// the plane of f is at least h_f from every point behind it), so a face with h_f >= limit
-/// settles "no" exactly after one dot product. The faces are tried from `first` on (the
-/// face toward p's grain, which settles most vertices of a candidate pair at once); the
-/// answer does not depend on the order. A negative limit (max_overlap > 1: a depth inside
-/// is allowed) is settled the same way: inside, the distance is the largest h_f.
+/// settles "no" exactly after one dot product. The face `first` is tried first (the face
+/// toward p's grain, which settles most vertices of a candidate pair at once), then the
+/// others in order; the answer does not depend on the order. A negative limit (max_overlap > 1: a
+/// depth inside is allowed) is settled the same way: inside, the distance is the largest h_f.
 bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit, int first) {
     const auto separates = [&](int f) {
         return (p - core.vertex[core.face_vertex[core.face_begin[f]]]).dot(core.face_normal[f]) >=
@@ -67,10 +67,10 @@ bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit, int fi
     return core_distance(core, p) < limit;
 }
 
-/// Whether the segment [p, q] has points deeper than `offset` behind every face plane of the
-/// core (h_f < offset for all f): the segment clipped by the planes moved out by `offset`
-/// (Cyrus–Beck), non-empty. For offset <= 0 those planes bound exactly the points at depth
-/// more than −offset inside the core.
+/// Whether the segment [p, q] has points with h_f < offset for every face plane of the core
+/// (h_f the signed distance along the outward normal): the segment clipped by the planes moved out
+/// by `offset` (Cyrus–Beck), non-empty. For offset <= 0 those planes bound exactly the points at
+/// depth more than −offset inside the core.
 bool clip_is_inside(const CoreView3& core, const Vec3& p, const Vec3& q, double offset) {
     double enter = 0.0, leave = 1.0;
     for (int f = 0; f < core.face_count; ++f) {
@@ -155,9 +155,9 @@ void Guard3::check_overlap(const World3& world) const {
     // δ > max_overlap (r_a + r_b) ⇔ d < (1 − max_overlap)(r_a + r_b): the exact test of
     // core_nearer_than for the vertices of each grain against the other core, then of
     // segment_nearer_than for its edges (cores crossing edge through edge, no vertex inside),
-    // without the distance of every vertex; `worst` then names the vertex. Every vertex behind
-    // the face toward this grain (by the distance allowed) puts every edge there too: most
-    // pairs have no edge to test.
+    // without the distance of every vertex; `worst` then names the vertex. Every vertex beyond
+    // the face toward this grain (h >= the distance allowed) puts every point of its edges
+    // there too (h is linear along an edge): most pairs have no edge to test.
     const auto nearer = [&](int k) {
         return g.radius[c.grain_a[k]] + g.radius[c.grain_b[k]] - limit(k);
     };
@@ -168,12 +168,12 @@ void Guard3::check_overlap(const World3& world) const {
         const Vec3& on_first = core.vertex[core.face_vertex[core.face_begin[first]]];
         const Vec3& n_first = core.face_normal[first];
         const Vec3* vertex = g.world_vertex.data() + g.vertex_begin[from];
-        const auto behind_first = [&](int v) {
+        const auto beyond_first = [&](int v) {
             return (vertex[v] - on_first).dot(n_first) >= near;
         };
         for (int e = g.edge_begin[from]; e < g.edge_begin[from + 1]; ++e) {
             const auto [v, w] = g.edge[e];
-            if (!all_edges && behind_first(v) && behind_first(w)) continue;
+            if (!all_edges && beyond_first(v) && beyond_first(w)) continue;
             if (segment_nearer_than(core, vertex[v], vertex[w], near))
                 return e - g.edge_begin[from];
         }
@@ -187,14 +187,14 @@ void Guard3::check_overlap(const World3& world) const {
             const CoreView3 core = g.core(to);
             const int first = face_toward(core, g.position[to], g.position[from]);
             const Vec3& on_first = core.vertex[core.face_vertex[core.face_begin[first]]];
-            bool all_behind_first = true;
+            bool all_beyond_first = true;
             for (int v = g.vertex_begin[from]; v < g.vertex_begin[from + 1]; ++v) {
                 const Vec3& p = g.world_vertex[v];
                 if ((p - on_first).dot(core.face_normal[first]) >= near) continue;
-                all_behind_first = false;
+                all_beyond_first = false;
                 if (core_nearer_than(core, p, near, first)) return true;
             }
-            if (!all_behind_first && crossing_edge(from, to, near, false) >= 0) return true;
+            if (!all_beyond_first && crossing_edge(from, to, near, false) >= 0) return true;
         }
         return false;
     };
@@ -204,16 +204,21 @@ void Guard3::check_overlap(const World3& world) const {
     double overlap = 0.0;
     worst(k, grain, vertex, overlap);
     const int other = grain == c.grain_a[k] ? c.grain_b[k] : c.grain_a[k];
-    if (overlap > limit(k))
+    // The edge that fails, where no vertex does (a vertex at the bound to the last bit, which
+    // fails() and `worst` may judge apart, is named as a vertex).
+    const int a = c.grain_a[k], b = c.grain_b[k];
+    int from = a, to = b, edge = -1;
+    if (!(overlap > limit(k))) {
+        edge = crossing_edge(a, b, nearer(k), true);
+        if (edge < 0) from = b, to = a, edge = crossing_edge(b, a, nearer(k), true);
+    }
+    if (edge < 0)
         throw PenetrationError(fmt::format(
             "step {}: grain {} (its core vertex {}) overlaps grain {} by {:.4g} m, more than {:g} "
             "x (r_a + r_b) = {:.4g} m: the vertex is entering the other core (stiffer contacts, a "
             "smaller time step or a larger sweep radius)",
             world.step_count(), grain, vertex, other, overlap, settings_.max_overlap, limit(k)));
-    const int a = c.grain_a[k], b = c.grain_b[k];
-    int from = a, to = b, edge = crossing_edge(a, b, nearer(k), true);
-    if (edge < 0) from = b, to = a, edge = crossing_edge(b, a, nearer(k), true);
-    const auto [v, w] = g.edge[g.edge_begin[from] + std::max(edge, 0)];
+    const auto [v, w] = g.edge[g.edge_begin[from] + edge];
     throw PenetrationError(fmt::format(
         "step {}: grain {} (its core edge from vertex {} to vertex {}) overlaps grain {} by more "
         "than {:g} x (r_a + r_b) = {:.4g} m, no core vertex of either that far in: the cores "

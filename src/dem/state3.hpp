@@ -72,7 +72,8 @@ struct Bonds3 {
     // per-step results
     /// Each intact bond in the world frame this step (its anchors, normal, rest gap: written
     /// by the bond kernel, which runs first, and read by the bonded-face contact of its
-    /// grains, kernels3.hpp); not kept between steps.
+    /// grains, kernels3.hpp). Not saved: valid for the intact bonds from the bond kernel to the
+    /// end of the step (a restored world's holds stale values until its next step).
     std::vector<FaceBondState3> world;
     std::vector<std::array<Vec3, 4>> point;
     std::vector<std::array<Vec3, 4>> force; ///< on b (N)

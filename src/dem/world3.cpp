@@ -196,10 +196,10 @@ void World3::step() {
     bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_); // before the contacts
     std::swap(contacts_, previous_contacts_);
     contact_law_->contacts3(grains_, bonds_, candidates_, previous_contacts_, contacts_,
-                            contact_pairs_, config_.time_step, scratch_);
+                            contact_pairs_, config_.time_step, contact_scratch_);
     std::swap(platen_contacts_, previous_platen_contacts_);
     contact_law_->platens3(grains_, platens_, previous_platen_contacts_, platen_contacts_,
-                           platen_wrench_, config_.time_step, scratch_);
+                           platen_wrench_, config_.time_step, platen_scratch_);
     record_breakage();
     gather_and_integrate();
     for (Platen3& p : platens_)
@@ -322,9 +322,9 @@ void World3::record_breakage() {
 // bond points/forces/criteria/modes/wrenches, candidate wrenches, contact points and forces, platen
 // reactions). Not saved: what the next step rebuilds before reading it (world face normals,
 // recomputed from the rotations; the gather lists, from the candidates and bonds; the contact
-// lists of the step before, the platen wrenches, just-broken flags and scratch lists, which
-// the next step overwrites unread) and the set-up (specimen, materials, config, platens'
-// geometry and laws), which the restoring world must share.
+// lists of the step before, the platen wrenches, just-broken flags, the bonds' world-frame
+// state (Bonds3::world) and scratch lists, which the next step overwrites unread) and the set-up
+// (specimen, materials, config, platens' geometry and laws), which the restoring world must share.
 // ---------------------------------------------------------------------------------------------
 namespace {
 

@@ -134,7 +134,10 @@ class World3 {
     std::vector<Platen3> platens_;
     BroadPhase3 broad_phase_;
     Guard3 guard_;
-    std::vector<FeatureScratch3> scratch_;
+    /// The threads' working lists of the contact kernel and of the platen kernel, one set each:
+    /// at one thread a kernel's list is swapped with its scratch (ordered_chunks), so each
+    /// kernel's lists go round its own three buffers.
+    std::vector<FeatureScratch3> contact_scratch_, platen_scratch_;
     std::vector<std::uint8_t> just_broken_;
     std::vector<Crack3> cracks_;
     int bonds_intact_ = 0;

@@ -131,7 +131,7 @@ World3 bar_across_cube(double depth) {
 // The bar's edge dipping 0.2 h into the cube's core, no vertex of either inside the other: the
 // vertex check alone would pass it; the edge check stops it and names an edge. Its edge 0.5 r
 // above the cube's core (the surfaces overlapping by 1.5 r = 0.75 (r_a + r_b)): allowed by
-// max_overlap 1 and 0.8, stopped by 0.7 (through the distance to the cube's core edges).
+// max_overlap 1 and 0.8, stopped by 0.7 (through the distance between the two cores' edges).
 TEST(Guard3, StopsCoresCrossingEdgeThroughEdge) {
     const double h = 0.5 * kSide - kRadius;
     World3 crossing = bar_across_cube(0.2 * h);
@@ -153,6 +153,13 @@ TEST(Guard3, StopsCoresCrossingEdgeThroughEdge) {
                   std::string::npos)
             << e.what();
     }
+    // The edge's deepest points are 0.2 h = 1.8 r inside the cube's core (δ = 2r + 1.8 r =
+    // 1.9 (r_a + r_b)): stopped by max_overlap 1.8, allowed by 2.
+    GuardSettings deep;
+    deep.max_overlap = 1.8;
+    EXPECT_THROW(Guard3(deep).check(crossing), PenetrationError);
+    deep.max_overlap = 2.0;
+    EXPECT_NO_THROW(Guard3(deep).check(crossing));
     World3 above = bar_across_cube(-0.5 * kRadius);
     EXPECT_NO_THROW(Guard3().check(above));
     GuardSettings settings;
