@@ -34,36 +34,44 @@ double core_distance(const CoreView3& core, const Vec3& p) {
     return deepest <= 0.0 ? deepest : outside;
 }
 
-/// The face of `core` whose outward normal points most nearly toward `toward` from `from`
-/// (two mass centres): between two grains that shared a face, that face; the plane that
-/// separates most of the other grain's vertices from this core.
-int face_toward(const CoreView3& core, const Vec3& from, const Vec3& toward) {
-    const Vec3 d = toward - from;
+/// The face of a core that the overlap check tries first: the one whose outward normal
+/// points most nearly from the core's mass centre toward the other grain's. Between two
+/// grains that shared a face, that face: its plane separates most of the other grain's
+/// vertices from this core.
+struct FirstFace {
+    int index;
+    Vec3 on_plane, normal;
+    /// Whether p lies on the outer side of the face's plane by at least `distance` (m).
+    bool beyond(const Vec3& p, double distance) const {
+        return (p - on_plane).dot(normal) >= distance;
+    }
+};
+
+FirstFace face_toward(const CoreView3& core, const Vec3& centre, const Vec3& toward) {
+    const Vec3 d = toward - centre;
     int best = 0;
     double most = -std::numeric_limits<double>::infinity();
     for (int f = 0; f < core.face_count; ++f) {
         const double along = core.face_normal[f].dot(d);
         if (along > most) most = along, best = f;
     }
-    return best;
+    return {best, core.vertex[core.face_vertex[core.face_begin[best]]], core.face_normal[best]};
 }
 
 /// Whether point p is nearer than `limit` (m) to the convex core, or inside it: the
 /// question of the overlap check, answered by core_distance only where it must be. The
 /// distance from a convex core is at least every face-plane distance h_f (a point outside
 /// the plane of f is at least h_f from every point behind it), so a face with h_f >= limit
-/// settles "no" exactly after one dot product. The face `first` is tried first (the face
-/// toward p's grain, which settles most vertices of a candidate pair at once), then the
-/// others in order; the answer does not depend on the order. A negative limit (max_overlap > 1: a
+/// settles "no" exactly after one dot product. The caller has tried the face `tried` (the
+/// FirstFace, which settles most vertices of a candidate pair at once); the others follow in
+/// order, and the answer does not depend on the order. A negative limit (max_overlap > 1: a
 /// depth inside is allowed) is settled the same way: inside, the distance is the largest h_f.
-bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit, int first) {
-    const auto separates = [&](int f) {
-        return (p - core.vertex[core.face_vertex[core.face_begin[f]]]).dot(core.face_normal[f]) >=
-               limit;
-    };
-    if (separates(first)) return false;
+bool core_nearer_than(const CoreView3& core, const Vec3& p, double limit, int tried) {
     for (int f = 0; f < core.face_count; ++f)
-        if (f != first && separates(f)) return false;
+        if (f != tried &&
+            (p - core.vertex[core.face_vertex[core.face_begin[f]]]).dot(core.face_normal[f]) >=
+                limit)
+            return false;
     return core_distance(core, p) < limit;
 }
 
@@ -161,19 +169,16 @@ void Guard3::check_overlap(const World3& world) const {
     const auto nearer = [&](int k) {
         return g.radius[c.grain_a[k]] + g.radius[c.grain_b[k]] - limit(k);
     };
-    // The first edge of `from` (its index, or −1) nearer than `near` to the core of `to`.
+    // The first edge of `from` (its index, or −1) nearer than `near` to the core of `to`;
+    // unless `all_edges`, those with both ends beyond the first face are skipped.
     const auto crossing_edge = [&](int from, int to, double near, bool all_edges) {
         const CoreView3 core = g.core(to);
-        const int first = face_toward(core, g.position[to], g.position[from]);
-        const Vec3& on_first = core.vertex[core.face_vertex[core.face_begin[first]]];
-        const Vec3& n_first = core.face_normal[first];
+        const FirstFace first = face_toward(core, g.position[to], g.position[from]);
         const Vec3* vertex = g.world_vertex.data() + g.vertex_begin[from];
-        const auto beyond_first = [&](int v) {
-            return (vertex[v] - on_first).dot(n_first) >= near;
-        };
         for (int e = g.edge_begin[from]; e < g.edge_begin[from + 1]; ++e) {
             const auto [v, w] = g.edge[e];
-            if (!all_edges && beyond_first(v) && beyond_first(w)) continue;
+            if (!all_edges && first.beyond(vertex[v], near) && first.beyond(vertex[w], near))
+                continue;
             if (segment_nearer_than(core, vertex[v], vertex[w], near))
                 return e - g.edge_begin[from];
         }
@@ -185,14 +190,12 @@ void Guard3::check_overlap(const World3& world) const {
         const double near = nearer(k);
         for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
             const CoreView3 core = g.core(to);
-            const int first = face_toward(core, g.position[to], g.position[from]);
-            const Vec3& on_first = core.vertex[core.face_vertex[core.face_begin[first]]];
+            const FirstFace first = face_toward(core, g.position[to], g.position[from]);
             bool all_beyond_first = true;
             for (int v = g.vertex_begin[from]; v < g.vertex_begin[from + 1]; ++v) {
-                const Vec3& p = g.world_vertex[v];
-                if ((p - on_first).dot(core.face_normal[first]) >= near) continue;
+                if (first.beyond(g.world_vertex[v], near)) continue;
                 all_beyond_first = false;
-                if (core_nearer_than(core, p, near, first)) return true;
+                if (core_nearer_than(core, g.world_vertex[v], near, first.index)) return true;
             }
             if (!all_beyond_first && crossing_edge(from, to, near, false) >= 0) return true;
         }
