@@ -86,7 +86,9 @@ CellGrid3 cell_grid(const Grains3& grains, double side) {
 
 } // namespace
 
-void BroadPhase3::rebuild(Grains3& grains, int material_count, ContactCandidates3& candidates) {
+void BroadPhase3::rebuild(Grains3& grains, int material_count,
+                          const std::function<bool(int, int)>& listed_later,
+                          ContactCandidates3& candidates) {
     const int n = grains.size();
     ++rebuilds_;
     built_ = true;
@@ -144,13 +146,16 @@ void BroadPhase3::rebuild(Grains3& grains, int material_count, ContactCandidates
             candidates.pair_params.push_back(grains.material[a] * material_count +
                                              grains.material[b]);
         }
-    list_features(grains, candidates);
+    list_features(grains, listed_later, candidates);
     candidates.wrench.assign(2 * candidates.grain_a.size(), Wrench3{});
 }
 
 // The candidate features of every pair, in contiguous chunks per thread joined in order (the
-// same lists at any thread count); pairs without any are dropped.
-void BroadPhase3::list_features(const Grains3& grains, ContactCandidates3& candidates) const {
+// same lists at any thread count); pairs without any are dropped; those listed later are kept
+// with an empty range when they have some.
+void BroadPhase3::list_features(const Grains3& grains,
+                                const std::function<bool(int, int)>& listed_later,
+                                ContactCandidates3& candidates) const {
     struct Chunk {
         FeatureCandidates3 features;
         std::vector<int> kept;
@@ -166,8 +171,16 @@ void BroadPhase3::list_features(const Grains3& grains, ContactCandidates3& candi
             FeatureCandidates3& f = chunk.features;
             const CandidateRange before{static_cast<int>(f.queries.size()), 0,
                                         static_cast<int>(f.edge_pairs.size()), 0};
-            candidate_features(grains.core(candidates.grain_a[c]),
-                               grains.core(candidates.grain_b[c]), skin_, f);
+            const CoreView3 a = grains.core(candidates.grain_a[c]);
+            const CoreView3 b = grains.core(candidates.grain_b[c]);
+            if (listed_later(candidates.grain_a[c], candidates.grain_b[c])) {
+                if (!has_candidate_features(a, b, skin_)) continue;
+                chunk.kept.push_back(static_cast<int>(c));
+                chunk.range.push_back(
+                    {before.query_begin, before.query_begin, before.edge_begin, before.edge_begin});
+                continue;
+            }
+            candidate_features(a, b, skin_, f);
             const CandidateRange range{before.query_begin, static_cast<int>(f.queries.size()),
                                        before.edge_begin, static_cast<int>(f.edge_pairs.size())};
             if (range.query_end == range.query_begin && range.edge_end == range.edge_begin)

@@ -398,6 +398,51 @@ void candidate_features(const CoreView3& a, const CoreView3& b, double skin,
         }
 }
 
+namespace {
+/// Whether a feature of `other` (among the culled ones) is within `reach` of p: vertex_query's
+/// tests, the cheapest first.
+bool any_within(const Vec3& p, const CoreView3& other, const ActiveFeatures& features,
+                double reach) {
+    for (int u : features.vertices)
+        if ((p - other.vertex[u]).squaredNorm() < reach * reach) return true;
+    for (int e : features.edges) {
+        Vec3 c;
+        double s;
+        const auto& [e0, e1] = other.edge[e];
+        if (geometry::point_segment_squared(p, other.vertex[e0], other.vertex[e1], c, s) <
+            reach * reach)
+            return true;
+    }
+    for (int f : features.faces) {
+        const int* loop = other.face_vertex + other.face_begin[f];
+        const int count = other.face_begin[f + 1] - other.face_begin[f];
+        const auto polygon = geometry::point_convex_polygon(
+            p, count, [&](std::size_t i) -> const Vec3& { return other.vertex[loop[i]]; },
+            other.face_normal[f]);
+        if (polygon.distance < reach) return true;
+    }
+    return false;
+}
+} // namespace
+
+bool has_candidate_features(const CoreView3& a, const CoreView3& b, double skin) {
+    const double reach = a.radius + b.radius + skin;
+    ActiveFeatures& fa = FeatureSearch::features_a_;
+    ActiveFeatures& fb = FeatureSearch::features_b_;
+    if (!FeatureSearch::culled_features(a, b, reach, fa, fb)) return false;
+    for (int v : fa.vertices)
+        if (any_within(a.vertex[v], b, fb, reach)) return true;
+    for (int v : fb.vertices)
+        if (any_within(b.vertex[v], a, fa, reach)) return true;
+    for (int ea : fa.edges)
+        for (int eb : fb.edges)
+            if (geometry::segment_segment(a.vertex[a.edge[ea][0]], a.vertex[a.edge[ea][1]],
+                                          b.vertex[b.edge[eb][0]], b.vertex[b.edge[eb][1]])
+                    .distance < reach)
+                return true;
+    return false;
+}
+
 void feature_weights(const std::vector<FeatureContact>& features, std::vector<double>& weights) {
     double total = 0.0;
     for (const FeatureContact& f : features)

@@ -115,6 +115,10 @@ struct FeatureCandidates3 {
 void candidate_features(const CoreView3& a, const CoreView3& b, double skin,
                         FeatureCandidates3& out);
 
+/// Whether candidate_features(a, b, skin, ...) would list anything (the same tests, stopped at
+/// the first feature within reach): the pair is a candidate.
+bool has_candidate_features(const CoreView3& a, const CoreView3& b, double skin);
+
 /// A grain pair's part of a FeatureCandidates3: queries[query_begin, query_end), edge_pairs
 /// [edge_begin, edge_end).
 struct CandidateRange {

@@ -154,6 +154,7 @@ void World3::break_bond(int b) {
     bonds_.wrench[2 * b] = bonds_.wrench[2 * b + 1] = Wrench3{};
     --bonds_intact_;
     build_bond_gather_list();
+    list_features_of_broken_bond(b);
 }
 
 double World3::stable_time_step(double fraction) const {
@@ -231,22 +232,64 @@ void World3::update_geometry() {
     }
 }
 
+// The feature lists of the pairs with an intact bond are not built (with the bonded-face
+// contact, they touch at the bond's points while it holds): they are most of the candidate
+// pairs of a bonded specimen, and their lists most of its memory. A bond that breaks has its
+// pair's list built then (list_features_of_broken_bond).
 void World3::rebuild_candidates_if_needed() {
     if (!broad_phase_.needs_rebuild(grains_)) return;
-    broad_phase_.rebuild(grains_, static_cast<int>(materials_.size()), candidates_);
+    const auto intact_bond = [&](int a, int b) {
+        const int k = config_.bonded_face_contact ? bond_between(a, b) : -1;
+        return k >= 0 && !bonds_.broken[k];
+    };
+    broad_phase_.rebuild(grains_, static_cast<int>(materials_.size()), intact_bond, candidates_);
     attach_bonds_to_candidates();
     build_contact_gather_list();
+}
+
+int World3::bond_between(int a, int b) const {
+    const std::array<int, 3> lowest{a, b, -1};
+    const auto it = std::lower_bound(bond_of_pair_.begin(), bond_of_pair_.end(), lowest);
+    return it != bond_of_pair_.end() && (*it)[0] == a && (*it)[1] == b ? (*it)[2] : -1;
 }
 
 void World3::attach_bonds_to_candidates() {
     candidates_.bond.assign(candidates_.size(), -1);
     if (!config_.bonded_face_contact) return;
-    for (int c = 0; c < candidates_.size(); ++c) {
-        const std::array<int, 3> lowest{candidates_.grain_a[c], candidates_.grain_b[c], -1};
-        const auto it = std::lower_bound(bond_of_pair_.begin(), bond_of_pair_.end(), lowest);
-        if (it != bond_of_pair_.end() && (*it)[0] == lowest[0] && (*it)[1] == lowest[1])
-            candidates_.bond[c] = (*it)[2];
-    }
+    for (int c = 0; c < candidates_.size(); ++c)
+        candidates_.bond[c] = bond_between(candidates_.grain_a[c], candidates_.grain_b[c]);
+}
+
+// The list of a pair built now, at t1, after the broad phase's build at t0. A grain's travel
+// only grows between builds, by at least its points' displacement each time, and stays below
+// skin/2 (else a rebuild): with m1 and m the two grains' travels summed at t1 and now, their
+// points have moved relative to each other by at most m − m1 <= skin − m1 since t1. A feature
+// within r_a + r_b now was within r_a + r_b + skin − m1 at t1 (the reach the list is built
+// with), and one at distance d1 at t1 is now at least d1 − (m − m1) away: the list keeps
+// d1 + m1, which the search compares with r_a + r_b + m as it does a distance of t0.
+void World3::list_features_of_broken_bond(int k) {
+    const int a = std::min(bonds_.grain_a[k], bonds_.grain_b[k]);
+    const int b = std::max(bonds_.grain_a[k], bonds_.grain_b[k]);
+    ContactCandidates3& c = candidates_;
+    const auto first = std::lower_bound(c.grain_a.begin(), c.grain_a.end(),
+                                        a); // sorted by (a, b): a's pairs are contiguous
+    int at = static_cast<int>(first - c.grain_a.begin());
+    while (at < c.size() && c.grain_a[at] == a && c.grain_b[at] < b)
+        ++at;
+    if (at == c.size() || c.grain_a[at] != a || c.grain_b[at] != b || c.bond[at] != k) return;
+    CandidateRange& range = c.range[at];
+    if (range.query_end > range.query_begin || range.edge_end > range.edge_begin) return;
+    FeatureCandidates3& f = c.features;
+    const double m1 = grains_.travel[a] + grains_.travel[b];
+    const std::size_t queries = f.queries.size(), edges = f.edge_pairs.size();
+    candidate_features(grains_.core(a), grains_.core(b), std::max(0.0, broad_phase_.skin() - m1),
+                       f);
+    for (std::size_t q = queries; q < f.queries.size(); ++q)
+        f.query_distance[q] += m1;
+    for (std::size_t e = edges; e < f.edge_pairs.size(); ++e)
+        f.edge_pair_distance[e] += m1;
+    range = {static_cast<int>(queries), static_cast<int>(f.queries.size()), static_cast<int>(edges),
+             static_cast<int>(f.edge_pairs.size())};
 }
 
 void World3::build_contact_gather_list() {
@@ -306,6 +349,7 @@ void World3::record_breakage() {
         cracks_.push_back({step_ + 1, time_ + config_.time_step, centre, normal, bonds_.area[b],
                            std::move(polygon),
                            bonds_.tensile[b] ? CrackMode::tensile : CrackMode::shear, ia, ib, b});
+        list_features_of_broken_bond(b);
     }
     if (any) build_bond_gather_list();
 }

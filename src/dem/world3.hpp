@@ -111,8 +111,13 @@ class World3 {
     void add_bonds(const specimen::Specimen3& spec);
     void update_geometry();
     void rebuild_candidates_if_needed();
+    /// The bond of grains a < b that the contacts read (the first in bond_of_pair_), or −1.
+    int bond_between(int a, int b) const;
     /// ContactCandidates3::bond of every candidate, from bond_of_pair_.
     void attach_bonds_to_candidates();
+    /// Lists the candidate features of the grain pair of bond k, just broken, if they are
+    /// candidates whose features the broad phase left unlisted (see the definition).
+    void list_features_of_broken_bond(int k);
     void build_contact_gather_list();
     void build_bond_gather_list();
     void gather_and_integrate();

@@ -466,3 +466,33 @@ TEST(PolyhedronContact, CandidateDistancesAreTheBuildDistances) {
     }
     EXPECT_GT(checked, 100);
 }
+
+// has_candidate_features (the broad phase's test for the pairs it lists later) answers whether
+// candidate_features lists anything: random pairs placed from r inside to skin + r beyond
+// their first touch, on both sides of the reach 2r + skin.
+TEST(PolyhedronContact, HasCandidateFeaturesIsWhetherAnyAreListed) {
+    SplitMix64 random{13};
+    const double size = 1e-3, r = 5e-5, skin = 2.5e-5;
+    int with = 0, without = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
+        OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
+        a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
+        const Vec3 dir = random_direction(random);
+        const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
+        double lo = 0.0, hi = 4 * size;
+        for (int k = 0; k < 60; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            b.place(qb, mid * dir);
+            (contacts(a, b).empty() ? hi : lo) = mid;
+        }
+        b.place(qb, (lo - r + (skin + 2 * r) * random.uniform()) * dir);
+        FeatureCandidates3 c;
+        candidate_features(a.view(), b.view(), skin, c);
+        const bool listed = !c.queries.empty() || !c.edge_pairs.empty();
+        EXPECT_EQ(has_candidate_features(a.view(), b.view(), skin), listed) << "trial " << trial;
+        (listed ? with : without) += 1;
+    }
+    EXPECT_GT(with, 20);
+    EXPECT_GT(without, 20);
+}

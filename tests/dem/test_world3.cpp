@@ -4,6 +4,7 @@
 // identical runs at 1 and 2 threads, and exact restarts from a saved state (in memory and
 // through an HDF5 checkpoint).
 #include "common/errors.hpp"
+#include "dem/kernels3.hpp"
 #include "dem/rigid_motion.hpp"
 #include "dem/world3.hpp"
 #include "io/checkpoint.hpp"
@@ -142,6 +143,57 @@ TEST(World3, BondedFaceContactIsKnDeltaWhateverTheTurnAndAsTheFeatureSearch) {
         EXPECT_NEAR(f.x(), -expected, 1e-9 * expected);
         EXPECT_NEAR(f.tail<2>().norm(), 0.0, 1e-9 * expected);
     }
+}
+
+// The feature lists of a bonded pair are built only when its bond breaks (World3), here after
+// the broad phase's build, with the grains' travels grown: two bonded cubes pressed 2e-6 m
+// together (both held), grain 1 turned about y by 7e-3 rad (one side of the face 1.2e-6 m
+// apart), the bond broken, then turned back (that side touches again), all within one build
+// (travel below skin/2). At every step after the break the
+// pair's feature pairs (keys and points, bits) are those of the full search of the two cores.
+TEST(World3, BondBrokenAfterTheBuildListsItsPairForTheFullSearchsPairs) {
+    specimen::Specimen3 spec =
+        specimen::build_specimen3(specimen::cubic_grid(2, 1, 1, kSide, Vec3::Zero()), kRadius);
+    World3 w = make_world(spec, 0.0, rock(0.5, /*threshold=*/1.0));
+    w.prescribe(0, kAll, Vec3::Zero(), Vec3::Zero());
+    w.grains().position[1].x() -= 2e-6;
+    const double skin = w.config().verlet_skin;
+    const double travel_per_step = 0.011 * skin; // of the farthest core vertex: 0.44 skin in all
+    const double corner = (0.5 * kSide - kRadius) * std::sqrt(3.0);
+    const double omega = travel_per_step / corner / w.config().time_step;
+    const auto range_size = [&] {
+        const CandidateRange& r = w.candidates().range.at(0);
+        return (r.query_end - r.query_begin) + (r.edge_end - r.edge_begin);
+    };
+    w.prescribe(1, kAll, Vec3::Zero(), Vec3(0, omega, 0));
+    w.step();
+    ASSERT_EQ(w.candidates().size(), 1);
+    EXPECT_EQ(range_size(), 0) << "an intact bond's pair is not listed";
+    for (int s = 0; s < 19; ++s)
+        w.step();
+    w.break_bond(0);
+    EXPECT_GT(range_size(), 0) << "listed when its bond breaks";
+    w.prescribe(1, kAll, Vec3::Zero(), Vec3(0, -omega, 0));
+    std::size_t fewest = 1000, most = 0;
+    for (int s = 0; s < 20; ++s) {
+        w.step();
+        std::vector<FeatureContact> full;
+        touching_features(w.grains().core(0), w.grains().core(1), full);
+        std::sort(full.begin(), full.end(), detail::feature_order);
+        const FeatureContacts3& listed = w.contacts();
+        ASSERT_EQ(static_cast<std::size_t>(listed.size()), full.size()) << "step " << s;
+        for (std::size_t k = 0; k < full.size(); ++k) {
+            EXPECT_EQ(listed.key[k].kind, full[k].kind);
+            EXPECT_EQ(listed.key[k].feature_a, full[k].feature_a);
+            EXPECT_EQ(listed.key[k].feature_b, full[k].feature_b);
+            EXPECT_EQ(std::memcmp(listed.point[k].data(), full[k].point.data(), sizeof(Vec3)), 0);
+        }
+        fewest = std::min(fewest, full.size());
+        most = std::max(most, full.size());
+    }
+    EXPECT_EQ(w.broad_phase_rebuilds(), 1) << "the test stays within one build";
+    EXPECT_LT(fewest, most) << "the turn back brings vertices into touch";
+    EXPECT_GT(w.grains().travel[1], 0.7 * skin * 0.5) << "the grains travelled";
 }
 
 // Two free cubes (no bonds, no damping, no friction loss: μ = 0) collide face on face, off
