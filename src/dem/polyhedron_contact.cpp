@@ -23,7 +23,7 @@ constexpr double kPlaneMargin = 1e-9;
 /// Margin of the quick edge–edge rejection over the parameter range [0, 1]. Its exactness
 /// rests on its s and t being the same expressions as geometry::segment_segment's, in this
 /// unit compiled without contraction; the margin covers what rounding differences remain
-/// where the edges are far from parallel (the quick test is taken only there).
+/// (crossing_edges).
 constexpr double kParameterMargin = 1e-6;
 
 bool interior(double s) {
@@ -34,10 +34,11 @@ bool interior(double s) {
 /// `r` holds geometry::segment_segment's result). Its clamps leave an end parameter (0 or 1)
 /// whenever the unconstrained minimiser of |p1 + s d1 − p2 − t d2|² is not interior in s, or
 /// its t is not: so both are interior exactly when s = (b f − c e)/(a e − b²) and
-/// t = (b s + f)/e are, the values segment_segment takes there. Parallel edges (no unique
-/// minimiser) never cross. Most candidate edge pairs end at the quick test of s and t, made
-/// without divisions and branches (s = s_num/denom, t = t_num/(e denom), denom > 0); the few
-/// that pass are recomputed by segment_segment itself, so that a pair's points keep its bits.
+/// t = (b s + f)/e are, the values segment_segment takes there. Edges it treats as parallel
+/// (a e − b² <= 1e-14 a e: it takes s = 0, or clamps t) never cross. Most candidate edge pairs
+/// end at the quick test of s and t, made without divisions and branches (s = s_num/denom,
+/// t = t_num/(e denom), denom > 0); the few that pass are recomputed by segment_segment itself,
+/// so that a pair's points keep its bits.
 bool crossing_edges(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2,
                     geometry::SegmentSegmentResult& r) {
     const Vec3 d1 = q1 - p1, d2 = q2 - p2, w = p1 - p2;
@@ -47,13 +48,15 @@ bool crossing_edges(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& 
     const double denom = a * e - b * b;
     const double s_num = b * f - c * e, t_num = b * s_num + f * denom;
     // Rejected only clearly outside [0, 1], by far more than the rounding of s and t (the
-    // full computation may round otherwise and must not see another pair), and only where
-    // the edges are far from parallel (nearly parallel ones take the full computation).
+    // full computation may round otherwise and must not see another pair). Nearly parallel
+    // edges too: s_num has the bits segment_segment divides by denom, so the test of s is
+    // exact whatever denom, and the roundings of the two t differ by about 1e-16 (|b| + |f|)/e
+    // for s in [0, 1], whatever denom.
     constexpr double lo = -kParameterMargin, hi = 1.0 + kParameterMargin;
     const double te = e * denom;
     const bool outside =
         (s_num < lo * denom) | (s_num > hi * denom) | (t_num < lo * te) | (t_num > hi * te);
-    if ((denom > 1e-6 * a * e) & outside) return false;
+    if (!(denom > 1e-14 * a * e) | outside) return false;
     r = geometry::segment_segment(p1, q1, p2, q2);
     return interior(r.s) && interior(r.t);
 }
