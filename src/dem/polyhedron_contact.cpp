@@ -303,6 +303,16 @@ class FeatureSearch {
 thread_local ActiveFeatures FeatureSearch::features_a_;
 thread_local ActiveFeatures FeatureSearch::features_b_;
 
+/// The distance from p to face f of the core (geometry::point_convex_polygon).
+double face_distance(const Vec3& p, const CoreView3& core, int f) {
+    const int* loop = core.face_vertex + core.face_begin[f];
+    const int count = core.face_begin[f + 1] - core.face_begin[f];
+    return geometry::point_convex_polygon(
+               p, count, [&](std::size_t i) -> const Vec3& { return core.vertex[loop[i]]; },
+               core.face_normal[f])
+        .distance;
+}
+
 /// One query of candidate_features: the features of `other` (among the culled ones) within
 /// `reach` of p, and in `distance` the nearest one's distance: p's distance to the other core
 /// (its closest point lies on a culled feature when it is within reach). Returns false when
@@ -314,15 +324,11 @@ bool vertex_query(const Vec3& p, const CoreView3& other, const ActiveFeatures& f
     query.faces = query.edges = query.vertices = 0;
     double nearest2 = std::numeric_limits<double>::infinity();
     for (int f : features.faces) {
-        const int* loop = other.face_vertex + other.face_begin[f];
-        const int count = other.face_begin[f + 1] - other.face_begin[f];
-        const auto polygon = geometry::point_convex_polygon(
-            p, count, [&](std::size_t i) -> const Vec3& { return other.vertex[loop[i]]; },
-            other.face_normal[f]);
-        if (polygon.distance < reach) {
+        const double d = face_distance(p, other, f);
+        if (d < reach) {
             ids.push_back(f);
             ++query.faces;
-            nearest2 = std::min(nearest2, polygon.distance * polygon.distance);
+            nearest2 = std::min(nearest2, d * d);
         }
     }
     for (int e : features.edges) {
@@ -416,14 +422,8 @@ bool any_within(const Vec3& p, const CoreView3& other, const ActiveFeatures& fea
             reach * reach)
             return true;
     }
-    for (int f : features.faces) {
-        const int* loop = other.face_vertex + other.face_begin[f];
-        const int count = other.face_begin[f + 1] - other.face_begin[f];
-        const auto polygon = geometry::point_convex_polygon(
-            p, count, [&](std::size_t i) -> const Vec3& { return other.vertex[loop[i]]; },
-            other.face_normal[f]);
-        if (polygon.distance < reach) return true;
-    }
+    for (int f : features.faces)
+        if (face_distance(p, other, f) < reach) return true;
     return false;
 }
 } // namespace

@@ -75,6 +75,19 @@ std::vector<FeatureContact> contacts(const OwnedCore& a, const OwnedCore& b) {
     return out;
 }
 
+/// The distance along the unit `dir` from a's centre at which b (turned by qb) just touches a,
+/// bisected between 0 and `farthest` (where they must be apart); b is left there.
+double first_touch(const OwnedCore& a, OwnedCore& b, const Eigen::Quaterniond& qb, const Vec3& dir,
+                   double farthest) {
+    double lo = 0.0, hi = farthest;
+    for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        b.place(qb, mid * dir);
+        (contacts(a, b).empty() ? hi : lo) = mid;
+    }
+    return lo;
+}
+
 /// Σ w_k K δ_k n_k: the normal force of the grain pair for a contact stiffness K.
 Vec3 weighted_normal_force(const std::vector<FeatureContact>& c, double K) {
     std::vector<double> w;
@@ -366,12 +379,7 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
         // b placed along a random direction, about touching a
         const Vec3 dir = random_direction(random);
         const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
-        double lo = 0.0, hi = 4 * size; // bisect for the distance where the cores just touch
-        for (int k = 0; k < 60; ++k) {
-            const double mid = 0.5 * (lo + hi);
-            b.place(qb, mid * dir);
-            (contacts(a, b).empty() ? hi : lo) = mid;
-        }
+        const double lo = first_touch(a, b, qb, dir, 4 * size);
         const Vec3 xb = (lo - r * random.uniform()) * dir; // overlaps up to r
         b.place(qb, xb);
         FeatureCandidates3 c;
@@ -428,12 +436,7 @@ TEST(PolyhedronContact, CandidateDistancesAreTheBuildDistances) {
         a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
         const Vec3 dir = random_direction(random);
         const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
-        double lo = 0.0, hi = 4 * size;
-        for (int k = 0; k < 60; ++k) {
-            const double mid = 0.5 * (lo + hi);
-            b.place(qb, mid * dir);
-            (contacts(a, b).empty() ? hi : lo) = mid;
-        }
+        const double lo = first_touch(a, b, qb, dir, 4 * size);
         b.place(qb, (lo - r * random.uniform()) * dir);
         FeatureCandidates3 c;
         candidate_features(a.view(), b.view(), skin, c);
@@ -480,12 +483,7 @@ TEST(PolyhedronContact, HasCandidateFeaturesIsWhetherAnyAreListed) {
         a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
         const Vec3 dir = random_direction(random);
         const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
-        double lo = 0.0, hi = 4 * size;
-        for (int k = 0; k < 60; ++k) {
-            const double mid = 0.5 * (lo + hi);
-            b.place(qb, mid * dir);
-            (contacts(a, b).empty() ? hi : lo) = mid;
-        }
+        const double lo = first_touch(a, b, qb, dir, 4 * size);
         b.place(qb, (lo - r + (skin + 2 * r) * random.uniform()) * dir);
         FeatureCandidates3 c;
         candidate_features(a.view(), b.view(), skin, c);
