@@ -31,10 +31,6 @@ using namespace thermodem;
 
 namespace {
 
-/// A grain's three translations and its rotation: the mask that holds it (World3::prescribe).
-constexpr std::uint8_t kAllDegreesOfFreedom =
-    dem::translation_bit(0) | dem::translation_bit(1) | dem::translation_bit(2) | dem::kRotationBit;
-
 /// Bytes the heap holds in use now (glibc's mallinfo2: small blocks plus mmapped ones).
 double heap_bytes_in_use() {
     const struct mallinfo2 m = mallinfo2();
@@ -110,7 +106,7 @@ dem::World3 make_prestrained_cylinder(int grains) {
     for (int p = 0; p < 2; ++p)
         w.set_platen_velocity(p, Vec3::Zero());
     for (int g = 0; g < w.grains().size(); ++g)
-        w.prescribe(g, kAllDegreesOfFreedom, Vec3::Zero(), Vec3::Zero());
+        w.prescribe(g, dem::kAllDegreesOfFreedom3, Vec3::Zero(), Vec3::Zero());
     for (int i = 0; i < 2; ++i)
         w.step();
     return w;
@@ -131,8 +127,9 @@ dem::World3 make_mechsys_beam(bool bonded_face_contact = true) {
     dem::World3 w = granite_world(s, 0.3, bonded_face_contact);
     for (int g = 0; g < w.grains().size(); ++g) {
         const double y = w.grains().position[g].y();
-        if (y < cell) w.prescribe(g, kAllDegreesOfFreedom, Vec3::Zero(), Vec3::Zero());
-        if (y > 49 * cell) w.prescribe(g, kAllDegreesOfFreedom, Vec3(0, 0, 0.05), Vec3::Zero());
+        if (y < cell) w.prescribe(g, dem::kAllDegreesOfFreedom3, Vec3::Zero(), Vec3::Zero());
+        if (y > 49 * cell)
+            w.prescribe(g, dem::kAllDegreesOfFreedom3, Vec3(0, 0, 0.05), Vec3::Zero());
     }
     w.set_time_step(w.stable_time_step(0.2));
     for (int i = 0; i < 200; ++i)

@@ -28,6 +28,9 @@ constexpr std::uint8_t translation_bit(int d) {
     return d < 2 ? static_cast<std::uint8_t>(1 << d) : std::uint8_t{8};
 }
 constexpr std::uint8_t kRotationBit = 4;
+/// A 3D grain's three translations and its rotation: the mask that holds it.
+constexpr std::uint8_t kAllDegreesOfFreedom3 =
+    translation_bit(0) | translation_bit(1) | translation_bit(2) | kRotationBit;
 
 template <class S>
 void advance_translation(typename S::Vector& x, typename S::Vector& v,

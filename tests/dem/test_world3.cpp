@@ -63,9 +63,6 @@ void add_squeezing_platens(World3& w, double height) {
     w.add_platen(bottom);
 }
 
-constexpr std::uint8_t kAll =
-    translation_bit(0) | translation_bit(1) | translation_bit(2) | kRotationBit;
-
 // A fixed cube of core side s − 2r, its top face at distance d < r below a fixed platen:
 // 4 vertex–face pairs of equal δ = r − d, weights 1/4, so the reaction is K_n δ, whatever the
 // cube's turn about the platen normal.
@@ -76,7 +73,7 @@ TEST(World3, PlatenPressesAFlatFaceWithKnDelta) {
         const Eigen::Quaterniond q(Eigen::AngleAxisd(turn, Vec3::UnitZ()));
         spec.grains[0].orientation = q * spec.grains[0].orientation;
         World3 w = make_world(spec);
-        w.prescribe(0, kAll, Vec3::Zero(), Vec3::Zero());
+        w.prescribe(0, kAllDegreesOfFreedom3, Vec3::Zero(), Vec3::Zero());
         const double top_face = 0.5 * kSide - kRadius; // of the core
         const double d = 0.4 * kRadius;
         Platen3 p;
@@ -112,7 +109,7 @@ Vec3 bonded_cubes_contact_force(double turn, bool bonded_face_contact, bool brea
     World3 w(spec, {0, 0}, {rock()}, config);
     w.set_time_step(w.stable_time_step(0.1));
     for (int i = 0; i < 2; ++i)
-        w.prescribe(i, kAll, Vec3::Zero(), Vec3::Zero());
+        w.prescribe(i, kAllDegreesOfFreedom3, Vec3::Zero(), Vec3::Zero());
     if (break_bond) w.break_bond(0);
     Grains3& g = w.grains();
     g.position[1].x() -= 0.3 * kRadius;
@@ -155,7 +152,7 @@ TEST(World3, BondBrokenAfterTheBuildListsItsPairForTheFullSearchsPairs) {
     specimen::Specimen3 spec =
         specimen::build_specimen3(specimen::cubic_grid(2, 1, 1, kSide, Vec3::Zero()), kRadius);
     World3 w = make_world(spec, 0.0, rock(0.5, /*threshold=*/1.0));
-    w.prescribe(0, kAll, Vec3::Zero(), Vec3::Zero());
+    w.prescribe(0, kAllDegreesOfFreedom3, Vec3::Zero(), Vec3::Zero());
     w.grains().position[1].x() -= 2e-6;
     const double skin = w.config().verlet_skin;
     const double travel_per_step = 0.011 * skin; // of the farthest core vertex: 0.44 skin in all
@@ -165,7 +162,7 @@ TEST(World3, BondBrokenAfterTheBuildListsItsPairForTheFullSearchsPairs) {
         const CandidateRange& r = w.candidates().range.at(0);
         return (r.query_end - r.query_begin) + (r.edge_end - r.edge_begin);
     };
-    w.prescribe(1, kAll, Vec3::Zero(), Vec3(0, omega, 0));
+    w.prescribe(1, kAllDegreesOfFreedom3, Vec3::Zero(), Vec3(0, omega, 0));
     w.step();
     ASSERT_EQ(w.candidates().size(), 1);
     EXPECT_EQ(range_size(), 0) << "an intact bond's pair is not listed";
@@ -173,7 +170,7 @@ TEST(World3, BondBrokenAfterTheBuildListsItsPairForTheFullSearchsPairs) {
         w.step();
     w.break_bond(0);
     EXPECT_GT(range_size(), 0) << "listed when its bond breaks";
-    w.prescribe(1, kAll, Vec3::Zero(), Vec3(0, -omega, 0));
+    w.prescribe(1, kAllDegreesOfFreedom3, Vec3::Zero(), Vec3(0, -omega, 0));
     std::size_t fewest = 1000, most = 0;
     for (int s = 0; s < 20; ++s) {
         w.step();
@@ -250,8 +247,9 @@ double lattice_modulus(double pull_velocity) {
     const std::vector<Vec3> start = w.grains().position;
     const auto layer = [&](int i) { return static_cast<int>(std::floor(start[i].z() / kSide)); };
     for (int i = 0; i < w.grains().size(); ++i) {
-        if (layer(i) == 0) w.prescribe(i, kAll, Vec3::Zero(), Vec3::Zero());
-        if (layer(i) == layers - 1) w.prescribe(i, kAll, Vec3(0, 0, pull_velocity), Vec3::Zero());
+        if (layer(i) == 0) w.prescribe(i, kAllDegreesOfFreedom3, Vec3::Zero(), Vec3::Zero());
+        if (layer(i) == layers - 1)
+            w.prescribe(i, kAllDegreesOfFreedom3, Vec3(0, 0, pull_velocity), Vec3::Zero());
     }
     const double height0 = (layers - 1) * kSide; // between the end layers' centres
     const double target_strain = 2e-4;
@@ -288,8 +286,8 @@ TEST(World3, TensionBreaksOneLayerOfBondsIntoTensileCracks) {
     World3 w = make_world(spec, 0.7, rock(0.5, 0.01));
     for (int i = 0; i < w.grains().size(); ++i) {
         const int layer = static_cast<int>(std::floor(w.grains().position[i].z() / kSide));
-        if (layer == 0) w.prescribe(i, kAll, Vec3::Zero(), Vec3::Zero());
-        if (layer == 3) w.prescribe(i, kAll, Vec3(0, 0, 0.05), Vec3::Zero());
+        if (layer == 0) w.prescribe(i, kAllDegreesOfFreedom3, Vec3::Zero(), Vec3::Zero());
+        if (layer == 3) w.prescribe(i, kAllDegreesOfFreedom3, Vec3(0, 0, 0.05), Vec3::Zero());
     }
     while (w.cracks().empty() && w.step_count() < 200000)
         w.step();
