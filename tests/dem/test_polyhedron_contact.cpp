@@ -358,6 +358,26 @@ Eigen::Quaterniond random_turn(SplitMix64& random, double angle) {
     return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
 }
 
+/// Two random cores of about `size` with sweep radius r: a turned at random (qa) about the
+/// origin, b turned by qb and placed along the random unit `dir` where it just touches a
+/// (`touch`, first_touch).
+struct RandomPair {
+    OwnedCore a, b;
+    Eigen::Quaterniond qa, qb;
+    Vec3 dir;
+    double touch;
+};
+RandomPair random_touching_pair(SplitMix64& random, double size, double r) {
+    const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
+    RandomPair p{OwnedCore(pa, r, Vec3::Zero()), OwnedCore(pb, r, Vec3::Zero()), {}, {}, {}, 0.0};
+    p.qa = random_turn(random, 3.0 * random.uniform());
+    p.a.place(p.qa, Vec3::Zero());
+    p.dir = random_direction(random);
+    p.qb = random_turn(random, 3.0 * random.uniform());
+    p.touch = first_touch(p.a, p.b, p.qb, p.dir, 4 * size);
+    return p;
+}
+
 } // namespace
 
 // The feature-level Verlet list (candidate_features) against the full search: after moving
@@ -372,14 +392,8 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
     std::size_t skipped = 0, listed_items = 0;
     for (int trial = 0; trial < 600; ++trial) {
         const double step = trial % 2 ? 0.24 : 0.05;
-        const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
-        OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
-        const Eigen::Quaterniond qa = random_turn(random, 3.0 * random.uniform());
-        a.place(qa, Vec3::Zero());
         // b placed along a random direction, about touching a
-        const Vec3 dir = random_direction(random);
-        const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
-        const double lo = first_touch(a, b, qb, dir, 4 * size);
+        auto [a, b, qa, qb, dir, lo] = random_touching_pair(random, size, r);
         const Vec3 xb = (lo - r * random.uniform()) * dir; // overlaps up to r
         b.place(qb, xb);
         FeatureCandidates3 c;
@@ -431,12 +445,7 @@ TEST(PolyhedronContact, CandidateDistancesAreTheBuildDistances) {
     const double size = 1e-3, r = 5e-5, skin = 2.5e-5;
     int checked = 0;
     for (int trial = 0; trial < 100; ++trial) {
-        const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
-        OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
-        a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
-        const Vec3 dir = random_direction(random);
-        const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
-        const double lo = first_touch(a, b, qb, dir, 4 * size);
+        auto [a, b, qa, qb, dir, lo] = random_touching_pair(random, size, r);
         b.place(qb, (lo - r * random.uniform()) * dir);
         FeatureCandidates3 c;
         candidate_features(a.view(), b.view(), skin, c);
@@ -478,12 +487,7 @@ TEST(PolyhedronContact, HasCandidateFeaturesIsWhetherAnyAreListed) {
     const double size = 1e-3, r = 5e-5, skin = 2.5e-5;
     int with = 0, without = 0;
     for (int trial = 0; trial < 200; ++trial) {
-        const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
-        OwnedCore a(pa, r, Vec3::Zero()), b(pb, r, Vec3::Zero());
-        a.place(random_turn(random, 3.0 * random.uniform()), Vec3::Zero());
-        const Vec3 dir = random_direction(random);
-        const Eigen::Quaterniond qb = random_turn(random, 3.0 * random.uniform());
-        const double lo = first_touch(a, b, qb, dir, 4 * size);
+        auto [a, b, qa, qb, dir, lo] = random_touching_pair(random, size, r);
         b.place(qb, (lo - r + (skin + 2 * r) * random.uniform()) * dir);
         FeatureCandidates3 c;
         candidate_features(a.view(), b.view(), skin, c);
