@@ -313,6 +313,21 @@ double face_distance(const Vec3& p, const CoreView3& core, int f) {
         .distance;
 }
 
+/// The squared distance from p to edge e of the core (geometry::point_segment_squared).
+double edge_distance2(const Vec3& p, const CoreView3& core, int e) {
+    Vec3 c;
+    double s;
+    return geometry::point_segment_squared(p, core.vertex[core.edge[e][0]],
+                                           core.vertex[core.edge[e][1]], c, s);
+}
+
+/// The distance between edge ea of a and edge eb of b (geometry::segment_segment).
+double edge_pair_distance(const CoreView3& a, int ea, const CoreView3& b, int eb) {
+    return geometry::segment_segment(a.vertex[a.edge[ea][0]], a.vertex[a.edge[ea][1]],
+                                     b.vertex[b.edge[eb][0]], b.vertex[b.edge[eb][1]])
+        .distance;
+}
+
 /// One query of candidate_features: the features of `other` (among the culled ones) within
 /// `reach` of p, and in `distance` the nearest one's distance: p's distance to the other core
 /// (its closest point lies on a culled feature when it is within reach). Returns false when
@@ -332,11 +347,7 @@ bool vertex_query(const Vec3& p, const CoreView3& other, const ActiveFeatures& f
         }
     }
     for (int e : features.edges) {
-        Vec3 c;
-        double s;
-        const auto& [e0, e1] = other.edge[e];
-        const double d2 =
-            geometry::point_segment_squared(p, other.vertex[e0], other.vertex[e1], c, s);
+        const double d2 = edge_distance2(p, other, e);
         if (d2 < reach * reach) {
             ids.push_back(e);
             ++query.edges;
@@ -397,12 +408,10 @@ void candidate_features(const CoreView3& a, const CoreView3& b, double skin,
         }
     for (int ea : fa.edges)
         for (int eb : fb.edges) {
-            const auto r =
-                geometry::segment_segment(a.vertex[a.edge[ea][0]], a.vertex[a.edge[ea][1]],
-                                          b.vertex[b.edge[eb][0]], b.vertex[b.edge[eb][1]]);
-            if (r.distance < reach) {
+            const double d = edge_pair_distance(a, ea, b, eb);
+            if (d < reach) {
                 out.edge_pairs.push_back({ea, eb});
-                out.edge_pair_distance.push_back(r.distance);
+                out.edge_pair_distance.push_back(d);
             }
         }
 }
@@ -414,14 +423,8 @@ bool any_within(const Vec3& p, const CoreView3& other, const ActiveFeatures& fea
                 double reach) {
     for (int u : features.vertices)
         if ((p - other.vertex[u]).squaredNorm() < reach * reach) return true;
-    for (int e : features.edges) {
-        Vec3 c;
-        double s;
-        const auto& [e0, e1] = other.edge[e];
-        if (geometry::point_segment_squared(p, other.vertex[e0], other.vertex[e1], c, s) <
-            reach * reach)
-            return true;
-    }
+    for (int e : features.edges)
+        if (edge_distance2(p, other, e) < reach * reach) return true;
     for (int f : features.faces)
         if (face_distance(p, other, f) < reach) return true;
     return false;
@@ -439,10 +442,7 @@ bool has_candidate_features(const CoreView3& a, const CoreView3& b, double skin)
         if (any_within(b.vertex[v], a, fa, reach)) return true;
     for (int ea : fa.edges)
         for (int eb : fb.edges)
-            if (geometry::segment_segment(a.vertex[a.edge[ea][0]], a.vertex[a.edge[ea][1]],
-                                          b.vertex[b.edge[eb][0]], b.vertex[b.edge[eb][1]])
-                    .distance < reach)
-                return true;
+            if (edge_pair_distance(a, ea, b, eb) < reach) return true;
     return false;
 }
 
