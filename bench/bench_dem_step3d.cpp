@@ -174,9 +174,10 @@ void report(benchmark::State& state, const dem::World3& w) {
     state.counters["queries_searched"] = queries_searched;
     state.counters["edge_pairs_searched"] = edge_pairs_searched;
     state.counters["rebuilds"] = w.broad_phase_rebuilds();
-    state.counters["feature_pairs"] = w.contacts().size();
+    const dem::FeatureContacts3 contacts = w.contacts();
+    state.counters["feature_pairs"] = contacts.size();
     state.counters["bonded_face_pairs"] = static_cast<double>(
-        std::count_if(w.contacts().key.begin(), w.contacts().key.end(),
+        std::count_if(contacts.key.begin(), contacts.key.end(),
                       [](const auto& k) { return k.kind == dem::FeaturePair::bonded_face; }));
     state.counters["platen_pairs"] = w.platen_contacts().size();
     state.counters["bonds_intact"] = w.bonds_intact();

@@ -92,33 +92,54 @@ class SpringCursor {
     bool started_ = false;
 };
 
-/// The law's force of each feature pair of one grain (or grain pair) weighted by w_k, summed
-/// into the wrenches on a (about x_a) and, when `on_b`, on b; appended to `out` under its key.
-/// The features come sorted by key; their springs come from `springs`.
-template <class Law, class RelativeVelocity>
-void weighted_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const Vec3& x_a,
-                             const Vec3* x_b, const typename Law::Params& p, double m_eff,
-                             double dt, RelativeVelocity relative_velocity, SpringCursor& springs,
+/// The law's force of each feature pair of one grain (or grain pair) weighted by w_k =
+/// δ_k/Σδ, summed into the wrenches on a (about x_a) and, when `on_b`, on b. Feature k's
+/// spring is `spring_of(k)`, the law updates it, and `record(k, spring, force)` keeps it.
+template <class Law, class RelativeVelocity, class SpringOf, class Record>
+void weighted_feature_forces(const std::vector<FeatureContact>& features,
+                             std::vector<double>& weights, const Vec3& x_a, const Vec3* x_b,
+                             const typename Law::Params& p, double m_eff, double dt,
+                             RelativeVelocity relative_velocity, SpringOf spring_of, Record record,
                              Wrench3& on_a, Wrench3* on_b) {
-    feature_weights(s.features, s.weights);
-    for (std::size_t k = 0; k < s.features.size(); ++k) {
-        const FeatureContact& fc = s.features[k];
-        const FeatureContacts3::Key key{grain_a, grain_b, fc.kind, fc.feature_a, fc.feature_b};
-        Vec3 spring = springs.find(key);
+    feature_weights(features, weights);
+    for (std::size_t k = 0; k < features.size(); ++k) {
+        const FeatureContact& fc = features[k];
+        Vec3 spring = spring_of(k);
         const ContactKinematics<3> kin{fc.normal, fc.overlap, relative_velocity(fc.point), m_eff,
                                        dt};
-        const Vec3 f = s.weights[k] * Law::evaluate(kin, p, spring).force;
+        const Vec3 f = weights[k] * Law::evaluate(kin, p, spring).force;
         on_a.force += f;
         on_a.torque += (fc.point - x_a).cross(f);
         if (on_b) {
             on_b->force -= f;
             on_b->torque += (fc.point - *x_b).cross(-f);
         }
-        s.out.key.push_back(key);
-        s.out.spring.push_back(spring);
-        s.out.point.push_back(fc.point);
-        s.out.force.push_back(f);
+        record(k, spring, f);
     }
+}
+
+/// weighted_feature_forces for the feature pairs of one grain (or grain pair) in a list: the
+/// features come sorted by key, their springs from `springs`; each is appended to `s.out`
+/// under its key.
+template <class Law, class RelativeVelocity>
+void listed_feature_forces(FeatureScratch3& s, int grain_a, int grain_b, const Vec3& x_a,
+                           const Vec3* x_b, const typename Law::Params& p, double m_eff, double dt,
+                           RelativeVelocity relative_velocity, SpringCursor& springs, Wrench3& on_a,
+                           Wrench3* on_b) {
+    const auto key = [&](std::size_t k) {
+        const FeatureContact& fc = s.features[k];
+        return FeatureContacts3::Key{grain_a, grain_b, fc.kind, fc.feature_a, fc.feature_b};
+    };
+    weighted_feature_forces<Law>(
+        s.features, s.weights, x_a, x_b, p, m_eff, dt, relative_velocity,
+        [&](std::size_t k) { return springs.find(key(k)); },
+        [&](std::size_t k, const Vec3& spring, const Vec3& f) {
+            s.out.key.push_back(key(k));
+            s.out.spring.push_back(spring);
+            s.out.point.push_back(s.features[k].point);
+            s.out.force.push_back(f);
+        },
+        on_a, on_b);
 }
 } // namespace detail
 
@@ -164,11 +185,17 @@ inline void bonded_face_features(const Grains3& g, const Bonds3& bonds, int k, i
     }
 }
 
-/// Contacts of the candidate grain pairs. A pair with an intact bond (ContactCandidates3::bond)
-/// touches across its bonded face only, at the bond's quadrature points (bonded_face_features);
-/// any other pair whose bounding spheres overlap is searched for touching feature pairs
-/// (dem/polyhedron_contact.hpp). Each pair's force from the law with its own spring, weighted
-/// by w_k = δ_k/Σδ, makes the pair's wrenches.
+/// The law's Params of a grain pair and its reduced mass m_a m_b/(m_a + m_b) where the law
+/// reads it (0 otherwise).
+template <class Law>
+double effective_mass(const Grains3& g, int a, int b, const typename Law::Params& p) {
+    return Law::uses_effective_mass(p) ? g.mass[a] * g.mass[b] / (g.mass[a] + g.mass[b]) : 0.0;
+}
+
+/// Contacts of the candidate grain pairs without an intact bond (ContactCandidates3::bond;
+/// those are bonded_face_contact_kernel's): each pair whose bounding spheres overlap is
+/// searched for touching feature pairs (dem/polyhedron_contact.hpp), and their forces from
+/// the law with their own springs, weighted by w_k = δ_k/Σδ, make the pair's wrenches.
 template <class Law>
 void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandidates3& candidates,
                             const FeatureContacts3& previous, FeatureContacts3& current,
@@ -178,38 +205,81 @@ void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandid
         candidates.size(), scratch, current, [&](int begin, int end, FeatureScratch3& s) {
             detail::SpringCursor springs(previous);
             for (int c = begin; c < end; ++c) {
+                const int bond = candidates.bond[c];
+                if (bond >= 0 && !bonds.broken[bond]) continue;
                 const int a = candidates.grain_a[c], b = candidates.grain_b[c];
                 Wrench3 on_a, on_b;
                 const double reach = g.bound_radius[a] + g.bound_radius[b];
-                const int bond = candidates.bond[c];
-                const bool bonded = bond >= 0 && !bonds.broken[bond];
-                if (bonded || (g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
+                if ((g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
                     s.features.clear();
-                    if (bonded)
-                        bonded_face_features(g, bonds, bond, a, b, s.features);
-                    else
-                        touching_features(g.core(a), g.core(b), candidates.features,
-                                          candidates.range[c], g.travel[a] + g.travel[b],
-                                          s.features);
+                    touching_features(g.core(a), g.core(b), candidates.features,
+                                      candidates.range[c], g.travel[a] + g.travel[b], s.features);
                     if (!s.features.empty()) {
-                        if (!bonded) // bonded-face pairs come in key order
-                            std::sort(s.features.begin(), s.features.end(), detail::feature_order);
+                        std::sort(s.features.begin(), s.features.end(), detail::feature_order);
                         const typename Law::Params& p = params[candidates.pair_params[c]];
-                        const double m_eff = Law::uses_effective_mass(p)
-                                                 ? g.mass[a] * g.mass[b] / (g.mass[a] + g.mass[b])
-                                                 : 0.0;
                         const auto relative = [&](const Vec3& x) {
                             return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
                         };
-                        detail::weighted_feature_forces<Law>(s, a, b, g.position[a], &g.position[b],
-                                                             p, m_eff, dt, relative, springs, on_a,
-                                                             &on_b);
+                        detail::listed_feature_forces<Law>(s, a, b, g.position[a], &g.position[b],
+                                                           p, effective_mass<Law>(g, a, b, p), dt,
+                                                           relative, springs, on_a, &on_b);
                     }
                 }
                 candidates.wrench[2 * c] = on_a;
                 candidates.wrench[2 * c + 1] = on_b;
             }
         });
+}
+
+/// The contacts of the candidate pairs whose bond is intact, one bond at a time: the pair
+/// touches across its bonded face only, at the bond's quadrature points
+/// (bonded_face_features), each with its spring kept in Bonds3::contact (a point that did not
+/// touch in the last step starts from zero, as a feature pair new to the list does); the
+/// forces from the law, weighted by w_k = δ_k/Σδ, make the candidate's wrenches. A bond
+/// without a candidate (BondedFaceContacts3::candidate −1) has no contact.
+template <class Law>
+void bonded_face_contact_kernel(const Grains3& g, Bonds3& bonds, ContactCandidates3& candidates,
+                                const std::vector<typename Law::Params>& params, double dt) {
+    BondedFaceContacts3& bc = bonds.contact;
+    const int n = bonds.size();
+#pragma omp parallel
+    {
+        std::vector<FeatureContact> features;
+        std::vector<double> weights;
+#pragma omp for schedule(static)
+        for (int k = 0; k < n; ++k) {
+            const std::uint8_t touched = bc.touching[k];
+            bc.touching[k] = 0;
+            const int c = bc.candidate[k];
+            if (c < 0 || bonds.broken[k]) continue;
+            const int a = candidates.grain_a[c], b = candidates.grain_b[c];
+            Wrench3 on_a, on_b;
+            features.clear();
+            bonded_face_features(g, bonds, k, a, b, features);
+            if (!features.empty()) {
+                const typename Law::Params& p = params[candidates.pair_params[c]];
+                const auto relative = [&](const Vec3& x) {
+                    return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
+                };
+                const auto spring_of = [&](std::size_t f) {
+                    const int q = features[f].feature_a;
+                    return (touched >> q) & 1 ? bc.spring[k][q] : Vec3(Vec3::Zero());
+                };
+                const auto record = [&](std::size_t f, const Vec3& spring, const Vec3& force) {
+                    const int q = features[f].feature_a;
+                    bc.touching[k] |= static_cast<std::uint8_t>(1 << q);
+                    bc.spring[k][q] = spring;
+                    bc.point[k][q] = features[f].point;
+                    bc.force[k][q] = force;
+                };
+                detail::weighted_feature_forces<Law>(
+                    features, weights, g.position[a], &g.position[b], p,
+                    effective_mass<Law>(g, a, b, p), dt, relative, spring_of, record, on_a, &on_b);
+            }
+            candidates.wrench[2 * c] = on_a;
+            candidates.wrench[2 * c + 1] = on_b;
+        }
+    }
 }
 
 /// Platen contacts: every core vertex closer to a platen than the grain's sweep radius r is a
@@ -246,8 +316,8 @@ void platen_kernel3(const Grains3& g, std::vector<Platen3>& platens,
                 const auto relative = [&](const Vec3& x) {
                     return Vec3(g.point_velocity(i, x) - platen.velocity);
                 };
-                detail::weighted_feature_forces<Law>(s, i, p, g.position[i], nullptr, params,
-                                                     g.mass[i], dt, relative, springs, on, nullptr);
+                detail::listed_feature_forces<Law>(s, i, p, g.position[i], nullptr, params,
+                                                   g.mass[i], dt, relative, springs, on, nullptr);
             }
             platen_wrench[i] = on;
         }

@@ -55,6 +55,35 @@ struct Grains3 : RigidBodies<Space3> {
     }
 };
 
+/// n groups of four zero vectors (the per-bond arrays' start).
+inline std::vector<std::array<Vec3, 4>> zero_quads(std::size_t n) {
+    std::array<Vec3, 4> zero;
+    zero.fill(Vec3::Zero());
+    return std::vector<std::array<Vec3, 4>>(n, zero);
+}
+
+/// The contact of the grain pair of each intact bond across its bonded face, sampled at the
+/// bond's four quadrature points (kernels3.hpp, bonded_face_contact_kernel): one entry per
+/// bond, updated in place each step (the contact history of those points without a list).
+struct BondedFaceContacts3 {
+    /// The candidate pair (ContactCandidates3) of the bond's grains whose contact this is, or
+    /// −1: set after every rebuild of the broad phase (all −1 when
+    /// World3Config::bonded_face_contact is off, or when the pair is no candidate).
+    std::vector<int> candidate;
+    /// Bit q set: quadrature point q touched in the last step (a feature pair of kind
+    /// FeaturePair::bonded_face, features q and q).
+    std::vector<std::uint8_t> touching;
+    std::vector<std::array<Vec3, 4>> spring; ///< tangential spring ξ (m) where touching
+    std::vector<std::array<Vec3, 4>> point;  ///< contact point (m) where touching
+    std::vector<std::array<Vec3, 4>> force;  ///< weighted force on the candidate's grain_a (N)
+
+    void resize(std::size_t bonds) {
+        candidate.assign(bonds, -1);
+        touching.assign(bonds, 0);
+        spring = point = force = zero_quads(bonds);
+    }
+};
+
 struct Bonds3 {
     std::vector<int> grain_a, grain_b;
     std::vector<std::array<Vec3, 4>> anchor_a; ///< quadrature points on a's core, a's body frame
@@ -81,6 +110,8 @@ struct Bonds3 {
     std::vector<std::uint8_t> tensile; ///< of a bond that broke this step: opening made at
                                        ///< least half the criterion at its failing point
     std::vector<Wrench3> wrench;       ///< [2b] on a, [2b+1] on b
+    /// The contact across each bonded face (its wrenches go to its candidate's slots).
+    BondedFaceContacts3 contact;
 
     int size() const { return static_cast<int>(grain_a.size()); }
 };
@@ -93,8 +124,9 @@ struct ContactCandidates3 {
     std::vector<int> pair_params;      ///< material pair a·n + b
     std::vector<CandidateRange> range; ///< its part of `features`
     /// The bond between its grains (broken or not), or −1: a pair whose bond is intact touches
-    /// at the bond's quadrature points (kernels3.hpp). Set by World3 after every rebuild (all
-    /// −1 when World3Config::bonded_face_contact is off).
+    /// at the bond's quadrature points (kernels3.hpp, bonded_face_contact_kernel, which writes
+    /// its wrenches). Set by World3 after every rebuild (all −1 when
+    /// World3Config::bonded_face_contact is off).
     std::vector<int> bond;
     FeatureCandidates3 features;
     std::vector<Wrench3> wrench; ///< [2c] on grain_a, [2c+1] on grain_b
@@ -105,8 +137,10 @@ struct ContactCandidates3 {
 /// The touching feature pairs of one step, each with its tangential spring: the contact
 /// history, found again next step by its key. The list is sorted by key (grain pairs in
 /// candidate order, their features sorted within), so the kernels find the springs by a
-/// forward walk (kernels3.hpp, SpringCursor). Platen
-/// contacts use the same list type with grain_b the platen and feature_a the vertex.
+/// forward walk (kernels3.hpp, SpringCursor). The searched pairs' list holds no pair with an
+/// intact bond (those touch at its points: BondedFaceContacts3); World3::contacts() merges the
+/// two in key order. Platen contacts use the same list type with grain_b the platen and
+/// feature_a the vertex.
 struct FeatureContacts3 {
     struct Key {
         int grain_a, grain_b;

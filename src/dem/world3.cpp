@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -122,11 +123,11 @@ void World3::add_bonds(const specimen::Specimen3& spec) {
     const std::size_t nb = b.grain_a.size();
     b.broken.assign(nb, 0);
     b.world.assign(nb, {});
-    b.point.assign(nb, {});
-    b.force.assign(nb, {});
+    b.point = b.force = zero_quads(nb);
     b.criterion.assign(nb, 0.0);
     b.tensile.assign(nb, 0);
     b.wrench.assign(2 * nb, Wrench3{});
+    b.contact.resize(nb);
     just_broken_.assign(nb, 0);
     bonds_intact_ = static_cast<int>(nb);
     build_bond_gather_list();
@@ -195,9 +196,11 @@ void World3::step() {
     update_geometry();
     rebuild_candidates_if_needed();
     bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_); // before the contacts
-    std::swap(contacts_, previous_contacts_);
-    contact_law_->contacts3(grains_, bonds_, candidates_, previous_contacts_, contacts_,
-                            contact_pairs_, config_.time_step, contact_scratch_);
+    contact_law_->bonded_faces3(grains_, bonds_, candidates_, contact_pairs_, config_.time_step);
+    std::swap(searched_contacts_, previous_searched_contacts_);
+    contact_law_->contacts3(grains_, bonds_, candidates_, previous_searched_contacts_,
+                            searched_contacts_, contact_pairs_, config_.time_step,
+                            contact_scratch_);
     std::swap(platen_contacts_, previous_platen_contacts_);
     contact_law_->platens3(grains_, platens_, previous_platen_contacts_, platen_contacts_,
                            platen_wrench_, config_.time_step, platen_scratch_);
@@ -255,9 +258,44 @@ int World3::bond_between(int a, int b) const {
 
 void World3::attach_bonds_to_candidates() {
     candidates_.bond.assign(candidates_.size(), -1);
+    std::vector<int>& candidate_of_bond = bonds_.contact.candidate;
+    std::fill(candidate_of_bond.begin(), candidate_of_bond.end(), -1);
     if (!config_.bonded_face_contact) return;
-    for (int c = 0; c < candidates_.size(); ++c)
-        candidates_.bond[c] = bond_between(candidates_.grain_a[c], candidates_.grain_b[c]);
+    for (int c = 0; c < candidates_.size(); ++c) {
+        const int k = bond_between(candidates_.grain_a[c], candidates_.grain_b[c]);
+        candidates_.bond[c] = k;
+        if (k >= 0) candidate_of_bond[k] = c;
+    }
+}
+
+// The searched list is in candidate order (its keys sorted, the candidates sorted by grain
+// pair), and a candidate's contact is either searched or at its bond's points.
+FeatureContacts3 World3::contacts() const {
+    const FeatureContacts3& searched = searched_contacts_;
+    const BondedFaceContacts3& bonded = bonds_.contact;
+    FeatureContacts3 all;
+    const auto append = [&](const FeatureContacts3::Key& key, const Vec3& spring, const Vec3& point,
+                            const Vec3& force) {
+        all.key.push_back(key);
+        all.spring.push_back(spring);
+        all.point.push_back(point);
+        all.force.push_back(force);
+    };
+    int s = 0;
+    for (int c = 0; c < candidates_.size(); ++c) {
+        const int a = candidates_.grain_a[c], b = candidates_.grain_b[c];
+        for (; s < searched.size() && searched.key[s].grain_a == a && searched.key[s].grain_b == b;
+             ++s)
+            append(searched.key[s], searched.spring[s], searched.point[s], searched.force[s]);
+        const int k = candidates_.bond[c];
+        if (k < 0 || bonded.candidate[k] != c) continue;
+        for (int q = 0; q < 4; ++q)
+            if ((bonded.touching[k] >> q) & 1)
+                append({a, b, FeaturePair::bonded_face, q, q}, bonded.spring[k][q],
+                       bonded.point[k][q], bonded.force[k][q]);
+    }
+    assert(s == searched.size() && "the searched contacts are in candidate order");
+    return all;
 }
 
 // The list of a pair built now, at t1, after the broad phase's build at t0. A grain's travel
@@ -359,14 +397,15 @@ void World3::record_breakage() {
 // orientation, angular velocity), their sweep and bounding radii, the prescribed degrees of
 // freedom, the world vertices and travels (the next step's travel is measured from them, and
 // the travels decide the next rebuild), the broad phase (skin, rebuild count, built) with its
-// candidate pairs and their feature lists, the contacts and platen contacts with their springs
-// (found again by key), the bonds' broken flags, the platens (point, velocity), the cracks, the
-// counters, the clock and the time step. Saved too, so that a restored world reads as the saved
-// one did before its next step: the last step's results (grain forces and torques, rotations,
-// bond points/forces/criteria/modes/wrenches, candidate wrenches, contact points and forces, platen
-// reactions). Not saved: what the next step rebuilds before reading it (world face normals,
-// recomputed from the rotations; the gather lists, from the candidates and bonds; the contact
-// lists of the step before, the platen wrenches, just-broken flags, the bonds' world-frame
+// candidate pairs and their feature lists, the searched contacts and platen contacts with their
+// springs (found again by key), the contacts at the bonds' points with theirs (Bonds3::contact:
+// which points touched, their springs), the bonds' broken flags, the platens (point, velocity), the
+// cracks, the counters, the clock and the time step. Saved too, so that a restored world reads as
+// the saved one did before its next step: the last step's results (grain forces and torques,
+// rotations, bond points/forces/criteria/modes/wrenches, candidate wrenches, contact points and
+// forces, platen reactions). Not saved: what the next step rebuilds before reading it (world face
+// normals, recomputed from the rotations; the gather lists, from the candidates and bonds; the
+// contact lists of the step before, the platen wrenches, just-broken flags, the bonds' world-frame
 // state (Bonds3::world) and scratch lists, which the next step overwrites unread) and the set-up
 // (specimen, materials, config, platens' geometry and laws), which the restoring world must share.
 // ---------------------------------------------------------------------------------------------
@@ -505,6 +544,25 @@ FeatureContacts3 read_contacts(StateReader& in, const std::string& prefix, int g
     return c;
 }
 
+/// The saved searched contacts are what a step makes: sorted by key, each of a candidate
+/// pair, none at a bond's points (those are Bonds3::contact's).
+void check_searched_contacts(const FeatureContacts3& contacts, const ContactCandidates3& c) {
+    int at = 0; // the candidate of the key, found by a forward walk (both are sorted)
+    for (int k = 0; k < contacts.size(); ++k) {
+        const FeatureContacts3::Key& key = contacts.key[k];
+        if (k > 0 && !(contacts.key[k - 1] < key))
+            inconsistent(fmt::format("its contacts are not sorted by key (contact {})", k));
+        if (key.kind == FeaturePair::bonded_face)
+            inconsistent(fmt::format("contact {} is at a bond's point in the searched list", k));
+        while (at < c.size() &&
+               std::pair(c.grain_a[at], c.grain_b[at]) < std::pair(key.grain_a, key.grain_b))
+            ++at;
+        if (at == c.size() || c.grain_a[at] != key.grain_a || c.grain_b[at] != key.grain_b)
+            inconsistent(fmt::format("contact {} is of grains {} and {}, not a candidate pair", k,
+                                     key.grain_a, key.grain_b));
+    }
+}
+
 } // namespace
 
 void World3::save(StateSink& sink) const {
@@ -560,7 +618,11 @@ void World3::save(StateSink& sink) const {
     sink.put("candidates3/edge_pair_distance", c.features.edge_pair_distance);
     sink.put("candidates3/wrench", pack(c.wrench));
 
-    save_contacts(sink, "contacts3", contacts_);
+    save_contacts(sink, "contacts3", searched_contacts_);
+    sink.put("bonded_contacts3/touching", widen(bonds_.contact.touching));
+    sink.put("bonded_contacts3/spring", pack(bonds_.contact.spring));
+    sink.put("bonded_contacts3/point", pack(bonds_.contact.point));
+    sink.put("bonded_contacts3/force", pack(bonds_.contact.force));
     save_contacts(sink, "platen_contacts3", platen_contacts_);
     std::vector<Vec3> platen_point, platen_velocity, platen_reaction;
     for (const Platen3& p : platens_) {
@@ -656,6 +718,16 @@ void World3::restore(StateSource& source) {
     b.point = unpack_quads(in.reals("bonds3/point", 12 * nb));
     b.force = unpack_quads(in.reals("bonds3/force", 12 * nb));
     b.wrench = unpack_wrenches(in.reals("bonds3/wrench", 12 * nb));
+    const std::vector<std::int64_t> touching = in.integers("bonded_contacts3/touching", nb);
+    for (long k = 0; k < nb; ++k)
+        if (touching[k] < 0 || touching[k] > 0xF)
+            inconsistent(fmt::format("bond {} has touching points {}: a bond has four (bits 0 "
+                                     "to 3, 0 to 15)",
+                                     k, touching[k]));
+    b.contact.touching = narrow<std::uint8_t>(touching);
+    b.contact.spring = unpack_quads(in.reals("bonded_contacts3/spring", 12 * nb));
+    b.contact.point = unpack_quads(in.reals("bonded_contacts3/point", 12 * nb));
+    b.contact.force = unpack_quads(in.reals("bonded_contacts3/force", 12 * nb));
 
     ContactCandidates3 c;
     const std::vector<std::int64_t> pairs = in.integers("candidates3/pairs", -1, 7);
@@ -690,12 +762,16 @@ void World3::restore(StateSource& source) {
                            static_cast<int>(e[6])});
     }
     c.wrench = unpack_wrenches(in.reals("candidates3/wrench", 12L * c.size()));
+    for (int k = 1; k < c.size(); ++k)
+        if (std::pair(c.grain_a[k - 1], c.grain_b[k - 1]) >= std::pair(c.grain_a[k], c.grain_b[k]))
+            inconsistent(fmt::format("its candidate pairs are not sorted (pair {})", k));
 
     const int np = static_cast<int>(platens_.size());
     FeatureContacts3 contacts =
         read_contacts(in, "contacts3", static_cast<int>(n), static_cast<int>(n));
     FeatureContacts3 platen_contacts =
         read_contacts(in, "platen_contacts3", static_cast<int>(n), np);
+    check_searched_contacts(contacts, c);
     const std::vector<Vec3> platen_point = in.eigen<Vec3>("platens3/point", np);
     const std::vector<Vec3> platen_velocity = in.eigen<Vec3>("platens3/velocity", np);
     const std::vector<Vec3> platen_reaction = in.eigen<Vec3>("platens3/reaction", np);
@@ -741,9 +817,9 @@ void World3::restore(StateSource& source) {
     grains_ = std::move(g);
     bonds_ = std::move(b);
     candidates_ = std::move(c);
-    contacts_ = std::move(contacts);
+    searched_contacts_ = std::move(contacts);
     platen_contacts_ = std::move(platen_contacts);
-    previous_contacts_.clear();
+    previous_searched_contacts_.clear();
     previous_platen_contacts_.clear();
     for (int p = 0; p < np; ++p) {
         platens_[p].point = platen_point[p];

@@ -75,7 +75,11 @@ class World3 {
     Grains3& grains() { return grains_; }
     const Bonds3& bonds() const { return bonds_; }
     const ContactCandidates3& candidates() const { return candidates_; }
-    const FeatureContacts3& contacts() const { return contacts_; }
+    /// The touching feature pairs of the last step, sorted by key: the searched pairs' and
+    /// those at the points of intact bonds (Bonds3::contact), merged (a list made on each call).
+    FeatureContacts3 contacts() const;
+    /// The searched pairs' part of contacts(): the pairs without an intact bond.
+    const FeatureContacts3& searched_contacts() const { return searched_contacts_; }
     const FeatureContacts3& platen_contacts() const { return platen_contacts_; }
     const std::vector<Platen3>& platens() const { return platens_; }
     const std::vector<Crack3>& cracks() const { return cracks_; }
@@ -113,7 +117,8 @@ class World3 {
     void rebuild_candidates_if_needed();
     /// The bond of grains a < b that the contacts read (the first in bond_of_pair_), or −1.
     int bond_between(int a, int b) const;
-    /// ContactCandidates3::bond of every candidate, from bond_of_pair_.
+    /// ContactCandidates3::bond of every candidate, from bond_of_pair_, and the candidate of
+    /// every bond that is its pair's (BondedFaceContacts3::candidate).
     void attach_bonds_to_candidates();
     /// Lists the candidate features of the grain pair of bond k, just broken, if they are
     /// candidates whose features the broad phase left unlisted (see the definition).
@@ -133,7 +138,7 @@ class World3 {
     Grains3 grains_;
     Bonds3 bonds_;
     ContactCandidates3 candidates_;
-    FeatureContacts3 contacts_, previous_contacts_;
+    FeatureContacts3 searched_contacts_, previous_searched_contacts_;
     FeatureContacts3 platen_contacts_, previous_platen_contacts_;
     std::vector<Wrench3> platen_wrench_; ///< per grain
     std::vector<Platen3> platens_;

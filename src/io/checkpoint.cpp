@@ -11,14 +11,15 @@ namespace thermodem::io {
 
 namespace {
 
-constexpr std::int64_t kFormatVersion = 8; // 2: cracks carry the borehole temperature;
+constexpr std::int64_t kFormatVersion = 9; // 2: cracks carry the borehole temperature;
                                            // 3: bonds in grain order (specimen builder);
                                            // 4: world vertices, travels, contact skip bounds;
                                            // 5: grain scales (homothetic expansion);
                                            // 6: grain materials, reference temperature;
                                            // 7: the run loop's state by name;
                                            // 8: 3D grains in the Z-order of build_specimen3,
-                                           //    bonded grains' contacts at the bonds' points
+                                           //    bonded grains' contacts at the bonds' points;
+                                           // 9: those contacts kept per bond (bonded_contacts3)
 
 /// HDF5 error printing off for the lifetime of the object (errors become exceptions).
 struct QuietHdf5 {

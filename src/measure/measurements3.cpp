@@ -5,12 +5,11 @@
 
 namespace thermodem::measure {
 
-Mat3 love_weber_sum(const dem::World3& world) {
+Mat3 love_weber_sum(const dem::World3& world, const dem::FeatureContacts3& c) {
     const dem::Grains3& g = world.grains();
     Mat3 sum = Mat3::Zero();
     // A pair's force f on grain a at x_c and −f on b: (x_c − x_a) ⊗ f − (x_c − x_b) ⊗ f =
     // (x_b − x_a) ⊗ f, the branch vector's product.
-    const dem::FeatureContacts3& c = world.contacts();
     for (int k = 0; k < c.size(); ++k) {
         const Vec3 branch = g.position[c.key[k].grain_b] - g.position[c.key[k].grain_a];
         sum += branch * c.force[k].transpose();
@@ -34,14 +33,14 @@ namespace {
 
 /// Mean |net force| of the grains over the mean |force| of touching feature pairs, intact
 /// bonds (the sum of their four points) and platen contacts; 0 without interactions.
-double unbalanced_force_ratio(const dem::World3& world) {
+double unbalanced_force_ratio(const dem::World3& world, const dem::FeatureContacts3& contacts) {
     const dem::Grains3& g = world.grains();
     double net = 0.0;
     for (int i = 0; i < g.size(); ++i)
         net += g.force[i].norm();
     double interaction = 0.0;
     long count = 0;
-    for (const Vec3& f : world.contacts().force)
+    for (const Vec3& f : contacts.force)
         interaction += f.norm(), ++count;
     for (const Vec3& f : world.platen_contacts().force)
         interaction += f.norm(), ++count;
@@ -71,12 +70,13 @@ Snapshot3 snapshot(const dem::World3& world, double specimen_volume) {
     s.step = world.step_count();
     s.time = world.time();
     s.kinetic_energy = world.kinetic_energy();
-    s.unbalanced_force_ratio = unbalanced_force_ratio(world);
-    s.contacts_touching = touching_grain_pairs(world.contacts());
+    const dem::FeatureContacts3 contacts = world.contacts();
+    s.unbalanced_force_ratio = unbalanced_force_ratio(world, contacts);
+    s.contacts_touching = touching_grain_pairs(contacts);
     s.bonds_intact = world.bonds_intact();
     for (const dem::Crack3& c : world.cracks())
         (c.mode == dem::CrackMode::tensile ? s.cracks_tensile : s.cracks_shear) += 1;
-    const Mat3 sum = love_weber_sum(world);
+    const Mat3 sum = love_weber_sum(world, contacts);
     s.mean_stress = specimen_volume > 0.0 ? Mat3(sum / specimen_volume) : Mat3::Zero();
     for (const dem::Platen3& p : world.platens()) {
         const double fn = -p.reaction.dot(p.normal);

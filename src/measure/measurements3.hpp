@@ -40,6 +40,7 @@ Snapshot3 snapshot(const dem::World3& world, double specimen_volume);
 
 /// Σ over grains of Σ_c (x_c − x_g) ⊗ f_c (N m): the specimen's Love–Weber sum, its stress times
 /// its volume. Each interaction counts on both grains (on a platen contact, on the grain only).
-Mat3 love_weber_sum(const dem::World3& world);
+/// `contacts`: the world's (dem::World3::contacts(), a list made on each call).
+Mat3 love_weber_sum(const dem::World3& world, const dem::FeatureContacts3& contacts);
 
 } // namespace thermodem::measure

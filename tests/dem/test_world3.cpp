@@ -413,6 +413,15 @@ void expect_same_state(const World3& a, const World3& b, const std::string& when
     EXPECT_TRUE(same_bits(ba.point, bb.point)) << "bond points";
     EXPECT_TRUE(same_bits(ba.force, bb.force)) << "bond forces";
     EXPECT_TRUE(same_bits(ba.wrench, bb.wrench)) << "bond wrenches";
+    EXPECT_EQ(ba.contact.candidate, bb.contact.candidate) << "the bonds' candidates";
+    EXPECT_TRUE(same_bits(ba.contact.touching, bb.contact.touching)) << "bonds' touching points";
+    for (int k = 0; k < ba.size(); ++k) // a point's spring is history only where it touched
+        for (int q = 0; q < 4; ++q)
+            if ((ba.contact.touching[k] >> q) & 1)
+                EXPECT_EQ(std::memcmp(ba.contact.spring[k][q].data(),
+                                      bb.contact.spring[k][q].data(), sizeof(Vec3)),
+                          0)
+                    << "bond " << k << " point " << q << "'s spring";
     const ContactCandidates3 &ca = a.candidates(), &cb = b.candidates();
     EXPECT_EQ(ca.grain_a, cb.grain_a);
     EXPECT_EQ(ca.grain_b, cb.grain_b);
@@ -430,7 +439,8 @@ void expect_same_state(const World3& a, const World3& b, const std::string& when
     EXPECT_TRUE(same_bits(ca.features.query_distance, cb.features.query_distance));
     EXPECT_TRUE(same_bits(ca.features.edge_pair_distance, cb.features.edge_pair_distance));
     EXPECT_TRUE(same_bits(ca.wrench, cb.wrench)) << "candidate wrenches";
-    for (const auto& [ka, kb] : {std::pair{&a.contacts(), &b.contacts()},
+    const FeatureContacts3 contacts_a = a.contacts(), contacts_b = b.contacts();
+    for (const auto& [ka, kb] : {std::pair{&contacts_a, &contacts_b},
                                  std::pair{&a.platen_contacts(), &b.platen_contacts()}}) {
         EXPECT_TRUE(ka->key == kb->key) << "contact keys";
         EXPECT_TRUE(same_bits(ka->spring, kb->spring)) << "springs";
@@ -580,6 +590,53 @@ TEST(World3Checkpoint, RestoreIntoAnotherSpecimenThrows) {
         EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
     std::filesystem::remove(path);
+}
+
+// A state whose contact lists a step could not have made (a point of a bond's face beyond its
+// four, a searched contact out of key order, one at a bond's point, one of grains that are no
+// candidate pair) throws an InputError naming what is wrong, and leaves the world as it was.
+TEST(World3Checkpoint, RestoreOfInconsistentContactsThrows) {
+    World3 saved = restart_world();
+    for (int s = 0; s < 300; ++s)
+        saved.step();
+    MemoryState good;
+    saved.save(good);
+    ASSERT_GE(good.ints.at("contacts3/key").size(), 10u) << "two searched contacts to damage";
+    const auto expect_refused = [&](const std::string& why, auto&& damage) {
+        SCOPED_TRACE(why);
+        MemoryState bad = good;
+        damage(bad);
+        World3 w = restart_world();
+        w.step();
+        try {
+            w.restore(bad);
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+        }
+        World3 untouched = restart_world();
+        untouched.step();
+        expect_same_state(w, untouched, "after the refused restore");
+    };
+    expect_refused("touching points 16",
+                   [](MemoryState& m) { m.ints.at("bonded_contacts3/touching")[0] = 16; });
+    expect_refused("not sorted by key", [](MemoryState& m) {
+        std::vector<std::int64_t>& key = m.ints.at("contacts3/key");
+        std::swap_ranges(key.begin(), key.begin() + 5, key.begin() + 5);
+    });
+    expect_refused("at a bond's point", [](MemoryState& m) { // the last key, kept the largest
+        std::vector<std::int64_t>& key = m.ints.at("contacts3/key");
+        key[key.size() - 3] = static_cast<std::int64_t>(FeaturePair::bonded_face);
+    });
+    expect_refused("not a candidate pair", [&](MemoryState& m) { // one contact only, kept
+        const ContactCandidates3& c = saved.candidates();
+        std::int64_t a = 0, b = 1; // the first grain pair that is no candidate
+        for (int k = 0; k < c.size() && c.grain_a[k] == a && c.grain_b[k] == b; ++k)
+            b == saved.grains().size() - 1 ? (++a, b = a + 1) : ++b;
+        m.ints.at("contacts3/key") = {a, b, 0, 0, 0};
+        for (const char* name : {"contacts3/spring", "contacts3/point", "contacts3/force"})
+            m.reals.at(name).resize(3);
+    });
 }
 
 // A 2D checkpoint read into a 3D world, and a 3D one into a 2D world (resume, check, inherit):
