@@ -192,12 +192,48 @@ double effective_mass(const Grains3& g, int a, int b, const typename Law::Params
     return Law::uses_effective_mass(p) ? g.mass[a] * g.mass[b] / (g.mass[a] + g.mass[b]) : 0.0;
 }
 
-/// Contacts of the candidate grain pairs without an intact bond (ContactCandidates3::bond;
-/// those are bonded_face_contact_kernel's): each pair whose bounding spheres overlap is
-/// searched for touching feature pairs (dem/polyhedron_contact.hpp), and their forces from
-/// the law with their own springs, weighted by w_k = δ_k/Σδ, make the pair's wrenches.
+/// The contact of candidate grains a and b across their intact bond k: they touch at the
+/// bond's quadrature points only (bonded_face_features), each with its spring kept in
+/// Bonds3::contact (a point that did not touch in the last step starts from zero, as a feature
+/// pair new to a list does); the forces from the law, weighted by w_k = δ_k/Σδ, make the
+/// wrenches on a and b.
 template <class Law>
-void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandidates3& candidates,
+void bonded_pair_forces(const Grains3& g, Bonds3& bonds, int k, int a, int b,
+                        const typename Law::Params& p, double dt, FeatureScratch3& s, Wrench3& on_a,
+                        Wrench3& on_b) {
+    BondedFaceContacts3& bc = bonds.contact;
+    const std::uint8_t touched = bc.touching[k];
+    bc.touching[k] = 0;
+    s.features.clear();
+    bonded_face_features(g, bonds, k, a, b, s.features);
+    if (s.features.empty()) return;
+    const auto relative = [&](const Vec3& x) {
+        return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
+    };
+    const auto spring_of = [&](std::size_t f) {
+        const int q = s.features[f].feature_a;
+        return (touched >> q) & 1 ? bc.spring[k][q] : Vec3(Vec3::Zero());
+    };
+    const auto record = [&](std::size_t f, const Vec3& spring, const Vec3& force) {
+        const int q = s.features[f].feature_a;
+        bc.touching[k] |= static_cast<std::uint8_t>(1 << q);
+        bc.spring[k][q] = spring;
+        bc.point[k][q] = s.features[f].point;
+        bc.force[k][q] = force;
+    };
+    detail::weighted_feature_forces<Law>(s.features, s.weights, g.position[a], &g.position[b], p,
+                                         effective_mass<Law>(g, a, b, p), dt, relative, spring_of,
+                                         record, on_a, &on_b);
+}
+
+/// Contacts of the candidate grain pairs. A pair with an intact bond (ContactCandidates3::bond)
+/// touches across its bonded face only, at the bond's quadrature points (bonded_pair_forces,
+/// their history in Bonds3::contact); any other pair whose bounding spheres overlap is searched
+/// for touching feature pairs (dem/polyhedron_contact.hpp), listed in `current` with their
+/// springs, found in `previous`. Each pair's force from the law, weighted by w_k = δ_k/Σδ,
+/// makes the pair's wrenches. The points of a bond broken before this step are cleared.
+template <class Law>
+void feature_contact_kernel(const Grains3& g, Bonds3& bonds, ContactCandidates3& candidates,
                             const FeatureContacts3& previous, FeatureContacts3& current,
                             const std::vector<typename Law::Params>& params, double dt,
                             std::vector<FeatureScratch3>& scratch) {
@@ -205,81 +241,36 @@ void feature_contact_kernel(const Grains3& g, const Bonds3& bonds, ContactCandid
         candidates.size(), scratch, current, [&](int begin, int end, FeatureScratch3& s) {
             detail::SpringCursor springs(previous);
             for (int c = begin; c < end; ++c) {
-                const int bond = candidates.bond[c];
-                if (bond >= 0 && !bonds.broken[bond]) continue;
                 const int a = candidates.grain_a[c], b = candidates.grain_b[c];
+                const typename Law::Params& p = params[candidates.pair_params[c]];
                 Wrench3 on_a, on_b;
-                const double reach = g.bound_radius[a] + g.bound_radius[b];
-                if ((g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
-                    s.features.clear();
-                    touching_features(g.core(a), g.core(b), candidates.features,
-                                      candidates.range[c], g.travel[a] + g.travel[b], s.features);
-                    if (!s.features.empty()) {
-                        std::sort(s.features.begin(), s.features.end(), detail::feature_order);
-                        const typename Law::Params& p = params[candidates.pair_params[c]];
-                        const auto relative = [&](const Vec3& x) {
-                            return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
-                        };
-                        detail::listed_feature_forces<Law>(s, a, b, g.position[a], &g.position[b],
-                                                           p, effective_mass<Law>(g, a, b, p), dt,
-                                                           relative, springs, on_a, &on_b);
+                const int bond = candidates.bond[c];
+                if (bond >= 0 && !bonds.broken[bond]) {
+                    bonded_pair_forces<Law>(g, bonds, bond, a, b, p, dt, s, on_a, on_b);
+                } else {
+                    if (bond >= 0) bonds.contact.touching[bond] = 0;
+                    const double reach = g.bound_radius[a] + g.bound_radius[b];
+                    if ((g.position[a] - g.position[b]).squaredNorm() < reach * reach) {
+                        s.features.clear();
+                        touching_features(g.core(a), g.core(b), candidates.features,
+                                          candidates.range[c], g.travel[a] + g.travel[b],
+                                          s.features);
+                        if (!s.features.empty()) {
+                            std::sort(s.features.begin(), s.features.end(), detail::feature_order);
+                            const auto relative = [&](const Vec3& x) {
+                                return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
+                            };
+                            detail::listed_feature_forces<Law>(s, a, b, g.position[a],
+                                                               &g.position[b], p,
+                                                               effective_mass<Law>(g, a, b, p), dt,
+                                                               relative, springs, on_a, &on_b);
+                        }
                     }
                 }
                 candidates.wrench[2 * c] = on_a;
                 candidates.wrench[2 * c + 1] = on_b;
             }
         });
-}
-
-/// The contacts of the candidate pairs whose bond is intact, one bond at a time: the pair
-/// touches across its bonded face only, at the bond's quadrature points
-/// (bonded_face_features), each with its spring kept in Bonds3::contact (a point that did not
-/// touch in the last step starts from zero, as a feature pair new to the list does); the
-/// forces from the law, weighted by w_k = δ_k/Σδ, make the candidate's wrenches. A bond
-/// without a candidate (BondedFaceContacts3::candidate −1) has no contact.
-template <class Law>
-void bonded_face_contact_kernel(const Grains3& g, Bonds3& bonds, ContactCandidates3& candidates,
-                                const std::vector<typename Law::Params>& params, double dt) {
-    BondedFaceContacts3& bc = bonds.contact;
-    const int n = bonds.size();
-#pragma omp parallel
-    {
-        std::vector<FeatureContact> features;
-        std::vector<double> weights;
-#pragma omp for schedule(static)
-        for (int k = 0; k < n; ++k) {
-            const std::uint8_t touched = bc.touching[k];
-            bc.touching[k] = 0;
-            const int c = bc.candidate[k];
-            if (c < 0 || bonds.broken[k]) continue;
-            const int a = candidates.grain_a[c], b = candidates.grain_b[c];
-            Wrench3 on_a, on_b;
-            features.clear();
-            bonded_face_features(g, bonds, k, a, b, features);
-            if (!features.empty()) {
-                const typename Law::Params& p = params[candidates.pair_params[c]];
-                const auto relative = [&](const Vec3& x) {
-                    return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
-                };
-                const auto spring_of = [&](std::size_t f) {
-                    const int q = features[f].feature_a;
-                    return (touched >> q) & 1 ? bc.spring[k][q] : Vec3(Vec3::Zero());
-                };
-                const auto record = [&](std::size_t f, const Vec3& spring, const Vec3& force) {
-                    const int q = features[f].feature_a;
-                    bc.touching[k] |= static_cast<std::uint8_t>(1 << q);
-                    bc.spring[k][q] = spring;
-                    bc.point[k][q] = features[f].point;
-                    bc.force[k][q] = force;
-                };
-                detail::weighted_feature_forces<Law>(
-                    features, weights, g.position[a], &g.position[b], p,
-                    effective_mass<Law>(g, a, b, p), dt, relative, spring_of, record, on_a, &on_b);
-            }
-            candidates.wrench[2 * c] = on_a;
-            candidates.wrench[2 * c + 1] = on_b;
-        }
-    }
 }
 
 /// Platen contacts: every core vertex closer to a platen than the grain's sweep radius r is a

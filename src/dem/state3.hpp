@@ -63,7 +63,7 @@ inline std::vector<std::array<Vec3, 4>> zero_quads(std::size_t n) {
 }
 
 /// The contact of the grain pair of each intact bond across its bonded face, sampled at the
-/// bond's four quadrature points (kernels3.hpp, bonded_face_contact_kernel): one entry per
+/// bond's four quadrature points (kernels3.hpp, bonded_pair_forces): one entry per
 /// bond, updated in place each step (the contact history of those points without a list).
 struct BondedFaceContacts3 {
     /// The candidate pair (ContactCandidates3) of the bond's grains whose contact this is, or
@@ -124,7 +124,7 @@ struct ContactCandidates3 {
     std::vector<int> pair_params;      ///< material pair a·n + b
     std::vector<CandidateRange> range; ///< its part of `features`
     /// The bond between its grains (broken or not), or −1: a pair whose bond is intact touches
-    /// at the bond's quadrature points (kernels3.hpp, bonded_face_contact_kernel, which writes
+    /// at the bond's quadrature points (kernels3.hpp, bonded_pair_forces, which writes
     /// its wrenches). Set by World3 after every rebuild (all −1 when
     /// World3Config::bonded_face_contact is off).
     std::vector<int> bond;

@@ -196,7 +196,6 @@ void World3::step() {
     update_geometry();
     rebuild_candidates_if_needed();
     bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_); // before the contacts
-    contact_law_->bonded_faces3(grains_, bonds_, candidates_, contact_pairs_, config_.time_step);
     std::swap(searched_contacts_, previous_searched_contacts_);
     contact_law_->contacts3(grains_, bonds_, candidates_, previous_searched_contacts_,
                             searched_contacts_, contact_pairs_, config_.time_step,
@@ -256,16 +255,20 @@ int World3::bond_between(int a, int b) const {
     return it != bond_of_pair_.end() && (*it)[0] == a && (*it)[1] == b ? (*it)[2] : -1;
 }
 
+// A bond whose pair is no candidate now has no contact (its points' history is over: they
+// start from zero if the pair comes back, as a pair new to a list does).
 void World3::attach_bonds_to_candidates() {
     candidates_.bond.assign(candidates_.size(), -1);
     std::vector<int>& candidate_of_bond = bonds_.contact.candidate;
     std::fill(candidate_of_bond.begin(), candidate_of_bond.end(), -1);
-    if (!config_.bonded_face_contact) return;
-    for (int c = 0; c < candidates_.size(); ++c) {
-        const int k = bond_between(candidates_.grain_a[c], candidates_.grain_b[c]);
-        candidates_.bond[c] = k;
-        if (k >= 0) candidate_of_bond[k] = c;
-    }
+    if (config_.bonded_face_contact)
+        for (int c = 0; c < candidates_.size(); ++c) {
+            const int k = bond_between(candidates_.grain_a[c], candidates_.grain_b[c]);
+            candidates_.bond[c] = k;
+            if (k >= 0) candidate_of_bond[k] = c;
+        }
+    for (int k = 0; k < bonds_.size(); ++k)
+        if (candidate_of_bond[k] < 0) bonds_.contact.touching[k] = 0;
 }
 
 // The searched list is in candidate order (its keys sorted, the candidates sorted by grain

@@ -416,12 +416,13 @@ void expect_same_state(const World3& a, const World3& b, const std::string& when
     EXPECT_EQ(ba.contact.candidate, bb.contact.candidate) << "the bonds' candidates";
     EXPECT_TRUE(same_bits(ba.contact.touching, bb.contact.touching)) << "bonds' touching points";
     for (int k = 0; k < ba.size(); ++k) // a point's spring is history only where it touched
-        for (int q = 0; q < 4; ++q)
-            if ((ba.contact.touching[k] >> q) & 1)
-                EXPECT_EQ(std::memcmp(ba.contact.spring[k][q].data(),
-                                      bb.contact.spring[k][q].data(), sizeof(Vec3)),
-                          0)
-                    << "bond " << k << " point " << q << "'s spring";
+        for (int q = 0; q < 4; ++q) {
+            if (!((ba.contact.touching[k] >> q) & 1)) continue;
+            EXPECT_EQ(std::memcmp(ba.contact.spring[k][q].data(), bb.contact.spring[k][q].data(),
+                                  sizeof(Vec3)),
+                      0)
+                << "bond " << k << " point " << q << "'s spring";
+        }
     const ContactCandidates3 &ca = a.candidates(), &cb = b.candidates();
     EXPECT_EQ(ca.grain_a, cb.grain_a);
     EXPECT_EQ(ca.grain_b, cb.grain_b);

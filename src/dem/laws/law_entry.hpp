@@ -59,14 +59,12 @@ template <class Law> ContactLawEntry contact_law_entry() {
         [](const Grains& g, PlatenContactList& c, const std::vector<Platen>& platens,
            const LawParameters& table,
            double dt) { platen_kernel<Law>(g, c, platens, table.get<Table>(), dt); },
-        [](const Grains3& g, const Bonds3& bonds, ContactCandidates3& c,
-           const FeatureContacts3& previous, FeatureContacts3& current, const LawParameters& pairs,
-           double dt, std::vector<FeatureScratch3>& scratch) {
+        [](const Grains3& g, Bonds3& bonds, ContactCandidates3& c, const FeatureContacts3& previous,
+           FeatureContacts3& current, const LawParameters& pairs, double dt,
+           std::vector<FeatureScratch3>& scratch) {
             feature_contact_kernel<Law>(g, bonds, c, previous, current, pairs.get<Table>(), dt,
                                         scratch);
         },
-        [](const Grains3& g, Bonds3& bonds, ContactCandidates3& c, const LawParameters& pairs,
-           double dt) { bonded_face_contact_kernel<Law>(g, bonds, c, pairs.get<Table>(), dt); },
         [](const Grains3& g, std::vector<Platen3>& platens, const FeatureContacts3& previous,
            FeatureContacts3& current, std::vector<Wrench3>& wrench, double dt,
            std::vector<FeatureScratch3>& scratch) {

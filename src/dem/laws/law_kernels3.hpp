@@ -14,12 +14,8 @@
 namespace thermodem::dem {
 
 extern template void feature_contact_kernel<LinearSpringContact>(
-    const Grains3&, const Bonds3&, ContactCandidates3&, const FeatureContacts3&, FeatureContacts3&,
+    const Grains3&, Bonds3&, ContactCandidates3&, const FeatureContacts3&, FeatureContacts3&,
     const std::vector<LinearSpringContact::Params>&, double, std::vector<FeatureScratch3>&);
-extern template void
-bonded_face_contact_kernel<LinearSpringContact>(const Grains3&, Bonds3&, ContactCandidates3&,
-                                                const std::vector<LinearSpringContact::Params>&,
-                                                double);
 extern template void platen_kernel3<LinearSpringContact>(const Grains3&, std::vector<Platen3>&,
                                                          const FeatureContacts3&, FeatureContacts3&,
                                                          std::vector<Wrench3>&, double,

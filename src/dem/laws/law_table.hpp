@@ -40,15 +40,12 @@ struct ContactLawEntry {
                     double overlap_limit);
     void (*platens)(const Grains&, PlatenContactList&, const std::vector<Platen>&,
                     const LawParameters& platen_table, double dt);
-    /// 3D: the wrenches of the candidates without an intact bond and their feature pairs
-    /// this step (feature_contact_kernel in dem/kernels3.hpp), the springs found in `previous`.
-    void (*contacts3)(const Grains3&, const Bonds3&, ContactCandidates3&,
+    /// 3D: the candidates' wrenches, this step's searched feature pairs (the springs found in
+    /// `previous`) and the contacts at intact bonds' points (Bonds3::contact):
+    /// feature_contact_kernel in dem/kernels3.hpp.
+    void (*contacts3)(const Grains3&, Bonds3&, ContactCandidates3&,
                       const FeatureContacts3& previous, FeatureContacts3& current,
                       const LawParameters& pair_table, double dt, std::vector<FeatureScratch3>&);
-    /// 3D: the wrenches of the candidates with an intact bond, the contacts at the bonds'
-    /// points (bonded_face_contact_kernel in dem/kernels3.hpp: Bonds3::contact).
-    void (*bonded_faces3)(const Grains3&, Bonds3&, ContactCandidates3&,
-                          const LawParameters& pair_table, double dt);
     /// 3D platens (platen_kernel3): each grain's platen wrench, each platen's reaction.
     void (*platens3)(const Grains3&, std::vector<Platen3>&, const FeatureContacts3& previous,
                      FeatureContacts3& current, std::vector<Wrench3>& platen_wrench, double dt,
