@@ -7,14 +7,15 @@
 // us_per_grain_step = wall time per step / grains. DemStep3D/fractured2500: the same cylinder
 // with 90% of its bonds broken (fixed seed) before the squeeze. DemStep3DScaling/grains:N:
 // the same cylinder shape with about N grains (10^3 to 10^5), loaded alike everywhere by an
-// affine pre-strain and held there (the same work per bonded face at every size), one thread;
-// bytes_per_grain is the heap the world holds (its tessellation freed) divided by its grains.
-// DemStep3D/mechsys_beam1250: a bonded Voronoi beam like MechSys' test_beam (tdem/tbeam.inp: 5 × 50
-// × 5 cells of unit volume, sweep radius 0.1 of the cell size, 1250 cells), clamped at one end and
-// bent by a prescribed velocity of the other. Bonded grains touch at their bonds' quadrature points
-// (World3Config::bonded_face_contact); the _feature_pairs variants of the cylinder and the beam
-// search them for feature pairs like every other pair, for the ratio of the two in one run. Counter
-// bonded_face_pairs: the contacts at bonds' quadrature points.
+// affine pre-strain and held there (the same work per bonded face at every size), one thread
+// (10^6 too with THERMODEM_BENCH_LARGE=1); bytes_per_grain is the heap the world holds (its
+// tessellation freed) divided by its grains. DemStep3D/mechsys_beam1250: a bonded Voronoi beam like
+// MechSys' test_beam (tdem/tbeam.inp: 5 × 50 × 5 cells of unit volume, sweep radius 0.1 of the cell
+// size, 1250 cells), clamped at one end and bent by a prescribed velocity of the other. Bonded
+// grains touch at their bonds' quadrature points (World3Config::bonded_face_contact); the
+// _feature_pairs variants of the cylinder and the beam search them for feature pairs like every
+// other pair, for the ratio of the two in one run. Counter bonded_face_pairs: the contacts at
+// bonds' quadrature points.
 #include "common/random.hpp"
 #include "dem/rigid_motion.hpp"
 #include "dem/world3.hpp"
@@ -24,8 +25,10 @@
 #include <algorithm>
 #include <benchmark/benchmark.h>
 #include <cmath>
+#include <cstdlib>
 #include <malloc.h>
 #include <omp.h>
+#include <string>
 
 using namespace thermodem;
 
@@ -269,3 +272,17 @@ BENCHMARK(DemStep3DScaling)
     ->MinTime(5.0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// The same at 10^6 grains (about 16 GB, 15 min to build on this machine), three steps: only
+/// with THERMODEM_BENCH_LARGE=1 in the environment.
+[[maybe_unused]] const bool kLargeScalingRegistered = [] {
+    const char* large = std::getenv("THERMODEM_BENCH_LARGE");
+    if (!large || std::string(large) != "1") return false;
+    benchmark::RegisterBenchmark("DemStep3DScaling/cylinder", DemStep3DScaling)
+        ->ArgName("grains")
+        ->Arg(1000000)
+        ->Iterations(3)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    return true;
+}();
