@@ -42,12 +42,14 @@ bool is_point_face(const std::vector<Vec3>& poly, double tolerance) {
     return one_sided_distance(poly, {mean}) <= tolerance;
 }
 
-/// How far the shared face of two cells may differ between them: 1e-7 of the larger cell's
+/// How far the shared face of two cells may differ between them: 1e-6 of the larger cell's
 /// size. voro++ computes each cell alone, and a vertex of nearly cospherical seeds comes out
-/// a little differently in each (measured: 4.8e-11 m, 3e-8 of the cells' size, once in a
-/// 10^5-cell cylinder); conforming meshes share their nodes and match exactly.
+/// a little differently in each, the worse the more cells (measured: 4.8e-11 m, 3e-8 of the
+/// cells' size, once in a 10^5-cell cylinder; 1.39e-10 m, 1.9e-7, in a 10^6-cell one);
+/// conforming meshes share their nodes and match exactly. A bond made from either face is the
+/// same to 1e-6 of a grain, far below any strain a bond law resolves.
 double pair_tolerance(const Tessellation3D& t, int a, int b) {
-    return 1e-7 *
+    return 1e-6 *
            std::max(geometry::bounding_size(t.cells[a]), geometry::bounding_size(t.cells[b]));
 }
 

@@ -53,7 +53,7 @@ struct SharedFace3D {
 /// when the neighbours are not mutual (a face of a names b but no face of b names a, unless
 /// that face has no area: a degenerate Voronoi vertex split in one cell only), when two cells
 /// share more than one face, or when the two faces do not coincide (a vertex of one farther
-/// than 1e-7 of the cells' size from every vertex of the other).
+/// than 1e-6 of the cells' size from every vertex of the other).
 std::vector<SharedFace3D> shared_faces(const Tessellation3D& tess);
 
 /// The vertices of face f of p, in the face's order.
@@ -61,7 +61,7 @@ std::vector<Vec3> face_polygon(const geometry::ConvexPolyhedron& p, int f);
 
 /// How far two polygons are from coinciding: the largest distance from a vertex of either to
 /// the nearest vertex of the other (0 for the same vertices in any order). shared_faces refuses
-/// a pair of faces with a gap over 1e-7 of the cells' size.
+/// a pair of faces with a gap over 1e-6 of the cells' size.
 double polygon_gap(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
 
 /// Sets `face_neighbor` of a mesh: faces of two cells with the same global nodes are shared.

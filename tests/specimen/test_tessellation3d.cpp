@@ -267,10 +267,10 @@ TEST(SharedFaces3D, OneFaceFromTheLowerCellAndMismatchesRefused) {
               0.0);
     // A neighbour moved off the face, a one-sided neighbour, two faces toward one cell.
     EXPECT_NE(shared_faces_error(two_cubes(Vec3(0, 0.5, 0))).find("differs"), std::string::npos);
-    // The tolerance, 1e-7 of the cells' size (√3 here): 1e-6 off refused, 1e-8 (voro++'s
-    // rounding of a nearly degenerate vertex) accepted.
-    EXPECT_NE(shared_faces_error(two_cubes(Vec3(0, 1e-6, 0))).find("differs"), std::string::npos);
-    EXPECT_EQ(shared_faces_error(two_cubes(Vec3(0, 1e-8, 0))), "");
+    // The tolerance, 1e-6 of the cells' size (√3 here): 1e-5 off refused, 3e-7 (voro++'s
+    // rounding of a nearly degenerate vertex in a 10^6-cell cylinder, relative) accepted.
+    EXPECT_NE(shared_faces_error(two_cubes(Vec3(0, 1e-5, 0))).find("differs"), std::string::npos);
+    EXPECT_EQ(shared_faces_error(two_cubes(Vec3(0, 3e-7, 0))), "");
     Tessellation3D one_sided = two_cubes(Vec3::Zero());
     one_sided.face_neighbor[1].assign(6, kOuterBoundary);
     EXPECT_NE(shared_faces_error(one_sided).find("non-conforming"), std::string::npos);
