@@ -185,8 +185,8 @@ inline void bonded_face_features(const Grains3& g, const Bonds3& bonds, int k, i
     }
 }
 
-/// The law's Params of a grain pair and its reduced mass m_a m_b/(m_a + m_b) where the law
-/// reads it (0 otherwise).
+/// The reduced mass m_a m_b/(m_a + m_b) of grains a and b where the law reads it (0
+/// otherwise).
 template <class Law>
 double effective_mass(const Grains3& g, int a, int b, const typename Law::Params& p) {
     return Law::uses_effective_mass(p) ? g.mass[a] * g.mass[b] / (g.mass[a] + g.mass[b]) : 0.0;
