@@ -487,6 +487,14 @@ World3 restart_world() {
     return w;
 }
 
+/// restart_world() after `steps` steps.
+World3 restart_world_after(int steps) {
+    World3 w = restart_world();
+    for (int s = 0; s < steps; ++s)
+        w.step();
+    return w;
+}
+
 std::string temp_checkpoint(const std::string& name) {
     return (std::filesystem::temp_directory_path() /
             ("thermodem_world3_" + name + "_" + std::to_string(::getpid()) + ".h5"))
@@ -559,9 +567,7 @@ TEST(World3Checkpoint, RestoredWorldStepsOnBitwiseAsTheOriginal) {
 // The state of one specimen restored into a world of another (other grain counts; the same
 // lattice of another grain size: other masses) throws, and leaves that world as it was.
 TEST(World3Checkpoint, RestoreIntoAnotherSpecimenThrows) {
-    World3 saved = restart_world();
-    for (int s = 0; s < 20; ++s)
-        saved.step();
+    World3 saved = restart_world_after(20);
     MemoryState state;
     saved.save(state);
     const auto cube = [](double side) {
@@ -597,9 +603,7 @@ TEST(World3Checkpoint, RestoreIntoAnotherSpecimenThrows) {
 // four, a searched contact out of key order, one at a bond's point, one of grains that are no
 // candidate pair) throws an InputError naming what is wrong, and leaves the world as it was.
 TEST(World3Checkpoint, RestoreOfInconsistentContactsThrows) {
-    World3 saved = restart_world();
-    for (int s = 0; s < 300; ++s)
-        saved.step();
+    World3 saved = restart_world_after(300);
     MemoryState good;
     saved.save(good);
     ASSERT_GE(good.ints.at("contacts3/key").size(), 10u) << "two searched contacts to damage";
