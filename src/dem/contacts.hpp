@@ -32,7 +32,7 @@ struct ContactList {
     std::vector<std::uint8_t> touching;
     std::vector<Vec2> point;    ///< contact point (m)
     std::vector<Wrench> wrench; ///< two per pair: [2c] on the vertex grain, [2c+1] on the
-                                ///< edge grain (what World::gather_forces sums)
+                                ///< edge grain (what the gather sums)
 
     int size() const { return static_cast<int>(vertex.size()); }
     /// Force of pair c on its vertex grain (N); the edge grain gets its negative.

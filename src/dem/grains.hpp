@@ -12,6 +12,9 @@ namespace thermodem::dem {
 
 /// Which degrees of freedom of a grain follow a prescribed velocity instead of Newton's law.
 enum DofMask : std::uint8_t { kFree = 0, kPrescribeX = 1, kPrescribeY = 2, kPrescribeRotation = 4 };
+static_assert(translation_bit(0) == kPrescribeX && translation_bit(1) == kPrescribeY &&
+                  kRotationBit == kPrescribeRotation,
+              "the 2D masks are the rigid bodies' bits (dem/rigid_motion.hpp)");
 
 /// The 2D grains: the rigid-body state (dem/rigid_bodies.hpp; orientation θ in rad, mass
 /// m = ρ t A, inertia I = ρ t J s² at the current scale) and the sphero-polygon shapes.

@@ -1,8 +1,8 @@
 // The per-interaction force kernels of one DEM step, templated on the law so that the law
 // table (laws/law_table.cpp) instantiates one kernel per keyword. Each kernel writes the
-// result of every interaction into that interaction's slot (no accumulation, no atomics);
-// World::gather_forces then sums per grain in a fixed order, so results are bitwise identical
-// at any thread count.
+// result of every interaction into that interaction's slot (no accumulation, no atomics); the
+// engine's gather (Engine::step, dem/engine_impl.hpp) then sums per grain in a fixed order, so
+// results are bitwise identical at any thread count.
 #pragma once
 
 #include "dem/bonds.hpp"
@@ -225,7 +225,7 @@ void bond_kernel(const Grains& grain_arrays, Bonds& b,
         just_broken[k] = 0;
         if (broken[k]) continue;
         const int ia = grain_a[k], ib = grain_b[k];
-        // cos θ, sin θ of this step (World::update_world_vertices)
+        // cos θ, sin θ of this step (World::update_geometry)
         const double ca = grains.rotation[ia].x(), sa = grains.rotation[ia].y();
         const double cb = grains.rotation[ib].x(), sb = grains.rotation[ib].y();
         const Vec2 normal =

@@ -1,6 +1,7 @@
 #include "dem/world.hpp"
 
 #include "common/errors.hpp"
+#include "dem/engine_impl.hpp"
 #include "dem/rigid_motion.hpp"
 
 #include <algorithm>
@@ -12,14 +13,9 @@ namespace thermodem::dem {
 
 World::World(const specimen::Specimen& spec, const std::vector<int>& grain_material,
              std::vector<Material> materials, const WorldConfig& config)
-    : config_(config), materials_(std::move(materials)),
-      contact_law_(&dem::contact_law(config.contact_law)),
-      bond_law_(&dem::bond_law(config.bond_law)), broad_phase_(0.0), guard_(config.guard) {
-    if (materials_.empty()) throw InputError("no material defined");
+    : Engine(spec.source, spec.grains.size(), grain_material, std::move(materials), config),
+      broad_phase_(0.0) {
     const int nm = static_cast<int>(materials_.size());
-    check_law_parameters();
-    contact_pairs_ = contact_law_->pair_table(materials_);
-    bond_pairs_ = bond_law_->pair_table(materials_);
     platen_params_ = contact_law_->platen_table(platens_); // none yet
 
     const int n = static_cast<int>(spec.grains.size());
@@ -27,7 +23,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
     double mean_bound = 0.0, mean_radius = 0.0;
     for (int g = 0; g < n; ++g) {
         const specimen::GrainShape& s = spec.grains[g];
-        const Material& m = materials_.at(grain_material.at(g));
+        const Material& m = materials_[grain_material[g]];
         double bound = 0.0;
         const int nv = static_cast<int>(s.core.size());
         for (int k = 0; k < nv; ++k) {
@@ -66,7 +62,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
     grains_.world_vertex = grains_.local_vertex;
     grains_.rotation.assign(grains_.size(), Vec2(1.0, 0.0));
     grains_.travel.assign(grains_.size(), 0.0);
-    update_world_vertices(); // angle 0: body frame + centre, valid before the first step
+    update_geometry(); // angle 0: body frame + centre, valid before the first step
 
     const double gauss = 0.5 / std::sqrt(3.0); // Gauss points at s = ±L/(2√3) from the midpoint
     for (const specimen::BondSeed& seed : spec.bonds) {
@@ -104,25 +100,13 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
     just_broken_.assign(nb, 0);
     bonds_intact_ = nb;
 
-    // Default Verlet skin: 1% of the grain size, at least half the sweep radius. A larger skin
-    // means fewer rebuilds but more candidate pairs to test every step (measured in
-    // docs/performance.md: the step cost follows the candidate count).
-    const double skin = config_.verlet_skin > 0.0 ? config_.verlet_skin
-                                                  : std::max(0.01 * mean_bound, 0.5 * mean_radius);
-    config_.verlet_skin = skin;
-    broad_phase_ = BroadPhase(skin);
+    broad_phase_ = BroadPhase(choose_verlet_skin(mean_bound, mean_radius));
 }
 
 void World::set_prescription(int g, std::uint8_t mask, const Vec2& velocity,
                              double angular_velocity) {
     grains_.dof_mask[g] = kFree;
     prescribe(g, mask, velocity, angular_velocity);
-}
-
-void World::prescribe(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity) {
-    static_assert(translation_bit(0) == kPrescribeX && translation_bit(1) == kPrescribeY &&
-                  kRotationBit == kPrescribeRotation);
-    grains_.prescribe(g, mask, velocity, angular_velocity);
 }
 
 void World::displace(const std::vector<int>& grains, const Vec2& displacement) {
@@ -133,24 +117,6 @@ void World::displace(const std::vector<int>& grains, const Vec2& displacement) {
 void World::set_platen_contact(int p, LawParameters contact) {
     platens_.at(p).contact = std::move(contact);
     platen_params_ = contact_law_->platen_table(platens_); // checks the law's type
-}
-
-void World::check_law_parameters() const {
-    for (const Material& m : materials_) {
-        const auto law_of = [&](auto check, const char* kind, const char* law) {
-            try {
-                check();
-            } catch (const LawParametersError&) {
-                throw InputError(fmt::format(
-                    "material '{}': its {} parameters are not those of the {} law \"{}\" (a "
-                    "material is read for the laws of its scenario's [mechanics]; read the "
-                    "scenario again after changing them)",
-                    m.name, kind, kind, law));
-            }
-        };
-        law_of([&] { contact_law_->stiffness_bound(m.contact); }, "contact", contact_law_->keyword);
-        law_of([&] { bond_law_->modulus_bound(m.bond); }, "bond", bond_law_->keyword);
-    }
 }
 
 int World::add_platen(Platen platen, int material) {
@@ -167,37 +133,9 @@ int World::contact_pair_params(int a, int b) const {
     return grains_.material[a] * static_cast<int>(materials_.size()) + grains_.material[b];
 }
 
-// ---------------------------------------------------------------------------------------------
-// One time step. Stages, in order:
-//   1. world vertices from positions and angles
-//   2. broad phase (only when displacements exceed the Verlet skin)
-//   3. contact forces (vertex–core pairs), 4. bond forces (+ breakage test),
-//   5. boundary forces (platens), 6. gather per grain in a fixed order, then in the same pass
-//   7. local damping + semi-implicit integration (prescribed DOFs follow their velocity),
-//   8. platens move, 9. breakage recorded as cracks, 10. numerical guards (every few steps;
-//   their overlap test is made by the contact kernel of that step, on its configuration).
-// A coupled run changes the grains' shapes between steps (World::set_shapes).
-// ---------------------------------------------------------------------------------------------
-void World::step() {
-    update_world_vertices();
-    rebuild_contacts_if_needed();
-    // The guard's overlap check rides on the contact kernel, on the steps the guard checks.
-    const GuardSettings& guard = guard_.settings();
-    const bool guarded = guard.enabled && (step_ + 1) % guard.check_interval == 0;
-    first_overlapping_contact_ = contact_law_->contacts(
-        grains_, contacts_, contact_pairs_, config_.time_step,
-        guarded ? guard.max_overlap : std::numeric_limits<double>::infinity());
-    bond_law_->bonds(grains_, bonds_, bond_pairs_, just_broken_);
-    contact_law_->platens(grains_, platen_contacts_, platens_, platen_params_, config_.time_step);
-    gather_and_integrate();
-    move_platens();
-    record_breakage();
-    ++step_;
-    time_ += config_.time_step;
-    if (step_ % guard_.settings().check_interval == 0) guard_.check(*this);
-}
+// The 2D stages of Engine::step (dem/engine_impl.hpp). ----------------------------------------
 
-void World::update_world_vertices() {
+void World::update_geometry() {
     const int n = grains_.size();
 #pragma omp parallel for schedule(static)
     for (int g = 0; g < n; ++g) {
@@ -213,7 +151,7 @@ void World::update_world_vertices() {
     }
 }
 
-void World::rebuild_contacts_if_needed() {
+void World::rebuild_candidates_if_needed() {
     if (!contacts_dirty_ && !broad_phase_.needs_rebuild(grains_, platens_)) return;
     broad_phase_.rebuild(grains_, platens_, contacts_, platen_contacts_,
                          [this](int a, int b) { return contact_pair_params(a, b); });
@@ -221,63 +159,35 @@ void World::rebuild_contacts_if_needed() {
     contacts_dirty_ = false;
 }
 
-// Per grain, the wrenches it receives, in a fixed order: its contact halves (by pair index),
-// its platen contacts, its intact bonds. Three index lists, so the gather has no branches.
+// The contact kernel's overlap test rides on it, on the steps the guard checks (their
+// configuration); the platens' reactions are summed as soon as their contacts' forces are known.
+void World::interaction_forces() {
+    const GuardSettings& guard = guard_.settings();
+    const bool guarded = guard.enabled && (step_ + 1) % guard.check_interval == 0;
+    first_overlapping_contact_ = contact_law_->contacts(
+        grains_, contacts_, contact_pairs_, config_.time_step,
+        guarded ? guard.max_overlap : std::numeric_limits<double>::infinity());
+    bond_law_->bonds(grains_, bonds_, bond_pairs_, just_broken_);
+    contact_law_->platens(grains_, platen_contacts_, platens_, platen_params_, config_.time_step);
+    for (Platen& p : platens_)
+        p.reaction = Vec2::Zero();
+    for (int c = 0; c < platen_contacts_.size(); ++c)
+        platens_[platen_contacts_.platen[c]].reaction -= platen_contacts_.force[c];
+}
+
 void World::build_gather_lists() {
     const int n = grains_.size();
-    GatherList& gl = gather_;
-    gl.contact.build(n, [&](auto&& put) {
+    contact_gather_.build(n, [&](auto&& put) {
         for (int c = 0; c < contacts_.size(); ++c) {
             put(contacts_.vertex_grain[c], 2 * c);
             put(contacts_.edge_grain[c], 2 * c + 1);
         }
     });
-    gl.platen.build(n, [&](auto&& put) {
+    platen_gather_.build(n, [&](auto&& put) {
         for (int c = 0; c < platen_contacts_.size(); ++c)
             put(platen_contacts_.grain[c], c);
     });
-    gl.bond.build(n, [&](auto&& put) {
-        for (int b = 0; b < bonds_.size(); ++b)
-            if (!bonds_.broken[b]) {
-                put(bonds_.grain_a[b], 2 * b);
-                put(bonds_.grain_b[b], 2 * b + 1);
-            }
-    });
-}
-
-// Stages 6 and 7 in one pass over the grains: each grain sums what it receives (in the fixed
-// order of build_gather_lists, so any thread count gives the same bits), then is damped and
-// integrated. Nothing else reads or writes a grain between the two.
-void World::gather_and_integrate() {
-    const int n = grains_.size();
-    const double dt = config_.time_step;
-    const double eta = config_.local_damping;
-#pragma omp parallel for schedule(static)
-    for (int g = 0; g < n; ++g)
-        grains_.advance(g, gathered_wrench(g), dt, eta);
-}
-
-// What grain g receives, summed in the order of build_gather_lists: its contacts, platen
-// contacts and bonds.
-Wrench World::gathered_wrench(int g) const {
-    Wrench sum;
-    sum = plus_listed_wrenches(sum, gather_.contact, g, contacts_.wrench.data());
-    for (int e = gather_.platen.begin[g]; e < gather_.platen.begin[g + 1]; ++e) {
-        const int c = gather_.platen.index[e];
-        sum.force += platen_contacts_.force[c];
-        sum.torque += platen_contacts_.torque[c];
-    }
-    sum = plus_listed_wrenches(sum, gather_.bond, g, bonds_.wrench.data());
-    return sum;
-}
-
-void World::move_platens() {
-    for (Platen& p : platens_)
-        p.reaction = Vec2::Zero();
-    for (int c = 0; c < platen_contacts_.size(); ++c)
-        platens_[platen_contacts_.platen[c]].reaction -= platen_contacts_.force[c];
-    for (Platen& p : platens_)
-        p.point += config_.time_step * p.velocity;
+    build_bond_gather_list();
 }
 
 void World::record_breakage() {
@@ -496,7 +406,7 @@ void World::restore(StateSource& source) {
     time_ = time[0];
     config_.time_step = time[1];
     guard_.set_state(source.doubles("world/guard", 2));
-    update_world_vertices(); // the rotations; then the saved vertices the travels start from
+    update_geometry(); // the rotations; then the saved vertices the travels start from
     const long nv = static_cast<long>(g.world_vertex.size());
     g.world_vertex = unflatten(source.doubles("grains/world_vertex", 2 * nv));
     g.travel = source.doubles("grains/travel", n);
@@ -540,9 +450,11 @@ void World::inherit(StateSource& source, const std::string& what) {
     cracks_ = read_cracks(source);
     step_ = 0;
     time_ = 0.0;
-    update_world_vertices();
+    update_geometry();
     std::fill(g.travel.begin(), g.travel.end(), 0.0);
     contacts_dirty_ = true; // the broad phase starts from this configuration
 }
+
+template class Engine<World, WorldTypes2>;
 
 } // namespace thermodem::dem

@@ -1,11 +1,13 @@
-// The DEM world: grains, bonds, candidate contacts, platens, and the one function that advances
-// them by a time step (World::step). Read step() to see the whole algorithm.
+// The 2D DEM world: bonded sphero-polygons, their candidate contacts (core vertex against the
+// other core) and platens, on the engine of both dimensions (dem/engine.hpp: Engine::step is the
+// whole algorithm; World gives its 2D stages). Its state saves through StateSink/StateSource.
 #pragma once
 
 #include "common/state_io.hpp"
 #include "dem/bonds.hpp"
 #include "dem/broad_phase.hpp"
 #include "dem/contacts.hpp"
+#include "dem/engine.hpp"
 #include "dem/grains.hpp"
 #include "dem/guard.hpp"
 #include "dem/index_csr.hpp"
@@ -21,14 +23,8 @@
 
 namespace thermodem::dem {
 
-struct WorldConfig {
-    double time_step = 1e-7;    ///< Δt (s)
-    double thickness = 1.0;     ///< prism thickness t of the 2D grains (m)
-    double verlet_skin = 0.0;   ///< broad-phase skin (m); 0 picks a default from the grains
-    double local_damping = 0.0; ///< η of local non-viscous damping (0 = none)
-    std::string contact_law = "linear_spring";
-    std::string bond_law = "strain_threshold";
-    GuardSettings guard; ///< numerical guards checked by step() (dem/guard.hpp)
+struct WorldConfig : EngineConfig {
+    double thickness = 1.0; ///< prism thickness t of the 2D grains (m)
 };
 
 enum class CrackMode { tensile, shear };
@@ -48,25 +44,32 @@ struct Crack {
         std::numeric_limits<double>::quiet_NaN(); ///< heated borehole wall (°C), when there is one
 };
 
-class World {
+class World;
+
+/// The 2D world's types on the engine (dem/engine.hpp).
+struct WorldTypes2 {
+    using Space = Space2;
+    using Grains = dem::Grains;
+    using Bonds = dem::Bonds;
+    using Platen = dem::Platen;
+    using Crack = dem::Crack;
+    using Config = WorldConfig;
+    using Guard = dem::Guard;
+};
+
+class World : public Engine<World, WorldTypes2> {
   public:
     /// Grains and bonds from a specimen; `grain_material[i]` indexes `materials`.
     World(const specimen::Specimen& spec, const std::vector<int>& grain_material,
           std::vector<Material> materials, const WorldConfig& config);
 
-    /// Advances the world by one time step.
-    void step();
-
-    // --- set-up ---------------------------------------------------------------------------
-    /// Makes the masked degrees of freedom of grain g follow the given velocities.
-    void prescribe(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
+    // --- set-up (and Engine's: prescribe, set_time_step, set_platen_velocity) ----------------
     /// Replaces grain g's prescription: the degrees of freedom in `mask` follow the given
     /// velocities, the others become free (mask 0: a free grain).
     void set_prescription(int g, std::uint8_t mask, const Vec2& velocity, double angular_velocity);
     /// Adds a platen: the contact law makes its Params from the platen's surface and the
     /// given material (its index), stored in Platen::contact (`surface` is read here only).
     int add_platen(Platen platen, int material = 0);
-    void set_time_step(double dt) { config_.time_step = dt; }
     /// Moves the given grains rigidly (a quasi-static boundary displacement); the broad phase
     /// notices the motion by itself.
     void displace(const std::vector<int>& grains, const Vec2& displacement);
@@ -100,82 +103,55 @@ class World {
     /// (grain, vertex or bond count, or a grain's material, differ); `what` names the source.
     void inherit(StateSource& source, const std::string& what);
 
-    // --- read access ------------------------------------------------------------------------
-    const Grains& grains() const { return grains_; }
-    Grains& grains() { return grains_; }
-    const Bonds& bonds() const { return bonds_; }
-    const ContactList& contacts() const { return contacts_; }
-    const PlatenContactList& platen_contacts() const { return platen_contacts_; }
-    const std::vector<Platen>& platens() const { return platens_; }
-    /// Platen p moves at `velocity` from the next step on (m/s).
-    void set_platen_velocity(int p, const Vec2& velocity) { platens_.at(p).velocity = velocity; }
     /// Platen p's contact Params (the contact law's type) from the next step on.
     void set_platen_contact(int p, LawParameters contact);
-    const std::vector<Crack>& cracks() const { return cracks_; }
-    const std::vector<Material>& materials() const { return materials_; }
-    const ContactLawEntry& contact_law() const { return *contact_law_; }
-    const BondLawEntry& bond_law() const { return *bond_law_; }
-    /// The bond law's Params per material pair, as its type (Bonds::pair_params indexes it).
-    template <class Law> const std::vector<typename Law::Params>& bond_pair_params() const {
-        return bond_pairs_.get<std::vector<typename Law::Params>>();
-    }
-    /// M_n (Pa) of bond b's material pair: its normal stiffness is M_n A / L0.
-    double bond_normal_modulus(int b) const {
-        return bond_law_->normal_modulus(bond_pairs_, bonds_.pair_params[b]);
-    }
-    const WorldConfig& config() const { return config_; }
-    long step_count() const { return step_; }
-    double time() const { return time_; }
+
+    // --- read access (and Engine's: grains, bonds, platens, cracks, materials, laws, clock) --
+    const ContactList& contacts() const { return contacts_; }
+    const PlatenContactList& platen_contacts() const { return platen_contacts_; }
     int broad_phase_rebuilds() const { return broad_phase_.rebuilds(); }
-    int bonds_intact() const { return bonds_intact_; }
     /// The lowest contact pair over the guard's overlap limit in the last step the guard
     /// checks (found by the contact kernel), or the pair count when none is.
     int first_overlapping_contact() const { return first_overlapping_contact_; }
 
   private:
-    void update_world_vertices();
-    void rebuild_contacts_if_needed();
-    void gather_and_integrate();
-    Wrench gathered_wrench(int g) const;
-    void move_platens();
+    friend class Engine<World, WorldTypes2>;
+    // The 2D stages of Engine::step.
+    /// 1. Every core vertex to the world frame (x + R(θ) v), each grain's travel.
+    void update_geometry();
+    /// 2. The broad phase, when a grain or platen has moved enough (BroadPhase::needs_rebuild).
+    void rebuild_candidates_if_needed();
+    /// 3.–5. Contacts (with the guard's overlap test on its steps), bonds, platens and the
+    /// platens' reactions.
+    void interaction_forces();
+    /// 6. The bonds broken in this step become cracks.
     void record_breakage();
+    const Wrench* contact_wrenches() const { return contacts_.wrench.data(); }
+    /// `sum` plus what grain g receives from the platens, in contact order.
+    Wrench plus_platen_wrench(Wrench sum, int g) const {
+        for (int e = platen_gather_.begin[g]; e < platen_gather_.begin[g + 1]; ++e) {
+            const int c = platen_gather_.index[e];
+            sum.force += platen_contacts_.force[c];
+            sum.torque += platen_contacts_.torque[c];
+        }
+        return sum;
+    }
+
+    /// The gather lists, in a fixed order per grain: its contact halves (by pair index), its
+    /// platen contacts, its intact bonds; three index lists, so the gather has no branches.
     void build_gather_lists();
     int contact_pair_params(int a, int b) const;
-    /// InputError naming a material whose Params are not those of the world's laws.
-    void check_law_parameters() const;
 
-    WorldConfig config_;
-    std::vector<Material> materials_;
-    const ContactLawEntry* contact_law_;
-    const BondLawEntry* bond_law_;
-    LawParameters contact_pairs_; ///< the contact law's Params per material pair (a·n + b)
-    LawParameters bond_pairs_;    ///< the bond law's Params per material pair
     LawParameters
         platen_params_; ///< the platens' `contact` Params (add_platen, set_platen_contact)
-
-    Grains grains_;
-    Bonds bonds_;
     ContactList contacts_;
     PlatenContactList platen_contacts_;
-    std::vector<Platen> platens_;
     BroadPhase broad_phase_;
-    std::vector<std::uint8_t> just_broken_;
-    std::vector<Crack> cracks_;
-    int bonds_intact_ = 0;
-
-    /// Per grain, the wrenches it receives (World::build_gather_lists).
-    struct GatherList {
-        IndexCsr contact; ///< into contacts_.wrench
-        IndexCsr platen;  ///< into platen_contacts_
-        IndexCsr bond;    ///< into bonds_.wrench
-    };
-    GatherList gather_;
-
-    long step_ = 0;
-    double time_ = 0.0;
+    IndexCsr platen_gather_; ///< per grain, into platen_contacts_
     bool contacts_dirty_ = true;
-    Guard guard_;
     int first_overlapping_contact_ = std::numeric_limits<int>::max();
 };
+
+extern template class Engine<World, WorldTypes2>;
 
 } // namespace thermodem::dem

@@ -1,6 +1,7 @@
 #include "dem/world3.hpp"
 
 #include "common/errors.hpp"
+#include "dem/engine_impl.hpp"
 #include "dem/rigid_motion.hpp"
 #include "geometry/face_quadrature.hpp"
 
@@ -17,31 +18,17 @@ namespace thermodem::dem {
 
 World3::World3(const specimen::Specimen3& spec, const std::vector<int>& grain_material,
                std::vector<Material> materials, const World3Config& config)
-    : config_(config), materials_(std::move(materials)),
-      contact_law_(&contact_law(config.contact_law)), bond_law_(&bond_law(config.bond_law)),
-      guard_(config.guard) {
-    if (grain_material.size() != spec.grains.size())
-        throw InputError(fmt::format("{}: {} grains but {} grain materials", spec.source,
-                                     spec.grains.size(), grain_material.size()));
-    for (int m : grain_material)
-        if (m < 0 || m >= static_cast<int>(materials_.size()))
-            throw InputError(fmt::format("{}: grain material {} is not one of the {} materials",
-                                         spec.source, m, materials_.size()));
-    contact_pairs_ = contact_law_->pair_table(materials_);
-    bond_pairs_ = bond_law_->pair_table(materials_);
+    : Engine(spec.source, spec.grains.size(), grain_material, std::move(materials), config) {
     add_grains(spec, grain_material);
     add_bonds(spec);
     update_geometry();
 
-    // Default Verlet skin as in 2D: 1% of the grain size, at least half the sweep radius.
     double mean_bound = 0.0, mean_radius = 0.0;
     for (int g = 0; g < grains_.size(); ++g) {
         mean_bound += grains_.bound_radius[g] / grains_.size();
         mean_radius += grains_.radius[g] / grains_.size();
     }
-    if (config_.verlet_skin <= 0.0)
-        config_.verlet_skin = std::max(0.01 * mean_bound, 0.5 * mean_radius);
-    broad_phase_ = BroadPhase3(config_.verlet_skin);
+    broad_phase_ = BroadPhase3(choose_verlet_skin(mean_bound, mean_radius));
 }
 
 void World3::add_grains(const specimen::Specimen3& spec, const std::vector<int>& grain_material) {
@@ -137,11 +124,6 @@ void World3::add_bonds(const specimen::Specimen3& spec) {
     std::sort(bond_of_pair_.begin(), bond_of_pair_.end());
 }
 
-void World3::prescribe(int g, std::uint8_t mask, const Vec3& velocity,
-                       const Vec3& angular_velocity) {
-    grains_.prescribe(g, mask, velocity, angular_velocity);
-}
-
 int World3::add_platen(Platen3 platen, int material) {
     platen.contact = contact_law_->platen(materials_.at(material).contact, platen.surface);
     platen.start_point = platen.point;
@@ -176,41 +158,7 @@ double World3::stable_time_step(double fraction) const {
     return dt;
 }
 
-double World3::kinetic_energy() const {
-    return grains_.kinetic_energy();
-}
-
-// ---------------------------------------------------------------------------------------------
-// One time step. Stages, in order:
-//   1. rotations, world vertices and face normals from positions and orientations
-//   2. broad phase and feature lists (only when a grain's travel, the largest displacement of
-//   its core vertices since the last build, exceeds half the Verlet skin)
-//   3. bond forces (+ breakage test; each intact bond's world-frame anchors, which the
-//   bonded-face contacts read), 4. contact forces (feature pairs, weighted),
-//   5. platen forces, 6. breakage recorded as cracks (in the configuration the bonds saw),
-//   7. gather per grain in a fixed order, then in the same pass 8. local damping +
-//   integration (dem/rigid_motion.hpp; prescribed DOFs follow their velocity), 9. platens move,
-//   10. numerical guards (every check_interval steps; dem/guard3.hpp).
-// ---------------------------------------------------------------------------------------------
-void World3::step() {
-    update_geometry();
-    rebuild_candidates_if_needed();
-    bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_); // before the contacts
-    std::swap(searched_contacts_, previous_searched_contacts_);
-    contact_law_->contacts3(grains_, bonds_, candidates_, previous_searched_contacts_,
-                            searched_contacts_, contact_pairs_, config_.time_step,
-                            contact_scratch_);
-    std::swap(platen_contacts_, previous_platen_contacts_);
-    contact_law_->platens3(grains_, platens_, previous_platen_contacts_, platen_contacts_,
-                           platen_wrench_, config_.time_step, platen_scratch_);
-    record_breakage();
-    gather_and_integrate();
-    for (Platen3& p : platens_)
-        p.point += config_.time_step * p.velocity;
-    ++step_;
-    time_ += config_.time_step;
-    if (step_ % guard_.settings().check_interval == 0) guard_.check(*this);
-}
+// The 3D stages of Engine::step (dem/engine_impl.hpp). ----------------------------------------
 
 void World3::update_geometry() {
     Grains3& g = grains_;
@@ -232,6 +180,17 @@ void World3::update_geometry() {
         for (int f = g.face_begin[i]; f < g.face_begin[i + 1]; ++f)
             g.world_face_normal[f] = r * g.local_face_normal[f];
     }
+}
+
+void World3::interaction_forces() {
+    bond_law_->bonds3(grains_, bonds_, bond_pairs_, just_broken_); // before the contacts
+    std::swap(searched_contacts_, previous_searched_contacts_);
+    contact_law_->contacts3(grains_, bonds_, candidates_, previous_searched_contacts_,
+                            searched_contacts_, contact_pairs_, config_.time_step,
+                            contact_scratch_);
+    std::swap(platen_contacts_, previous_platen_contacts_);
+    contact_law_->platens3(grains_, platens_, previous_platen_contacts_, platen_contacts_,
+                           platen_wrench_, config_.time_step, platen_scratch_);
 }
 
 // The feature lists of the pairs with an intact bond are not built (with the bonded-face
@@ -340,34 +299,6 @@ void World3::build_contact_gather_list() {
             put(candidates_.grain_b[c], 2 * c + 1);
         }
     });
-}
-
-void World3::build_bond_gather_list() {
-    bond_gather_.build(grains_.size(), [&](auto&& put) {
-        for (int b = 0; b < bonds_.size(); ++b)
-            if (!bonds_.broken[b]) {
-                put(bonds_.grain_a[b], 2 * b);
-                put(bonds_.grain_b[b], 2 * b + 1);
-            }
-    });
-}
-
-// Each grain sums what it receives in a fixed order (its candidate contacts by index, its
-// platens, its intact bonds by index), so any thread count gives the same bits; then it is
-// damped and integrated.
-void World3::gather_and_integrate() {
-    const int n = grains_.size();
-    const double dt = config_.time_step;
-    const double eta = config_.local_damping;
-#pragma omp parallel for schedule(static)
-    for (int i = 0; i < n; ++i) {
-        Wrench3 sum;
-        sum = plus_listed_wrenches(sum, contact_gather_, i, candidates_.wrench.data());
-        sum.force += platen_wrench_[i].force;
-        sum.torque += platen_wrench_[i].torque;
-        sum = plus_listed_wrenches(sum, bond_gather_, i, bonds_.wrench.data());
-        grains_.advance(i, sum, dt, eta);
-    }
 }
 
 void World3::record_breakage() {
@@ -842,5 +773,7 @@ void World3::restore(StateSource& source) {
     build_contact_gather_list();
     build_bond_gather_list();
 }
+
+template class Engine<World3, WorldTypes3>;
 
 } // namespace thermodem::dem
