@@ -99,22 +99,28 @@ class FeatureSearch {
                 edge_edge(ea, eb);
     }
 
-    /// The search of the candidates of one grain pair only, skipping those whose distance at
-    /// the build exceeds reach + moved (with the margin of the plane rejections: the search
-    /// would round its distance to no less than reach).
-    void run(const FeatureCandidates3& c, const CandidateRange& range, double moved) {
+    /// The search of the candidates of one grain pair only, skipping those whose distance
+    /// bound exceeds reach + moved (with the margin of the plane rejections: the search would
+    /// round its distance to no less than reach). Each one searched raises its bound to the
+    /// separation found now plus `moved`, when that is more (FeatureCandidates3).
+    void run(FeatureCandidates3& c, const CandidateRange& range, double moved) {
         const double out_of_reach = listed_search_limit(reach_, moved);
         for (int q = range.query_begin; q < range.query_end; ++q) {
-            if (c.query_distance[q] > out_of_reach) continue;
+            double& bound = c.query_distance[q];
+            if (bound > out_of_reach) continue;
             const FeatureCandidates3::Query& query = c.queries[q];
             const int* ids = c.ids.data() + query.begin;
-            vertex_against_core(query.vertex, query.of_a,
-                                {ids, query.faces, ids + query.faces, query.edges,
-                                 ids + query.faces + query.edges, query.vertices});
+            const double separation =
+                vertex_against_core(query.vertex, query.of_a,
+                                    {ids, query.faces, ids + query.faces, query.edges,
+                                     ids + query.faces + query.edges, query.vertices});
+            bound = std::max(bound, separation + moved);
         }
-        for (int e = range.edge_begin; e < range.edge_end; ++e)
-            if (c.edge_pair_distance[e] <= out_of_reach)
-                edge_edge(c.edge_pairs[e][0], c.edge_pairs[e][1]);
+        for (int e = range.edge_begin; e < range.edge_end; ++e) {
+            double& bound = c.edge_pair_distance[e];
+            if (bound > out_of_reach) continue;
+            bound = std::max(bound, edge_edge(c.edge_pairs[e][0], c.edge_pairs[e][1]) + moved);
+        }
     }
 
     /// Culling (exact: it skips only what cannot be within `reach`). Along the unit direction
@@ -185,13 +191,15 @@ class FeatureSearch {
     /// it projects onto from in front, the edge whose interior holds the closest point, or a
     /// vertex; the nearest of these is the closest point of the convex core (none when v is
     /// inside it). Vertex–vertex pairs are taken from a's vertices only (b's would find them
-    /// again).
-    void vertex_against_core(int v, bool vertex_of_a, const FeatureIds& ids) {
+    /// again). Returns a lower bound of p's distance to the other core (m): the largest height
+    /// of p over the planes of the faces it saw (the whole convex core lies behind each), 0
+    /// when p is behind them all.
+    double vertex_against_core(int v, bool vertex_of_a, const FeatureIds& ids) {
         const CoreView3& own = vertex_of_a ? a_ : b_;
         const CoreView3& other = vertex_of_a ? b_ : a_;
         const Vec3& p = own.vertex[v];
         Closest best;
-        bool inside = true;
+        double separation = 0.0;
         for (int i = 0; i < ids.face_count; ++i) {
             const int f = ids.faces[i];
             const Vec3& n = other.face_normal[f];
@@ -203,8 +211,8 @@ class FeatureSearch {
             // from it and touches nothing at h >= r_a + r_b. The margin keeps the pairs whose
             // distance, measured through another face or an edge, rounds below r_a + r_b
             // (corners of face-on-face contacts, δ ≈ 0): the same pairs as the full search.
-            if (h >= reach_ * (1.0 + kPlaneMargin)) return;
-            inside = false;
+            if (h >= reach_ * (1.0 + kPlaneMargin)) return h;
+            separation = std::max(separation, h);
             if (h >= best.distance || !projects_inside(other, loop, count, n, p)) continue;
             best = {h, p - h * n, n, Feature::face, f};
             // p projects from outside onto the inside of face f: that projection c is the
@@ -212,7 +220,7 @@ class FeatureSearch {
             // no edge or vertex can be nearer.
             break;
         }
-        if (inside) return;
+        if (separation == 0.0) return 0.0; // behind every plane it saw (inside, for those)
         for (int i = 0; i < ids.edge_count && best.feature != Feature::face; ++i) {
             const int e = ids.edges[i];
             const auto& [e0, e1] = other.edge[e];
@@ -230,8 +238,8 @@ class FeatureSearch {
                 best = {std::sqrt(d2), other.vertex[u], Vec3::Zero(), Feature::vertex, u};
         }
         if (best.feature == Feature::none || best.distance >= reach_ || best.distance <= 0.0)
-            return;
-        if (best.feature == Feature::vertex && !vertex_of_a) return;
+            return separation;
+        if (best.feature == Feature::vertex && !vertex_of_a) return separation;
         const Vec3 n =
             best.feature == Feature::face ? best.normal : (p - best.point) / best.distance;
         static constexpr FeaturePair from_a[] = {FeaturePair::vertex_face, FeaturePair::vertex_edge,
@@ -243,6 +251,7 @@ class FeatureSearch {
             add(from_a[kind], v, best.index, p, best.point, n, best.distance);
         else
             add(from_b[kind], best.index, v, best.point, p, -n, best.distance);
+        return separation;
     }
 
     enum class Feature { face = 0, edge = 1, vertex = 2, none = 3 };
@@ -265,21 +274,27 @@ class FeatureSearch {
     }
 
     /// Two edges whose closest points are interior to both (edges that cross, seen along the
-    /// normal): the samples of a contact patch between its vertices.
-    void edge_edge(int ea, int eb) {
+    /// normal): the samples of a contact patch between its vertices. Returns a lower bound of
+    /// the edges' distance (m): the widest gap between their bounding boxes along an axis, or 0.
+    double edge_edge(int ea, int eb) {
         const auto& [a0, a1] = a_.edge[ea];
         const auto& [b0, b1] = b_.edge[eb];
-        // Quick rejection: the edges' bounding boxes, one grown by the reach, do not overlap.
-        const Vec3 lo_a = a_.vertex[a0].cwiseMin(a_.vertex[a1]).array() - reach_;
-        const Vec3 hi_a = a_.vertex[a0].cwiseMax(a_.vertex[a1]).array() + reach_;
+        const Vec3 box_lo_a = a_.vertex[a0].cwiseMin(a_.vertex[a1]);
+        const Vec3 box_hi_a = a_.vertex[a0].cwiseMax(a_.vertex[a1]);
         const Vec3 lo_b = b_.vertex[b0].cwiseMin(b_.vertex[b1]);
         const Vec3 hi_b = b_.vertex[b0].cwiseMax(b_.vertex[b1]);
-        if ((hi_a.array() < lo_b.array()).any() || (hi_b.array() < lo_a.array()).any()) return;
+        const double gap =
+            std::max({0.0, (lo_b - box_hi_a).maxCoeff(), (box_lo_a - hi_b).maxCoeff()});
+        // Quick rejection: the edges' bounding boxes, one grown by the reach, do not overlap.
+        const Vec3 lo_a = box_lo_a.array() - reach_;
+        const Vec3 hi_a = box_hi_a.array() + reach_;
+        if ((hi_a.array() < lo_b.array()).any() || (hi_b.array() < lo_a.array()).any()) return gap;
         geometry::SegmentSegmentResult r{};
         if (!crossing_edges(a_.vertex[a0], a_.vertex[a1], b_.vertex[b0], b_.vertex[b1], r) ||
             r.distance >= reach_ || r.distance <= 0.0)
-            return;
+            return gap;
         add(FeaturePair::edge_edge, ea, eb, r.c1, r.c2, (r.c1 - r.c2) / r.distance, r.distance);
+        return gap;
     }
 
     void add(FeaturePair kind, int fa, int fb, const Vec3& ca, const Vec3& cb, const Vec3& n,
@@ -378,7 +393,7 @@ double listed_search_limit(double reach, double moved) {
     return moved + reach * (1.0 + kPlaneMargin);
 }
 
-void touching_features(const CoreView3& a, const CoreView3& b, const FeatureCandidates3& c,
+void touching_features(const CoreView3& a, const CoreView3& b, FeatureCandidates3& c,
                        const CandidateRange& range, double moved,
                        std::vector<FeatureContact>& out) {
     FeatureSearch(a, b, out).run(c, range, moved);

@@ -82,12 +82,17 @@ void touching_features(const CoreView3& a, const CoreView3& b, std::vector<Featu
 /// features, and so the same pairs, as touching_features: a feature within r_a + r_b now was
 /// within r_a + r_b + skin when the lists were built.
 ///
-/// Each query and edge pair also keeps its distance at the build: the vertex's distance to the
-/// other core, the edges' distance. No point of a core moves farther than its grain's travel
-/// since the build (RigidBodies::travel), so that distance can have shrunk by at most
-/// m = travel_a + travel_b: a query or edge pair whose build distance exceeds r_a + r_b + m
-/// cannot touch and is skipped without reading its geometry (exact: it gives no pair now).
-/// In a slowly loaded specimen, most of the lists are such near misses.
+/// Each query and edge pair also keeps a bound D of its distance: at the build, the vertex's
+/// distance to the other core or the edges' distance. No point of a core moves farther than its
+/// grain's travel (RigidBodies::travel, reset at the build), so a distance d measured when the
+/// two travels summed to m1 has shrunk by at most m − m1 when they sum to m: with D = d + m1,
+/// a query or edge pair whose D exceeds r_a + r_b + m cannot touch and is skipped without
+/// reading its geometry (exact: it gives no pair now). Each search of one raises its D to the
+/// lower bound of its distance that the search found plus the travels then, when that is more
+/// (a vertex's height over the other core's face planes, two edges' bounding-box gap): a near
+/// miss is skipped again until the grains have moved by its gap, as the 2D contact kernel
+/// skips its pairs found apart. In a slowly loaded specimen, most of the lists are such near
+/// misses.
 struct FeatureCandidates3 {
     struct Query {
         int vertex; ///< of grain a when of_a, else of grain b
@@ -96,10 +101,10 @@ struct FeatureCandidates3 {
         int faces, edges, vertices;
     };
     std::vector<Query> queries;
-    std::vector<double> query_distance; ///< per query: its vertex's distance to the core (m)
+    std::vector<double> query_distance; ///< per query: D of its vertex to the core (m)
     std::vector<int> ids;
     std::vector<std::array<int, 2>> edge_pairs; ///< (edge of a, edge of b)
-    std::vector<double> edge_pair_distance;     ///< per edge pair: the edges' distance (m)
+    std::vector<double> edge_pair_distance;     ///< per edge pair: D of the edges (m)
 
     void clear() {
         queries.clear();
@@ -134,8 +139,8 @@ double listed_search_limit(double reach, double moved);
 /// touching_features restricted to the candidates: the same pairs in the same order while the
 /// candidates are valid. `moved` (m) bounds how far the two cores' points have moved since the
 /// build (travel_a + travel_b): the queries and edge pairs it cannot have brought within reach
-/// are skipped.
-void touching_features(const CoreView3& a, const CoreView3& b, const FeatureCandidates3& c,
+/// are skipped, and the bounds of those searched raised (FeatureCandidates3).
+void touching_features(const CoreView3& a, const CoreView3& b, FeatureCandidates3& c,
                        const CandidateRange& range, double moved, std::vector<FeatureContact>& out);
 
 /// The weights w_k = δ_k/Σ_j δ_j of the feature pairs of one grain pair (see above).

@@ -415,11 +415,11 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
         const std::vector<FeatureContact> full = contacts(a, b);
         std::vector<FeatureContact> listed;
         const double moved = 4 * step * skin; // bounds the two cores' displacements together
-        touching_features(a.view(), b.view(), c, range, moved, listed);
         for (double d : c.query_distance)
             skipped += d > 2 * r + moved;
         for (double d : c.edge_pair_distance)
             skipped += d > 2 * r + moved;
+        touching_features(a.view(), b.view(), c, range, moved, listed);
         listed_items += c.queries.size() + c.edge_pairs.size();
         ASSERT_EQ(full.size(), listed.size()) << "trial " << trial;
         for (std::size_t k = 0; k < full.size(); ++k) {
@@ -435,6 +435,77 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
     EXPECT_GT(pairs, 800);
     // The skip of near misses (build distance beyond 2r + moved) must have been exercised.
     EXPECT_GT(skipped, listed_items / 10) << skipped << " of " << listed_items;
+}
+
+// The bounds each search raises (FeatureCandidates3: a vertex's height over the face planes,
+// two edges' box gap, plus the travels then): over eight moves, each moving the points of each
+// core by up to 0.06 skin (together up to 0.96 skin), the candidates searched after every move give
+// exactly the full search's pairs, and the raised bounds skip listed near misses that the build
+// distances alone would have searched.
+TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
+    SplitMix64 random{29};
+    const double size = 1e-3, r = 5e-5, skin = 2.5e-5, step = 0.03 * skin;
+    const auto farthest = [](const OwnedCore& core) {
+        double rho = 0.0;
+        for (const Vec3& v : core.local)
+            rho = std::max(rho, v.norm());
+        return rho;
+    };
+    int pairs = 0, touching_moves = 0;
+    std::size_t searched_by_build = 0, skipped_by_raise = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        // b about touching a: overlapping by up to skin/2 or apart by up to skin/2
+        auto [a, b, qa, qb, dir, lo] = random_touching_pair(random, size, r);
+        Vec3 xa = Vec3::Zero(), xb = (lo + skin * (random.uniform() - 0.5)) * dir;
+        b.place(qb, xb);
+        FeatureCandidates3 c;
+        candidate_features(a.view(), b.view(), skin, c);
+        const FeatureCandidates3 built = c;
+        const CandidateRange range{0, static_cast<int>(c.queries.size()), 0,
+                                   static_cast<int>(c.edge_pairs.size())};
+        double moved = 0.0;
+        for (int move = 0; move < 8; ++move) {
+            // Each core: a translation of `step` and a turn that moves none of its points more.
+            qa = random_turn(random, step / farthest(a)) * qa;
+            qb = random_turn(random, step / farthest(b)) * qb;
+            xa += step * random_direction(random);
+            xb += step * random_direction(random);
+            a.place(qa, xa);
+            b.place(qb, xb);
+            moved += 4 * step; // both cores, each its translation and its turn
+            const double limit = listed_search_limit(2 * r, moved);
+            for (std::size_t q = 0; q < c.queries.size(); ++q)
+                if (built.query_distance[q] <= limit) {
+                    ++searched_by_build;
+                    skipped_by_raise += c.query_distance[q] > limit;
+                }
+            for (std::size_t e = 0; e < c.edge_pairs.size(); ++e)
+                if (built.edge_pair_distance[e] <= limit) {
+                    ++searched_by_build;
+                    skipped_by_raise += c.edge_pair_distance[e] > limit;
+                }
+            const std::vector<FeatureContact> full = contacts(a, b);
+            std::vector<FeatureContact> listed;
+            touching_features(a.view(), b.view(), c, range, moved, listed);
+            ASSERT_EQ(full.size(), listed.size()) << "trial " << trial << ", move " << move;
+            for (std::size_t k = 0; k < full.size(); ++k) {
+                EXPECT_EQ(full[k].kind, listed[k].kind);
+                EXPECT_EQ(full[k].feature_a, listed[k].feature_a);
+                EXPECT_EQ(full[k].feature_b, listed[k].feature_b);
+                EXPECT_EQ(full[k].overlap, listed[k].overlap);
+            }
+            pairs += static_cast<int>(full.size());
+            touching_moves += !full.empty();
+        }
+    }
+    // Touching and apart moves both (seed 29: 1622 of 3200 touch, with 1997 pairs).
+    EXPECT_GT(touching_moves, 1000);
+    EXPECT_LT(touching_moves, 2200);
+    EXPECT_GT(pairs, 1200);
+    // Of the items the build distances would search, the raised bounds skip some (seed 29:
+    // 571 of 7242, 7.9%; without the raise, none).
+    EXPECT_GT(skipped_by_raise, searched_by_build / 20)
+        << skipped_by_raise << " of " << searched_by_build;
 }
 
 // Each query's build distance is its vertex's distance to the other core: the nearest face
