@@ -367,6 +367,15 @@ struct RandomPair {
     Vec3 dir;
     double touch;
 };
+/// ρ, the farthest core vertex from the mass centre (m): a turn by θ moves no point of the core
+/// more than ρ θ.
+double farthest(const OwnedCore& core) {
+    double rho = 0.0;
+    for (const Vec3& v : core.local)
+        rho = std::max(rho, v.norm());
+    return rho;
+}
+
 RandomPair random_touching_pair(SplitMix64& random, double size, double r) {
     const ConvexPolyhedron pa = random_core(random, size), pb = random_core(random, size);
     RandomPair p{OwnedCore(pa, r, Vec3::Zero()), OwnedCore(pb, r, Vec3::Zero()), {}, {}, {}, 0.0};
@@ -403,12 +412,6 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
         // Move both: each by a translation of step × skin and a turn that moves none of its
         // points more than that (ρ its farthest vertex): together up to 4 × step × skin, at
         // most 0.96 skin, inside what the world allows (each grain's travel below half the skin).
-        const auto farthest = [](const OwnedCore& core) {
-            double rho = 0.0;
-            for (const Vec3& v : core.local)
-                rho = std::max(rho, v.norm());
-            return rho;
-        };
         const double turn_a = step * skin / farthest(a), turn_b = step * skin / farthest(b);
         a.place(random_turn(random, turn_a) * qa, step * skin * random_direction(random));
         b.place(random_turn(random, turn_b) * qb, xb + step * skin * random_direction(random));
@@ -445,12 +448,6 @@ TEST(PolyhedronContact, CandidatesFindTheSamePairsAsTheFullSearch) {
 TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
     SplitMix64 random{29};
     const double size = 1e-3, r = 5e-5, skin = 2.5e-5, step = 0.03 * skin;
-    const auto farthest = [](const OwnedCore& core) {
-        double rho = 0.0;
-        for (const Vec3& v : core.local)
-            rho = std::max(rho, v.norm());
-        return rho;
-    };
     int pairs = 0, touching_moves = 0;
     std::size_t searched_by_build = 0, skipped_by_raise = 0;
     for (int trial = 0; trial < 400; ++trial) {
