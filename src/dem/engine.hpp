@@ -98,6 +98,10 @@ template <class World, class Types> class Engine {
     /// pairs to test every step; docs/performance.md: the step cost follows their count). Kept
     /// in the configuration.
     double choose_verlet_skin(double mean_bound_radius, double mean_sweep_radius);
+    /// The index a·n + b of grains a and b's material pair in the pair tables (n materials).
+    int material_pair(int a, int b) const {
+        return grains_.material[a] * static_cast<int>(materials_.size()) + grains_.material[b];
+    }
     /// bond_gather_ from the intact bonds: each bond's two wrenches to its two grains.
     void build_bond_gather_list();
 

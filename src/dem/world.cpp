@@ -15,7 +15,6 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
              std::vector<Material> materials, const WorldConfig& config)
     : Engine(spec.source, spec.grains.size(), grain_material, std::move(materials), config),
       broad_phase_(0.0) {
-    const int nm = static_cast<int>(materials_.size());
     platen_params_ = contact_law_->platen_table(platens_); // none yet
 
     const int n = static_cast<int>(spec.grains.size());
@@ -88,7 +87,7 @@ World::World(const specimen::Specimen& spec, const std::vector<int>& grain_mater
         bonds_.area.push_back(face.norm() * t);
         bonds_.length0.push_back(grains_.radius[a] + grains_.radius[b]);
         bonds_.inverse_length0.push_back(1.0 / bonds_.length0.back());
-        bonds_.pair_params.push_back(grains_.material[a] * nm + grains_.material[b]);
+        bonds_.pair_params.push_back(material_pair(a, b));
     }
     const int nb = bonds_.size();
     bonds_.broken.assign(nb, 0);
@@ -129,10 +128,6 @@ int World::add_platen(Platen platen, int material) {
     return static_cast<int>(platens_.size()) - 1;
 }
 
-int World::contact_pair_params(int a, int b) const {
-    return grains_.material[a] * static_cast<int>(materials_.size()) + grains_.material[b];
-}
-
 // The 2D stages of Engine::step (dem/engine_impl.hpp). ----------------------------------------
 
 void World::update_geometry() {
@@ -154,7 +149,7 @@ void World::update_geometry() {
 void World::rebuild_candidates_if_needed() {
     if (!contacts_dirty_ && !broad_phase_.needs_rebuild(grains_, platens_)) return;
     broad_phase_.rebuild(grains_, platens_, contacts_, platen_contacts_,
-                         [this](int a, int b) { return contact_pair_params(a, b); });
+                         [this](int a, int b) { return material_pair(a, b); });
     build_gather_lists();
     contacts_dirty_ = false;
 }

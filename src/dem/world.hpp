@@ -140,7 +140,6 @@ class World : public Engine<World, WorldTypes2> {
     /// The gather lists, in a fixed order per grain: its contact halves (by pair index), its
     /// platen contacts, its intact bonds; three index lists, so the gather has no branches.
     void build_gather_lists();
-    int contact_pair_params(int a, int b) const;
 
     LawParameters
         platen_params_; ///< the platens' `contact` Params (add_platen, set_platen_contact)

@@ -79,7 +79,6 @@ void World3::add_grains(const specimen::Specimen3& spec, const std::vector<int>&
 // Each shared face: its quadrature points moved onto the two cores' face planes (by r_a
 // against the normal, r_b along it), kept in the body frames; the rest gap is r_a + r_b.
 void World3::add_bonds(const specimen::Specimen3& spec) {
-    const int nm = static_cast<int>(materials_.size());
     Bonds3& b = bonds_;
     for (const specimen::BondSeed3& seed : spec.bonds) {
         const int ia = seed.grain_a, ib = seed.grain_b;
@@ -105,7 +104,7 @@ void World3::add_bonds(const specimen::Specimen3& spec) {
             b.face_point.push_back(ra.transpose() * (v - grains_.position[ia]));
         b.face_begin.push_back(static_cast<int>(b.face_point.size()));
         b.inverse_length0.push_back(1.0 / (grains_.radius[ia] + grains_.radius[ib]));
-        b.pair_params.push_back(grains_.material[ia] * nm + grains_.material[ib]);
+        b.pair_params.push_back(material_pair(ia, ib));
     }
     const std::size_t nb = b.grain_a.size();
     b.broken.assign(nb, 0);
