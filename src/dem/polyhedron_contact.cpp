@@ -108,18 +108,94 @@ class FeatureSearch {
         for (int q = range.query_begin; q < range.query_end; ++q) {
             double& bound = c.query_distance[q];
             if (bound > out_of_reach) continue;
-            const FeatureCandidates3::Query& query = c.queries[q];
+            FeatureCandidates3::Query& query = c.queries[q];
             const int* ids = c.ids.data() + query.begin;
             const double separation =
                 vertex_against_core(query.vertex, query.of_a,
                                     {ids, query.faces, ids + query.faces, query.edges,
-                                     ids + query.faces + query.edges, query.vertices});
+                                     ids + query.faces + query.edges, query.vertices},
+                                    &query);
             bound = std::max(bound, separation + moved);
         }
+        EdgePairBatch batch;
         for (int e = range.edge_begin; e < range.edge_end; ++e) {
+            if (c.edge_pair_distance[e] > out_of_reach) continue;
+            const auto& [ea, eb] = c.edge_pairs[e];
+            batch.put(e, a_.vertex[a_.edge[ea][0]], a_.vertex[a_.edge[ea][1]],
+                      b_.vertex[b_.edge[eb][0]], b_.vertex[b_.edge[eb][1]]);
+            if (batch.full()) search_batch(batch, c, moved);
+        }
+        search_batch(batch, c, moved);
+    }
+
+    /// The edge pairs of one search, gathered a batch at a time (structure of arrays), so that
+    /// edge_edge's two quick rejections, which end almost every pair, run in one loop the
+    /// compiler vectorises (edge_edge_prefilter); the pairs that pass go on to
+    /// crossing_edge_pair, in list order.
+    struct EdgePairBatch {
+        static constexpr int capacity = 16;
+        int size = 0;
+        int pair[capacity];
+        double x[12][capacity]; ///< p1, q1, p2, q2: their x, y, z
+
+        bool full() const { return size == capacity; }
+        void put(int e, const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
+            pair[size] = e;
+            const Vec3* ends[4] = {&p1, &q1, &p2, &q2};
+            for (int k = 0; k < 4; ++k)
+                for (int axis = 0; axis < 3; ++axis)
+                    x[3 * k + axis][size] = (*ends[k])[axis];
+            ++size;
+        }
+    };
+
+    void search_batch(EdgePairBatch& batch, FeatureCandidates3& c, double moved) {
+        double gap[EdgePairBatch::capacity];
+        long may_touch[EdgePairBatch::capacity];
+        edge_edge_prefilter(batch, reach_, gap, may_touch);
+        for (int k = 0; k < batch.size; ++k) {
+            const int e = batch.pair[k];
+            if (may_touch[k]) crossing_edge_pair(c.edge_pairs[e][0], c.edge_pairs[e][1]);
             double& bound = c.edge_pair_distance[e];
-            if (bound > out_of_reach) continue;
-            bound = std::max(bound, edge_edge(c.edge_pairs[e][0], c.edge_pairs[e][1]) + moved);
+            bound = std::max(bound, gap[k] + moved);
+        }
+        batch.size = 0;
+    }
+
+    /// For each pair of the batch: its edges' bounding-box gap (edge_edge's bound) and whether
+    /// edge_edge could find it touching, false only where one of its two quick rejections ends
+    /// it: the boxes, one grown by the reach, apart along an axis, or crossing_edges' parameter
+    /// test (the same expressions, rounded alike: this unit does not contract a·b + c).
+    static void edge_edge_prefilter(const EdgePairBatch& batch, double reach, double* gap_out,
+                                    long* may_touch) {
+        const auto& x = batch.x;
+        constexpr double lo = -kParameterMargin, hi = 1.0 + kParameterMargin;
+        for (int k = 0; k < batch.size; ++k) {
+            double gap = 0.0, d1[3], d2[3], w[3];
+            bool apart = false;
+            for (int axis = 0; axis < 3; ++axis) {
+                const double p1 = x[axis][k], q1 = x[3 + axis][k];
+                const double p2 = x[6 + axis][k], q2 = x[9 + axis][k];
+                const double lo_a = std::min(p1, q1), hi_a = std::max(p1, q1);
+                const double lo_b = std::min(p2, q2), hi_b = std::max(p2, q2);
+                gap = std::max(gap, std::max(lo_b - hi_a, lo_a - hi_b));
+                apart |= (hi_a + reach < lo_b) | (hi_b < lo_a - reach);
+                d1[axis] = q1 - p1;
+                d2[axis] = q2 - p2;
+                w[axis] = p1 - p2;
+            }
+            const double a = d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2];
+            const double e = d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2];
+            const double b = d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2];
+            const double c = d1[0] * w[0] + d1[1] * w[1] + d1[2] * w[2];
+            const double f = d2[0] * w[0] + d2[1] * w[1] + d2[2] * w[2];
+            const double denom = a * e - b * b;
+            const double s_num = b * f - c * e, t_num = b * s_num + f * denom;
+            const double te = e * denom;
+            const bool outside =
+                (s_num < lo * denom) | (s_num > hi * denom) | (t_num < lo * te) | (t_num > hi * te);
+            gap_out[k] = gap;
+            may_touch[k] = !apart & !outside & (denom > 1e-14 * a * e) & (a > 0.0) & (e > 0.0);
         }
     }
 
@@ -159,6 +235,15 @@ class FeatureSearch {
     static thread_local ActiveFeatures features_a_, features_b_;
 
   private:
+    enum class Feature { face = 0, edge = 1, vertex = 2, none = 3 };
+    struct Closest {
+        double distance = std::numeric_limits<double>::infinity();
+        Vec3 point = Vec3::Zero();
+        Vec3 normal = Vec3::Zero();
+        Feature feature = Feature::none;
+        int index = -1;
+    };
+
     static Vec3 centre_direction(const CoreView3& a, const CoreView3& b) {
         Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
         for (int v = 0; v < a.vertex_count; ++v)
@@ -193,12 +278,44 @@ class FeatureSearch {
     /// inside it). Vertex–vertex pairs are taken from a's vertices only (b's would find them
     /// again). Returns a lower bound of p's distance to the other core (m): the largest height
     /// of p over the planes of the faces it saw (the whole convex core lies behind each), 0
-    /// when p is behind them all.
-    double vertex_against_core(int v, bool vertex_of_a, const FeatureIds& ids) {
+    /// when p is behind them all. With a listed `query`, its closest feature
+    /// (FeatureCandidates3::Query::closest) is tested first and the search stops there when
+    /// it holds the closest point; the feature found is written back.
+    double vertex_against_core(int v, bool vertex_of_a, const FeatureIds& ids,
+                               FeatureCandidates3::Query* query = nullptr) {
         const CoreView3& own = vertex_of_a ? a_ : b_;
         const CoreView3& other = vertex_of_a ? b_ : a_;
         const Vec3& p = own.vertex[v];
         Closest best;
+        if (query && query->closest >= 0) {
+            double separation = 0.0;
+            if (certified_closest(p, other, *query, best, separation)) {
+                add_vertex_pair(v, vertex_of_a, p, best);
+                return separation;
+            }
+            best = Closest{};
+        }
+        const double separation = search_closest(p, other, ids, best);
+        if (query) remember_closest(other, best, *query);
+        add_vertex_pair(v, vertex_of_a, p, best);
+        return separation;
+    }
+
+    static void remember_closest(const CoreView3& other, const Closest& best,
+                                 FeatureCandidates3::Query& query) {
+        query.closest = -1;
+        if (best.feature == Feature::face) query.closest = 2 * best.index;
+        if (best.feature == Feature::edge && other.edge_face) {
+            query.closest = 2 * best.index + 1;
+            query.closest_edge_faces = other.edge_face[best.index];
+        }
+    }
+
+    /// The search of vertex_against_core over the listed features (`best` starts empty):
+    /// returns its lower bound of the distance; `best` is left empty when the vertex is behind
+    /// every face plane it saw, or in front of one by r_a + r_b or more.
+    double search_closest(const Vec3& p, const CoreView3& other, const FeatureIds& ids,
+                          Closest& best) const {
         double separation = 0.0;
         for (int i = 0; i < ids.face_count; ++i) {
             const int f = ids.faces[i];
@@ -211,7 +328,10 @@ class FeatureSearch {
             // from it and touches nothing at h >= r_a + r_b. The margin keeps the pairs whose
             // distance, measured through another face or an edge, rounds below r_a + r_b
             // (corners of face-on-face contacts, δ ≈ 0): the same pairs as the full search.
-            if (h >= reach_ * (1.0 + kPlaneMargin)) return h;
+            if (h >= reach_ * (1.0 + kPlaneMargin)) {
+                best = Closest{};
+                return h;
+            }
             separation = std::max(separation, h);
             if (h >= best.distance || !projects_inside(other, loop, count, n, p)) continue;
             best = {h, p - h * n, n, Feature::face, f};
@@ -237,9 +357,53 @@ class FeatureSearch {
             if (d2 < best.distance * best.distance)
                 best = {std::sqrt(d2), other.vertex[u], Vec3::Zero(), Feature::vertex, u};
         }
+        return separation;
+    }
+
+    /// Whether the query's closest feature (FeatureCandidates3::Query::closest) of `other` holds
+    /// the closest point of the convex core to p (then in `best`, with a lower bound of the
+    /// distance in `separation`: the height over the face's plane, or the larger over the edge's
+    /// faces). Face f: p lies in front of it and projects inside it (projects_inside's own test),
+    /// so p − c = h n is in the normal cone at c. Edge e = (a, b): its closest point c is interior
+    /// and p lies on the outer side of e in both of its faces (in each face's loop, the edge test
+    /// of projects_inside fails), which puts p − c in the cone of the two face normals, the normal
+    /// cone at c. Either way the full search finds the same feature.
+    static bool certified_closest(const Vec3& p, const CoreView3& other,
+                                  const FeatureCandidates3::Query& query, Closest& best,
+                                  double& separation) {
+        const int index = query.closest >> 1;
+        if ((query.closest & 1) == 0) {
+            const Vec3& n = other.face_normal[index];
+            const int* loop = other.face_vertex + other.face_begin[index];
+            const int count = other.face_begin[index + 1] - other.face_begin[index];
+            const double h = (p - other.vertex[loop[0]]).dot(n);
+            if (!(h > 0.0) || !projects_inside(other, loop, count, n, p)) return false;
+            best = {h, p - h * n, n, Feature::face, index};
+            separation = h;
+            return true;
+        }
+        const auto& [e0, e1] = other.edge[index];
+        const Vec3& a = other.vertex[e0];
+        const Vec3& b = other.vertex[e1];
+        const Vec3& n_left = other.face_normal[query.closest_edge_faces[0]];
+        const Vec3& n_right = other.face_normal[query.closest_edge_faces[1]];
+        if ((b - a).cross(p - a).dot(n_left) > 0.0 || (a - b).cross(p - b).dot(n_right) > 0.0)
+            return false;
+        Vec3 c;
+        double s;
+        const double d2 = geometry::point_segment_squared(p, a, b, c, s);
+        separation = std::max((p - a).dot(n_left), (p - a).dot(n_right));
+        if (!interior(s) || !(separation > 0.0)) return false;
+        best = {std::sqrt(d2), c, Vec3::Zero(), Feature::edge, index};
+        return true;
+    }
+
+    /// The pair of vertex v and its closest feature `best`, when within reach (vertex–vertex
+    /// pairs from a's vertices only).
+    void add_vertex_pair(int v, bool vertex_of_a, const Vec3& p, const Closest& best) {
         if (best.feature == Feature::none || best.distance >= reach_ || best.distance <= 0.0)
-            return separation;
-        if (best.feature == Feature::vertex && !vertex_of_a) return separation;
+            return;
+        if (best.feature == Feature::vertex && !vertex_of_a) return;
         const Vec3 n =
             best.feature == Feature::face ? best.normal : (p - best.point) / best.distance;
         static constexpr FeaturePair from_a[] = {FeaturePair::vertex_face, FeaturePair::vertex_edge,
@@ -251,17 +415,7 @@ class FeatureSearch {
             add(from_a[kind], v, best.index, p, best.point, n, best.distance);
         else
             add(from_b[kind], best.index, v, best.point, p, -n, best.distance);
-        return separation;
     }
-
-    enum class Feature { face = 0, edge = 1, vertex = 2, none = 3 };
-    struct Closest {
-        double distance = std::numeric_limits<double>::infinity();
-        Vec3 point = Vec3::Zero();
-        Vec3 normal = Vec3::Zero();
-        Feature feature = Feature::none;
-        int index = -1;
-    };
 
     static bool projects_inside(const CoreView3& core, const int* loop, int count, const Vec3& n,
                                 const Vec3& p) {
@@ -289,12 +443,19 @@ class FeatureSearch {
         const Vec3 lo_a = box_lo_a.array() - reach_;
         const Vec3 hi_a = box_hi_a.array() + reach_;
         if ((hi_a.array() < lo_b.array()).any() || (hi_b.array() < lo_a.array()).any()) return gap;
+        crossing_edge_pair(ea, eb);
+        return gap;
+    }
+
+    /// edge_edge after its box test: the pair when the edges cross within reach.
+    void crossing_edge_pair(int ea, int eb) {
+        const auto& [a0, a1] = a_.edge[ea];
+        const auto& [b0, b1] = b_.edge[eb];
         geometry::SegmentSegmentResult r{};
         if (!crossing_edges(a_.vertex[a0], a_.vertex[a1], b_.vertex[b0], b_.vertex[b1], r) ||
             r.distance >= reach_ || r.distance <= 0.0)
-            return gap;
+            return;
         add(FeaturePair::edge_edge, ea, eb, r.c1, r.c2, (r.c1 - r.c2) / r.distance, r.distance);
-        return gap;
     }
 
     void add(FeaturePair kind, int fa, int fb, const Vec3& ca, const Vec3& cb, const Vec3& n,

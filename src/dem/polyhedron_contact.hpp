@@ -48,6 +48,10 @@ struct CoreView3 {
     const std::array<int, 2>* edge;
     int edge_count;
     double radius; ///< sweep radius r (m)
+    /// Per edge (a, b): the face whose loop runs a → b, then the one whose loop runs b → a
+    /// (geometry::PolyhedronEdge's left and right). Null: the search certifies no edge
+    /// (FeatureCandidates3::Query::closest).
+    const std::array<int, 2>* edge_face = nullptr;
 };
 
 enum class FeaturePair : std::uint8_t {
@@ -99,6 +103,18 @@ struct FeatureCandidates3 {
         bool of_a;
         int begin; ///< its features: faces, then edges, then vertices, at ids[begin...]
         int faces, edges, vertices;
+        /// The other core's feature that held the vertex's closest point at its last search:
+        /// 2f for face f, 2e + 1 for edge e, −1 for none (a vertex, or not searched yet). The
+        /// next search tests it first (a certificate, as the 2D kernel walks from its last
+        /// edge): the closest point is that face's projection when the vertex lies in front of
+        /// the face and projects inside it, and that edge's closest point when it is interior
+        /// and the vertex lies outside both faces of the edge across it (p − c in the edge's
+        /// normal cone); then no other feature is nearer and the search stops. Only the work
+        /// depends on it: a checkpoint does not keep it.
+        int closest = -1;
+        /// Of a closest edge: its two faces (CoreView3::edge_face), kept here so that the
+        /// test reads no other array.
+        std::array<int, 2> closest_edge_faces{-1, -1};
     };
     std::vector<Query> queries;
     std::vector<double> query_distance; ///< per query: D of its vertex to the core (m)

@@ -39,6 +39,8 @@ struct Grains3 : RigidBodies<Space3> {
     std::vector<Vec3> world_face_normal;
     std::vector<int> edge_begin{0};
     std::vector<std::array<int, 2>> edge; ///< vertex indices local to the grain
+    /// Per edge (a, b): the faces (local) whose loops run a → b and b → a (CoreView3).
+    std::vector<std::array<int, 2>> edge_face;
 
     /// Grain g's core in the world frame, as the contact search reads it.
     CoreView3 core(int g) const {
@@ -51,7 +53,8 @@ struct Grains3 : RigidBodies<Space3> {
                 face_begin[g + 1] - f0,
                 edge.data() + edge_begin[g],
                 edge_begin[g + 1] - edge_begin[g],
-                radius[g]};
+                radius[g],
+                edge_face.data() + edge_begin[g]};
     }
 };
 

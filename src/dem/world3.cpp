@@ -50,8 +50,10 @@ void World3::add_grains(const specimen::Specimen3& spec, const std::vector<int>&
             g.local_face_normal.push_back(geometry::face_normal(s.core, f));
         }
         g.face_begin.push_back(static_cast<int>(g.local_face_normal.size()));
-        for (const geometry::PolyhedronEdge& e : geometry::polyhedron_edges(s.core, what))
+        for (const geometry::PolyhedronEdge& e : geometry::polyhedron_edges(s.core, what)) {
             g.edge.push_back({e.a, e.b});
+            g.edge_face.push_back({e.left, e.right});
+        }
         g.edge_begin.push_back(static_cast<int>(g.edge.size()));
 
         g.position.push_back(s.centroid);

@@ -25,7 +25,7 @@ constexpr double pi = std::numbers::pi;
 struct OwnedCore {
     std::vector<Vec3> local, world, normal_local, normal;
     std::vector<int> face_begin{0}, face_vertex;
-    std::vector<std::array<int, 2>> edge;
+    std::vector<std::array<int, 2>> edge, edge_face;
     double radius = 0.0;
 
     OwnedCore(const ConvexPolyhedron& p, double r, const Vec3& centre) : radius(r) {
@@ -36,8 +36,10 @@ struct OwnedCore {
             face_begin.push_back(static_cast<int>(face_vertex.size()));
             normal_local.push_back(geometry::face_normal(p, f));
         }
-        for (const auto& e : geometry::polyhedron_edges(p))
+        for (const auto& e : geometry::polyhedron_edges(p)) {
             edge.push_back({e.a, e.b});
+            edge_face.push_back({e.left, e.right});
+        }
         place(Eigen::Quaterniond::Identity(), Vec3::Zero());
     }
     void place(const Eigen::Quaterniond& q, const Vec3& x) {
@@ -57,7 +59,8 @@ struct OwnedCore {
                 static_cast<int>(normal.size()),
                 edge.data(),
                 static_cast<int>(edge.size()),
-                radius};
+                radius,
+                edge_face.data()};
     }
 };
 
@@ -450,6 +453,7 @@ TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
     const double size = 1e-3, r = 5e-5, skin = 2.5e-5, step = 0.03 * skin;
     int pairs = 0, touching_moves = 0;
     std::size_t searched_by_build = 0, skipped_by_raise = 0;
+    std::size_t face_first = 0, edge_first = 0; // searched queries that test a feature first
     for (int trial = 0; trial < 400; ++trial) {
         // b about touching a: overlapping by up to skin/2 or apart by up to skin/2
         auto [a, b, qa, qb, dir, lo] = random_touching_pair(random, size, r);
@@ -471,11 +475,15 @@ TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
             b.place(qb, xb);
             moved += 4 * step; // both cores, each its translation and its turn
             const double limit = listed_search_limit(2 * r, moved);
-            for (std::size_t q = 0; q < c.queries.size(); ++q)
+            for (std::size_t q = 0; q < c.queries.size(); ++q) {
                 if (built.query_distance[q] <= limit) {
                     ++searched_by_build;
                     skipped_by_raise += c.query_distance[q] > limit;
                 }
+                const int closest = c.queries[q].closest;
+                if (c.query_distance[q] <= limit && closest >= 0)
+                    ++(closest % 2 ? edge_first : face_first);
+            }
             for (std::size_t e = 0; e < c.edge_pairs.size(); ++e)
                 if (built.edge_pair_distance[e] <= limit) {
                     ++searched_by_build;
@@ -503,6 +511,11 @@ TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
     // 571 of 7242, 7.9%; without the raise, none).
     EXPECT_GT(skipped_by_raise, searched_by_build / 20)
         << skipped_by_raise << " of " << searched_by_build;
+    // The queries' last closest features (Query::closest) are tested first, faces and edges
+    // both (seed 29: 767 and 332 of the queries searched), and the pairs above are still the
+    // full search's.
+    EXPECT_GT(face_first, 400u);
+    EXPECT_GT(edge_first, 150u);
 }
 
 // Each query's build distance is its vertex's distance to the other core: the nearest face
