@@ -304,10 +304,17 @@ class FeatureSearch {
     static void remember_closest(const CoreView3& other, const Closest& best,
                                  FeatureCandidates3::Query& query) {
         query.closest = -1;
-        if (best.feature == Feature::face) query.closest = 2 * best.index;
+        const int code = 4 * best.index + static_cast<int>(best.feature);
+        if (best.feature == Feature::face) query.closest = code;
         if (best.feature == Feature::edge && other.edge_face) {
-            query.closest = 2 * best.index + 1;
-            query.closest_edge_faces = other.edge_face[best.index];
+            query.closest = code;
+            const auto& [left, right] = other.edge_face[best.index];
+            query.closest_adjacent = {left, right, -1};
+        }
+        if (best.feature == Feature::vertex && other.vertex_neighbours &&
+            other.vertex_neighbours[best.index][0] >= 0) {
+            query.closest = code;
+            query.closest_adjacent = other.vertex_neighbours[best.index];
         }
     }
 
@@ -367,12 +374,18 @@ class FeatureSearch {
     /// so p − c = h n is in the normal cone at c. Edge e = (a, b): its closest point c is interior
     /// and p lies on the outer side of e in both of its faces (in each face's loop, the edge test
     /// of projects_inside fails), which puts p − c in the cone of the two face normals, the normal
-    /// cone at c. Either way the full search finds the same feature.
+    /// cone at c. Vertex u: (p − u)·(v − u) <= 0 for each of its three neighbours v, which
+    /// puts p − u in the normal cone at u (the separation is then the distance itself, within
+    /// the rounding the margin of listed_search_limit covers). Each way the full search finds
+    /// the same feature.
     static bool certified_closest(const Vec3& p, const CoreView3& other,
                                   const FeatureCandidates3::Query& query, Closest& best,
                                   double& separation) {
-        const int index = query.closest >> 1;
-        if ((query.closest & 1) == 0) {
+        const int index = query.closest >> 2;
+        const Feature kind = static_cast<Feature>(query.closest & 3);
+        if (kind == Feature::vertex)
+            return certified_vertex(p, other, index, query, best, separation);
+        if (kind == Feature::face) {
             const Vec3& n = other.face_normal[index];
             const int* loop = other.face_vertex + other.face_begin[index];
             const int count = other.face_begin[index + 1] - other.face_begin[index];
@@ -385,8 +398,8 @@ class FeatureSearch {
         const auto& [e0, e1] = other.edge[index];
         const Vec3& a = other.vertex[e0];
         const Vec3& b = other.vertex[e1];
-        const Vec3& n_left = other.face_normal[query.closest_edge_faces[0]];
-        const Vec3& n_right = other.face_normal[query.closest_edge_faces[1]];
+        const Vec3& n_left = other.face_normal[query.closest_adjacent[0]];
+        const Vec3& n_right = other.face_normal[query.closest_adjacent[1]];
         if ((b - a).cross(p - a).dot(n_left) > 0.0 || (a - b).cross(p - b).dot(n_right) > 0.0)
             return false;
         Vec3 c;
@@ -395,6 +408,20 @@ class FeatureSearch {
         separation = std::max((p - a).dot(n_left), (p - a).dot(n_right));
         if (!interior(s) || !(separation > 0.0)) return false;
         best = {std::sqrt(d2), c, Vec3::Zero(), Feature::edge, index};
+        return true;
+    }
+
+    static bool certified_vertex(const Vec3& p, const CoreView3& other, int u,
+                                 const FeatureCandidates3::Query& query, Closest& best,
+                                 double& separation) {
+        const Vec3& x = other.vertex[u];
+        const Vec3 offset = p - x;
+        for (int neighbour : query.closest_adjacent)
+            if (offset.dot(other.vertex[neighbour] - x) > 0.0) return false;
+        const double d2 = offset.squaredNorm();
+        if (!(d2 > 0.0)) return false;
+        best = {std::sqrt(d2), x, Vec3::Zero(), Feature::vertex, u};
+        separation = best.distance;
         return true;
     }
 
@@ -545,6 +572,18 @@ bool vertex_query(const Vec3& p, const CoreView3& other, const ActiveFeatures& f
 }
 
 } // namespace
+
+std::vector<std::array<int, 3>> vertex_neighbours(int vertex_count,
+                                                  const std::vector<std::array<int, 2>>& edges) {
+    std::vector<std::array<int, 3>> neighbours(vertex_count, {-1, -1, -1});
+    std::vector<int> count(vertex_count, 0);
+    for (const auto& [v, w] : edges)
+        for (const auto& [from, to] : {std::pair{v, w}, std::pair{w, v}})
+            if (count[from]++ < 3) neighbours[from][count[from] - 1] = to;
+    for (int v = 0; v < vertex_count; ++v)
+        if (count[v] != 3) neighbours[v] = {-1, -1, -1};
+    return neighbours;
+}
 
 void touching_features(const CoreView3& a, const CoreView3& b, std::vector<FeatureContact>& out) {
     FeatureSearch(a, b, out).run();

@@ -52,7 +52,15 @@ struct CoreView3 {
     /// (geometry::PolyhedronEdge's left and right). Null: the search certifies no edge
     /// (FeatureCandidates3::Query::closest).
     const std::array<int, 2>* edge_face = nullptr;
+    /// Per vertex: its three neighbours (the other ends of its edges), or −1s when it has more
+    /// than three edges (vertex_neighbours). Null: the search certifies no vertex.
+    const std::array<int, 3>* vertex_neighbours = nullptr;
 };
+
+/// Per vertex of a core with `vertex_count` vertices and these edges: its three neighbours, or
+/// −1s for a vertex with more than three edges (CoreView3::vertex_neighbours).
+std::vector<std::array<int, 3>> vertex_neighbours(int vertex_count,
+                                                  const std::vector<std::array<int, 2>>& edges);
 
 enum class FeaturePair : std::uint8_t {
     vertex_face,
@@ -104,17 +112,19 @@ struct FeatureCandidates3 {
         int begin; ///< its features: faces, then edges, then vertices, at ids[begin...]
         int faces, edges, vertices;
         /// The other core's feature that held the vertex's closest point at its last search:
-        /// 2f for face f, 2e + 1 for edge e, −1 for none (a vertex, or not searched yet). The
-        /// next search tests it first (a certificate, as the 2D kernel walks from its last
-        /// edge): the closest point is that face's projection when the vertex lies in front of
-        /// the face and projects inside it, and that edge's closest point when it is interior
-        /// and the vertex lies outside both faces of the edge across it (p − c in the edge's
-        /// normal cone); then no other feature is nearer and the search stops. Only the work
-        /// depends on it: a checkpoint does not keep it.
+        /// 4f for face f, 4e + 1 for edge e, 4u + 2 for vertex u, −1 for none (not searched
+        /// yet, or nothing within reach). The next search tests it first (a certificate, as
+        /// the 2D kernel walks from its last edge): the closest point is that face's
+        /// projection when the vertex lies in front of the face and projects inside it; that
+        /// edge's closest point when it is interior and the vertex lies outside both faces of
+        /// the edge across it; that vertex when the vertex's offset from it makes no acute
+        /// angle with any of its edges (p − c in the normal cone at c, each time); then no
+        /// other feature is nearer and the search stops. Only the work depends on it: a
+        /// checkpoint does not keep it.
         int closest = -1;
-        /// Of a closest edge: its two faces (CoreView3::edge_face), kept here so that the
-        /// test reads no other array.
-        std::array<int, 2> closest_edge_faces{-1, -1};
+        /// Of a closest edge its two faces (CoreView3::edge_face), of a closest vertex its
+        /// three neighbours, kept here so that the test reads no other array.
+        std::array<int, 3> closest_adjacent{-1, -1, -1};
     };
     std::vector<Query> queries;
     std::vector<double> query_distance; ///< per query: D of its vertex to the core (m)

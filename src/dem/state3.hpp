@@ -41,6 +41,8 @@ struct Grains3 : RigidBodies<Space3> {
     std::vector<std::array<int, 2>> edge; ///< vertex indices local to the grain
     /// Per edge (a, b): the faces (local) whose loops run a → b and b → a (CoreView3).
     std::vector<std::array<int, 2>> edge_face;
+    /// Per vertex: its three neighbours (local), or −1s (CoreView3::vertex_neighbours).
+    std::vector<std::array<int, 3>> vertex_neighbours;
 
     /// Grain g's core in the world frame, as the contact search reads it.
     CoreView3 core(int g) const {
@@ -54,7 +56,8 @@ struct Grains3 : RigidBodies<Space3> {
                 edge.data() + edge_begin[g],
                 edge_begin[g + 1] - edge_begin[g],
                 radius[g],
-                edge_face.data() + edge_begin[g]};
+                edge_face.data() + edge_begin[g],
+                vertex_neighbours.data() + vertex_begin[g]};
     }
 };
 

@@ -50,11 +50,15 @@ void World3::add_grains(const specimen::Specimen3& spec, const std::vector<int>&
             g.local_face_normal.push_back(geometry::face_normal(s.core, f));
         }
         g.face_begin.push_back(static_cast<int>(g.local_face_normal.size()));
+        std::vector<std::array<int, 2>> edges;
         for (const geometry::PolyhedronEdge& e : geometry::polyhedron_edges(s.core, what)) {
-            g.edge.push_back({e.a, e.b});
+            edges.push_back({e.a, e.b});
             g.edge_face.push_back({e.left, e.right});
         }
+        g.edge.insert(g.edge.end(), edges.begin(), edges.end());
         g.edge_begin.push_back(static_cast<int>(g.edge.size()));
+        for (const auto& n : vertex_neighbours(static_cast<int>(s.core.vertices.size()), edges))
+            g.vertex_neighbours.push_back(n);
 
         g.position.push_back(s.centroid);
         g.velocity.push_back(Vec3::Zero());

@@ -26,6 +26,7 @@ struct OwnedCore {
     std::vector<Vec3> local, world, normal_local, normal;
     std::vector<int> face_begin{0}, face_vertex;
     std::vector<std::array<int, 2>> edge, edge_face;
+    std::vector<std::array<int, 3>> neighbours;
     double radius = 0.0;
 
     OwnedCore(const ConvexPolyhedron& p, double r, const Vec3& centre) : radius(r) {
@@ -40,6 +41,7 @@ struct OwnedCore {
             edge.push_back({e.a, e.b});
             edge_face.push_back({e.left, e.right});
         }
+        neighbours = vertex_neighbours(static_cast<int>(local.size()), edge);
         place(Eigen::Quaterniond::Identity(), Vec3::Zero());
     }
     void place(const Eigen::Quaterniond& q, const Vec3& x) {
@@ -60,7 +62,8 @@ struct OwnedCore {
                 edge.data(),
                 static_cast<int>(edge.size()),
                 radius,
-                edge_face.data()};
+                edge_face.data(),
+                neighbours.data()};
     }
 };
 
@@ -453,7 +456,8 @@ TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
     const double size = 1e-3, r = 5e-5, skin = 2.5e-5, step = 0.03 * skin;
     int pairs = 0, touching_moves = 0;
     std::size_t searched_by_build = 0, skipped_by_raise = 0;
-    std::size_t face_first = 0, edge_first = 0; // searched queries that test a feature first
+    // searched queries that test a face, edge or vertex first
+    std::size_t face_first = 0, edge_first = 0, vertex_first = 0;
     for (int trial = 0; trial < 400; ++trial) {
         // b about touching a: overlapping by up to skin/2 or apart by up to skin/2
         auto [a, b, qa, qb, dir, lo] = random_touching_pair(random, size, r);
@@ -482,7 +486,9 @@ TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
                 }
                 const int closest = c.queries[q].closest;
                 if (c.query_distance[q] <= limit && closest >= 0)
-                    ++(closest % 2 ? edge_first : face_first);
+                    ++(closest % 4 == 0   ? face_first
+                       : closest % 4 == 1 ? edge_first
+                                          : vertex_first);
             }
             for (std::size_t e = 0; e < c.edge_pairs.size(); ++e)
                 if (built.edge_pair_distance[e] <= limit) {
@@ -512,10 +518,11 @@ TEST(PolyhedronContact, RaisedBoundsFindTheSamePairsOverManyMoves) {
     EXPECT_GT(skipped_by_raise, searched_by_build / 20)
         << skipped_by_raise << " of " << searched_by_build;
     // The queries' last closest features (Query::closest) are tested first, faces and edges
-    // both (seed 29: 767 and 332 of the queries searched), and the pairs above are still the
-    // full search's.
+    // both (seed 29: 767 and 332 of the queries searched), vertices too, and the pairs above
+    // are still the full search's.
     EXPECT_GT(face_first, 400u);
     EXPECT_GT(edge_first, 150u);
+    EXPECT_GT(vertex_first, 10u); // 21: most random hulls' vertices have over three edges
 }
 
 // Each query's build distance is its vertex's distance to the other core: the nearest face
@@ -578,4 +585,16 @@ TEST(PolyhedronContact, HasCandidateFeaturesIsWhetherAnyAreListed) {
     }
     EXPECT_GT(with, 20);
     EXPECT_GT(without, 20);
+}
+
+// A square pyramid: each base vertex has three edges (its neighbours in edge order), the apex
+// four (none kept: a vertex with more than three edges is never certified).
+TEST(PolyhedronContact, VertexNeighboursAreKeptForThreeEdgesOnly) {
+    const std::vector<std::array<int, 2>> edges = {{0, 1}, {1, 2}, {2, 3}, {0, 3},
+                                                   {0, 4}, {1, 4}, {2, 4}, {3, 4}};
+    const std::vector<std::array<int, 3>> n = vertex_neighbours(5, edges);
+    ASSERT_EQ(n.size(), 5u);
+    EXPECT_EQ(n[0], (std::array<int, 3>{1, 3, 4}));
+    EXPECT_EQ(n[2], (std::array<int, 3>{1, 3, 4}));
+    EXPECT_EQ(n[4], (std::array<int, 3>{-1, -1, -1}));
 }
