@@ -27,69 +27,23 @@ struct FeatureScratch3 {
     FeatureContacts3 out;
     std::vector<FeatureContact> features;
     std::vector<double> weights;
-    /// Where this thread's chunk of the loop begins, as a share of the loop (ordered_chunks;
-    /// negative: not set), and the seconds its last chunk took.
-    double chunk_begin = -1.0;
-    double seconds = 0.0;
 };
 
-/// Moves the threads' chunk boundaries (FeatureScratch3::chunk_begin) halfway toward those
-/// that would have given each thread the same time in the last loop, the time of each chunk
-/// taken as spread evenly over it: the grain pairs of a fractured specimen cost unevenly
-/// (their searched features gather along the cracks). Only the split moves: every result
-/// still has its own slot, so the results are the same whatever the split.
-inline void balance_chunks(std::vector<FeatureScratch3>& scratch) {
-    const std::size_t threads = scratch.size();
-    bool timed = threads > 1;
-    for (std::size_t t = 0; t < threads; ++t)
-        timed = timed && scratch[t].chunk_begin >= 0.0 && scratch[t].seconds > 0.0;
-    if (!timed) {
-        for (std::size_t t = 0; t < threads; ++t)
-            scratch[t].chunk_begin = static_cast<double>(t) / static_cast<double>(threads);
-        return;
-    }
-    double total = 0.0;
-    for (const FeatureScratch3& s : scratch)
-        total += s.seconds;
-    std::vector<double> balanced(threads, 0.0);
-    std::size_t chunk = 0;
-    double before = 0.0; // the seconds of the chunks before `chunk`
-    for (std::size_t t = 1; t < threads; ++t) {
-        const double target = total * static_cast<double>(t) / static_cast<double>(threads);
-        while (before + scratch[chunk].seconds < target) // stops at the last chunk
-            before += scratch[chunk++].seconds;
-        const double begin = scratch[chunk].chunk_begin;
-        const double end = chunk + 1 < threads ? scratch[chunk + 1].chunk_begin : 1.0;
-        balanced[t] = begin + (end - begin) * (target - before) / scratch[chunk].seconds;
-    }
-    for (std::size_t t = 1; t < threads; ++t)
-        scratch[t].chunk_begin = 0.5 * (scratch[t].chunk_begin + balanced[t]);
-}
-
-/// Runs body(begin, end, scratch) on one contiguous chunk of [0, n) per thread, in thread
-/// order (balance_chunks sets where they split), then joins the threads' `out` lists into
-/// `joined` in thread order: each thread copies its own list to its place (one thread: the
-/// list is swapped in). The joined list is in loop order, whatever the threads and the split.
+/// Runs body(begin, end, scratch) on the chunk [n t/T, n (t+1)/T) of [0, n) of each thread t
+/// of T, then joins the threads' `out` lists into `joined` in thread order: each thread copies
+/// its own list to its place (one thread: the list is swapped in).
 template <class Body>
 void ordered_chunks(int n, std::vector<FeatureScratch3>& scratch, FeatureContacts3& joined,
                     Body body) {
     scratch.resize(static_cast<std::size_t>(omp_get_max_threads()));
     for (FeatureScratch3& s : scratch)
         s.out.clear();
-    balance_chunks(scratch);
-    std::vector<int> begin(scratch.size() + 1, n); // increasing: so are the chunk_begin
-    for (std::size_t t = 0; t < scratch.size(); ++t)
-        begin[t] = std::clamp(static_cast<int>(n * scratch[t].chunk_begin), 0, n);
     std::vector<int> offset(scratch.size() + 1, 0);
 #pragma omp parallel
     {
         const long t = omp_get_thread_num(), threads = omp_get_num_threads();
         FeatureScratch3& own = scratch[static_cast<std::size_t>(t)];
-        const bool split = threads == static_cast<long>(scratch.size());
-        const double start = omp_get_wtime();
-        body(split ? begin[t] : static_cast<int>(n * t / threads),
-             split ? begin[t + 1] : static_cast<int>(n * (t + 1) / threads), own);
-        own.seconds = omp_get_wtime() - start;
+        body(static_cast<int>(n * t / threads), static_cast<int>(n * (t + 1) / threads), own);
         if (threads == 1) {
             std::swap(joined, own.out);
         } else {

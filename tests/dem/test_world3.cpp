@@ -339,60 +339,6 @@ TEST(World3, OneAndTwoThreadsGiveTheSameBits) {
         EXPECT_EQ(one.cracks()[c].bond, two.cracks()[c].bond);
 }
 
-// balance_chunks moves each boundary halfway toward the one that would have given the threads
-// equal times, a chunk's time spread evenly over it (worked by hand below).
-TEST(World3, ChunkBoundariesMoveHalfwayTowardEqualTimes) {
-    std::vector<FeatureScratch3> two(2);
-    balance_chunks(two); // no times yet: even shares
-    EXPECT_EQ(two[1].chunk_begin, 0.5);
-    two[0].seconds = 3.0;
-    two[1].seconds = 1.0;
-    balance_chunks(two); // equal times at 1/3 (two thirds of the first chunk's 3 s)
-    EXPECT_NEAR(two[1].chunk_begin, 0.5 * (0.5 + 1.0 / 3.0), 1e-15);
-
-    std::vector<FeatureScratch3> three(3);
-    balance_chunks(three);
-    three[0].seconds = three[1].seconds = 1.0;
-    three[2].seconds = 4.0; // 6 s: 2 s end at 2/3, 4 s at 2/3 + (1/3)(2/4)
-    balance_chunks(three);
-    EXPECT_EQ(three[0].chunk_begin, 0.0);
-    EXPECT_NEAR(three[1].chunk_begin, 0.5 * (1.0 / 3.0 + 2.0 / 3.0), 1e-15);
-    EXPECT_NEAR(three[2].chunk_begin, 0.5 * (2.0 / 3.0 + 5.0 / 6.0), 1e-15);
-}
-
-// Whatever the split, ordered_chunks runs each index once and joins the lists in loop order:
-// the first quarter of the loop made 50 times dearer moves the split, not the list.
-TEST(World3, OrderedChunksJoinInLoopOrderWhateverTheSplit) {
-    omp_set_num_threads(2);
-    std::vector<FeatureScratch3> scratch;
-    FeatureContacts3 joined;
-    const int n = 4000;
-    volatile double sink = 0.0;
-    for (int call = 0; call < 8; ++call) {
-        ordered_chunks(n, scratch, joined, [&](int begin, int end, FeatureScratch3& own) {
-            for (int i = begin; i < end; ++i) {
-                double x = i;
-                for (int k = 0; k < (i < n / 4 ? 5000 : 100); ++k)
-                    x = x * 0.999 + 1.0;
-                sink = sink + x;
-                own.out.key.push_back({i, i + 1, FeaturePair::vertex_face, 0, 0});
-                own.out.spring.push_back(Vec3::Zero());
-                own.out.point.push_back(Vec3::Zero());
-                own.out.force.push_back(Vec3::Constant(i));
-            }
-        });
-        ASSERT_EQ(joined.size(), n);
-        for (int i = 0; i < n; ++i) {
-            ASSERT_EQ(joined.key[i].grain_a, i) << "call " << call;
-            ASSERT_EQ(joined.force[i].x(), i);
-        }
-    }
-    omp_set_num_threads(omp_get_num_procs());
-    ASSERT_EQ(scratch.size(), 2u);
-    EXPECT_GE(scratch[1].chunk_begin, 0.0);
-    EXPECT_LE(scratch[1].chunk_begin, 1.0);
-}
-
 // --- checkpoints ---------------------------------------------------------------------------
 
 /// A state store in memory; like the HDF5 one it throws on a missing name or a length mismatch.
