@@ -94,9 +94,13 @@ class FeatureSearch {
             vertex_against_core(v, /*vertex_of_a=*/true, from_b);
         for (int v : features_b_.vertices)
             vertex_against_core(v, /*vertex_of_a=*/false, from_a);
+        EdgePairBatch batch;
         for (int ea : features_a_.edges)
-            for (int eb : features_b_.edges)
-                edge_edge(ea, eb);
+            for (int eb : features_b_.edges) {
+                put(batch, ea, eb, -1);
+                if (batch.full()) search_batch(batch, nullptr, 0.0);
+            }
+        search_batch(batch, nullptr, 0.0);
     }
 
     /// The search of the candidates of one grain pair only, skipping those whose distance
@@ -120,53 +124,58 @@ class FeatureSearch {
         EdgePairBatch batch;
         for (int e = range.edge_begin; e < range.edge_end; ++e) {
             if (c.edge_pair_distance[e] > out_of_reach) continue;
-            const auto& [ea, eb] = c.edge_pairs[e];
-            batch.put(e, a_.vertex[a_.edge[ea][0]], a_.vertex[a_.edge[ea][1]],
-                      b_.vertex[b_.edge[eb][0]], b_.vertex[b_.edge[eb][1]]);
-            if (batch.full()) search_batch(batch, c, moved);
+            put(batch, c.edge_pairs[e][0], c.edge_pairs[e][1], e);
+            if (batch.full()) search_batch(batch, c.edge_pair_distance.data(), moved);
         }
-        search_batch(batch, c, moved);
+        search_batch(batch, c.edge_pair_distance.data(), moved);
     }
 
-    /// The edge pairs of one search, gathered a batch at a time (structure of arrays), so that
-    /// edge_edge's two quick rejections, which end almost every pair, run in one loop the
-    /// compiler vectorises (edge_edge_prefilter); the pairs that pass go on to
-    /// crossing_edge_pair, in list order.
+    /// Edge pairs, gathered a batch at a time (structure of arrays), so that their two quick
+    /// rejections, which end almost every pair, run in one loop the compiler vectorises
+    /// (edge_pair_prefilter); the pairs that pass go on to crossing_edge_pair, in order.
     struct EdgePairBatch {
         static constexpr int capacity = 16;
         int size = 0;
-        int pair[capacity];
-        double x[12][capacity]; ///< p1, q1, p2, q2: their x, y, z
+        std::array<int, 2> edges[capacity]; ///< (edge of a, edge of b)
+        int listed[capacity];               ///< its index in the candidate lists, or −1
+        double x[12][capacity];             ///< p1, q1, p2, q2 (the edges' ends): x, y, z
 
         bool full() const { return size == capacity; }
-        void put(int e, const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
-            pair[size] = e;
-            const Vec3* ends[4] = {&p1, &q1, &p2, &q2};
-            for (int k = 0; k < 4; ++k)
-                for (int axis = 0; axis < 3; ++axis)
-                    x[3 * k + axis][size] = (*ends[k])[axis];
-            ++size;
-        }
     };
 
-    void search_batch(EdgePairBatch& batch, FeatureCandidates3& c, double moved) {
+    void put(EdgePairBatch& batch, int ea, int eb, int listed) const {
+        const int k = batch.size++;
+        batch.edges[k] = {ea, eb};
+        batch.listed[k] = listed;
+        const Vec3* ends[4] = {&a_.vertex[a_.edge[ea][0]], &a_.vertex[a_.edge[ea][1]],
+                               &b_.vertex[b_.edge[eb][0]], &b_.vertex[b_.edge[eb][1]]};
+        for (int end = 0; end < 4; ++end)
+            for (int axis = 0; axis < 3; ++axis)
+                batch.x[3 * end + axis][k] = (*ends[end])[axis];
+    }
+
+    /// Searches and empties the batch; with `bounds` (the lists' edge_pair_distance), raises
+    /// each listed pair's bound to its bounding-box gap plus `moved`, when that is more.
+    void search_batch(EdgePairBatch& batch, double* bounds, double moved) {
         double gap[EdgePairBatch::capacity];
-        long may_touch[EdgePairBatch::capacity];
-        edge_edge_prefilter(batch, reach_, gap, may_touch);
+        long may_touch[EdgePairBatch::capacity]; // as wide as a double: one vector lane each
+        edge_pair_prefilter(batch, reach_, gap, may_touch);
         for (int k = 0; k < batch.size; ++k) {
-            const int e = batch.pair[k];
-            if (may_touch[k]) crossing_edge_pair(c.edge_pairs[e][0], c.edge_pairs[e][1]);
-            double& bound = c.edge_pair_distance[e];
-            bound = std::max(bound, gap[k] + moved);
+            if (may_touch[k]) crossing_edge_pair(batch.edges[k][0], batch.edges[k][1]);
+            if (bounds) {
+                double& bound = bounds[batch.listed[k]];
+                bound = std::max(bound, gap[k] + moved);
+            }
         }
         batch.size = 0;
     }
 
-    /// For each pair of the batch: its edges' bounding-box gap (edge_edge's bound) and whether
-    /// edge_edge could find it touching, false only where one of its two quick rejections ends
-    /// it: the boxes, one grown by the reach, apart along an axis, or crossing_edges' parameter
-    /// test (the same expressions, rounded alike: this unit does not contract a·b + c).
-    static void edge_edge_prefilter(const EdgePairBatch& batch, double reach, double* gap_out,
+    /// For each pair of the batch: a lower bound of the edges' distance (m), the widest gap
+    /// between their bounding boxes along an axis, or 0; and whether it may touch, false where
+    /// one of two quick rejections ends it: the boxes, one grown by the reach, apart along an
+    /// axis (then farther than the reach), or crossing_edges' parameter test (the same
+    /// expressions: this unit does not contract a·b + c; exact by the margin, see there).
+    static void edge_pair_prefilter(const EdgePairBatch& batch, double reach, double* gap_out,
                                     long* may_touch) {
         const auto& x = batch.x;
         constexpr double lo = -kParameterMargin, hi = 1.0 + kParameterMargin;
@@ -455,26 +464,7 @@ class FeatureSearch {
     }
 
     /// Two edges whose closest points are interior to both (edges that cross, seen along the
-    /// normal): the samples of a contact patch between its vertices. Returns a lower bound of
-    /// the edges' distance (m): the widest gap between their bounding boxes along an axis, or 0.
-    double edge_edge(int ea, int eb) {
-        const auto& [a0, a1] = a_.edge[ea];
-        const auto& [b0, b1] = b_.edge[eb];
-        const Vec3 box_lo_a = a_.vertex[a0].cwiseMin(a_.vertex[a1]);
-        const Vec3 box_hi_a = a_.vertex[a0].cwiseMax(a_.vertex[a1]);
-        const Vec3 lo_b = b_.vertex[b0].cwiseMin(b_.vertex[b1]);
-        const Vec3 hi_b = b_.vertex[b0].cwiseMax(b_.vertex[b1]);
-        const double gap =
-            std::max({0.0, (lo_b - box_hi_a).maxCoeff(), (box_lo_a - hi_b).maxCoeff()});
-        // Quick rejection: the edges' bounding boxes, one grown by the reach, do not overlap.
-        const Vec3 lo_a = box_lo_a.array() - reach_;
-        const Vec3 hi_a = box_hi_a.array() + reach_;
-        if ((hi_a.array() < lo_b.array()).any() || (hi_b.array() < lo_a.array()).any()) return gap;
-        crossing_edge_pair(ea, eb);
-        return gap;
-    }
-
-    /// edge_edge after its box test: the pair when the edges cross within reach.
+    /// normal) and nearer than the reach: the samples of a contact patch between its vertices.
     void crossing_edge_pair(int ea, int eb) {
         const auto& [a0, a1] = a_.edge[ea];
         const auto& [b0, b1] = b_.edge[eb];
