@@ -158,7 +158,7 @@ class FeatureSearch {
     /// each listed pair's bound to its bounding-box gap plus `moved`, when that is more.
     void search_batch(EdgePairBatch& batch, double* bounds, double moved) {
         double gap[EdgePairBatch::capacity];
-        long may_touch[EdgePairBatch::capacity]; // as wide as a double: one vector lane each
+        std::int64_t may_touch[EdgePairBatch::capacity]; // as wide as a double: one lane each
         edge_pair_prefilter(batch, reach_, gap, may_touch);
         for (int k = 0; k < batch.size; ++k) {
             if (may_touch[k]) crossing_edge_pair(batch.edges[k][0], batch.edges[k][1]);
@@ -176,7 +176,7 @@ class FeatureSearch {
     /// axis (then farther than the reach), or crossing_edges' parameter test (the same
     /// expressions: this unit does not contract a·b + c; exact by the margin, see there).
     static void edge_pair_prefilter(const EdgePairBatch& batch, double reach, double* gap_out,
-                                    long* may_touch) {
+                                    std::int64_t* may_touch) {
         const auto& x = batch.x;
         constexpr double lo = -kParameterMargin, hi = 1.0 + kParameterMargin;
         for (int k = 0; k < batch.size; ++k) {
@@ -301,8 +301,7 @@ class FeatureSearch {
             if (certified_closest(p, other, *query, best, separation)) {
                 add_vertex_pair(v, vertex_of_a, p, best);
                 return separation;
-            }
-            best = Closest{};
+            } // `best` is written only when it holds
         }
         const double separation = search_closest(p, other, ids, best);
         if (query) remember_closest(other, best, *query);
@@ -344,10 +343,7 @@ class FeatureSearch {
             // from it and touches nothing at h >= r_a + r_b. The margin keeps the pairs whose
             // distance, measured through another face or an edge, rounds below r_a + r_b
             // (corners of face-on-face contacts, δ ≈ 0): the same pairs as the full search.
-            if (h >= reach_ * (1.0 + kPlaneMargin)) {
-                best = Closest{};
-                return h;
-            }
+            if (h >= reach_ * (1.0 + kPlaneMargin)) return h; // `best` is still empty
             separation = std::max(separation, h);
             if (h >= best.distance || !projects_inside(other, loop, count, n, p)) continue;
             best = {h, p - h * n, n, Feature::face, f};

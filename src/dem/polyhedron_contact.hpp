@@ -112,15 +112,19 @@ struct FeatureCandidates3 {
         int begin; ///< its features: faces, then edges, then vertices, at ids[begin...]
         int faces, edges, vertices;
         /// The other core's feature that held the vertex's closest point at its last search:
-        /// 4f for face f, 4e + 1 for edge e, 4u + 2 for vertex u, −1 for none (not searched
-        /// yet, or nothing within reach). The next search tests it first (a certificate, as
-        /// the 2D kernel walks from its last edge): the closest point is that face's
-        /// projection when the vertex lies in front of the face and projects inside it; that
-        /// edge's closest point when it is interior and the vertex lies outside both faces of
-        /// the edge across it; that vertex when the vertex's offset from it makes no acute
-        /// angle with any of its edges (p − c in the normal cone at c, each time); then no
-        /// other feature is nearer and the search stops. Only the work depends on it: a
-        /// checkpoint does not keep it.
+        /// 4f for face f, 4e + 1 for edge e, 4u + 2 for vertex u; −1 when none is kept (not
+        /// searched yet, nothing found, or a vertex with more than three edges). The next
+        /// search tests it first (a certificate, as the 2D kernel walks from its last edge):
+        /// the closest point is that face's projection when the vertex lies in front of the
+        /// face and projects inside it; that edge's closest point when it is interior and the
+        /// vertex lies outside both faces of the edge across it; that vertex when the vertex's
+        /// offset from it makes no acute angle with any of its edges (p − c in the normal cone
+        /// at c, each time); then no other feature is nearer and the search stops. The pairs
+        /// do not depend on it. The distance bound a search raises may (a certified vertex
+        /// raises it to its distance, the full search to its largest face height; either is a
+        /// lower bound, and the bounds only decide what is skipped, exactly). A checkpoint
+        /// does not keep it, so a restored world's bounds can differ in their bits from the
+        /// original's until the next rebuild of the lists, its pairs and results not.
         int closest = -1;
         /// Of a closest edge its two faces (CoreView3::edge_face), of a closest vertex its
         /// three neighbours, kept here so that the test reads no other array.

@@ -9,6 +9,7 @@
 #include "geometry/distance3.hpp"
 #include "geometry/sphero_polyhedron.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <limits>
 #include <numbers>
@@ -597,4 +598,64 @@ TEST(PolyhedronContact, VertexNeighboursAreKeptForThreeEdgesOnly) {
     EXPECT_EQ(n[0], (std::array<int, 3>{1, 3, 4}));
     EXPECT_EQ(n[2], (std::array<int, 3>{1, 3, 4}));
     EXPECT_EQ(n[4], (std::array<int, 3>{-1, -1, -1}));
+}
+
+// A certificate accepted: a query that lists no feature at all, given as its last closest
+// feature the face, edge or vertex that holds its vertex's closest point, finds that pair with
+// the full search's bits (kind, features, overlap, point, normal). Unit cubes, r = 0.1; a's
+// corner at the origin of its own frame sits over b's top face, over b's top edge at x = 1
+// (outside both of its faces across it) and over b's corner (1, 1, 1).
+TEST(PolyhedronContact, CertifiedClosestFeatureGivesTheFullSearchsPair) {
+    const double r = 0.1;
+    const OwnedCore b(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Zero());
+    const auto index_of = [](const std::vector<Vec3>& points, const Vec3& x) {
+        const auto at = std::find_if(points.begin(), points.end(),
+                                     [&](const Vec3& y) { return (y - x).norm() < 1e-12; });
+        return static_cast<int>(at - points.begin());
+    };
+    int top = 0;
+    for (std::size_t f = 0; f < b.normal.size(); ++f)
+        if (b.normal[f].z() > 0.5) top = static_cast<int>(f);
+    int edge_x1_z1 = 0; // the top edge at x = 1
+    for (std::size_t e = 0; e < b.edge.size(); ++e) {
+        const Vec3 &u = b.world[b.edge[e][0]], &v = b.world[b.edge[e][1]];
+        if (u.x() > 0.5 && v.x() > 0.5 && u.z() > 0.5 && v.z() > 0.5)
+            edge_x1_z1 = static_cast<int>(e);
+    }
+    const int corner = index_of(b.world, Vec3::Ones());
+    struct Case {
+        Vec3 at;     // where a's corner goes
+        int closest; // Query::closest
+        std::array<int, 3> adjacent;
+        FeaturePair kind;
+    };
+    const Case cases[] = {
+        {Vec3(0.3, 0.4, 1.15), 4 * top, {-1, -1, -1}, FeaturePair::vertex_face},
+        {Vec3(1.05, 0.5, 1.05),
+         4 * edge_x1_z1 + 1,
+         {b.edge_face[edge_x1_z1][0], b.edge_face[edge_x1_z1][1], -1},
+         FeaturePair::vertex_edge},
+        {Vec3(1.05, 1.05, 1.15), 4 * corner + 2, b.neighbours[corner], FeaturePair::vertex_vertex}};
+    for (const Case& k : cases) {
+        OwnedCore a(box(Vec3::Zero(), Vec3::Ones()), r, Vec3::Zero());
+        a.place(Eigen::Quaterniond::Identity(), k.at);
+        const int v = index_of(a.world, k.at);
+        FeatureCandidates3 c;
+        c.queries.push_back({v, true, 0, 0, 0, 0, k.closest, k.adjacent});
+        c.query_distance.push_back(0.0);
+        std::vector<FeatureContact> listed;
+        touching_features(a.view(), b.view(), c, {0, 1, 0, 0}, 0.0, listed);
+        ASSERT_EQ(listed.size(), 1u) << "the certificate held, with nothing listed";
+        const std::vector<FeatureContact> full = contacts(a, b);
+        const auto same = std::find_if(full.begin(), full.end(), [&](const FeatureContact& f) {
+            return f.kind == k.kind && f.feature_a == v;
+        });
+        ASSERT_NE(same, full.end());
+        EXPECT_EQ(listed[0].kind, k.kind);
+        EXPECT_EQ(listed[0].feature_b, same->feature_b);
+        EXPECT_EQ(listed[0].overlap, same->overlap);
+        EXPECT_EQ(listed[0].point, same->point);
+        EXPECT_EQ(listed[0].normal, same->normal);
+        EXPECT_EQ(c.queries[0].closest, k.closest) << "kept";
+    }
 }
