@@ -62,7 +62,13 @@ set_target_properties(thermodem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # inline helper that a compiler emits out of line in both a contracted 2D unit and one of
 # these could still be taken from either by the linker; at -O3 they are inlined.)
 set_source_files_properties(dem/polyhedron_contact.cpp dem/world3.cpp dem/broad_phase3.cpp
-  dem/laws/law_kernels3.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The 3D kernels' unit also drops the -frounding-math that CGAL's targets pass on (it uses no
+# CGAL): with it, GCC 12 treats each sqrt as a call that reads the rounding mode and vectorises
+# none of the lane loops of the bonds and bonded contacts (dem/laws/contact_lanes.hpp). The
+# step runs in the default rounding mode, so the results are the same bits.
+set_source_files_properties(dem/laws/law_kernels3.cpp PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=off;-fno-rounding-math")
 target_include_directories(thermodem_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

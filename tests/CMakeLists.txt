@@ -26,7 +26,12 @@ thermodem_unit_test(test_specimen3d specimen/test_tessellation3d.cpp)
 thermodem_unit_test(test_dem dem/test_laws.cpp dem/test_law_table.cpp dem/test_contacts.cpp
                     dem/test_bonds.cpp dem/test_broad_phase.cpp dem/test_guard.cpp
                     dem/test_rigid_motion.cpp dem/test_polyhedron_contact.cpp
-                    dem/test_face_bond3.cpp dem/test_engine.cpp)
+                    dem/test_face_bond3.cpp dem/test_contact_lanes.cpp dem/test_engine.cpp)
+# The face-bond and contact-lane tests compare vectorised forms with plain loops bit for bit:
+# compiled without fused multiply-add contraction and vectorised, as the 3D kernels' unit is
+# (src/CMakeLists.txt).
+set_source_files_properties(dem/test_face_bond3.cpp dem/test_contact_lanes.cpp PROPERTIES
+                            COMPILE_OPTIONS "-ffp-contract=off;-fno-rounding-math")
 # test_dem3 runs a world at 1 and 2 OpenMP threads (bitwise the same): two processors.
 set(THERMODEM_TEST_PROCESSORS 2)
 thermodem_unit_test(test_dem3 dem/test_world3.cpp dem/test_guard3.cpp)

@@ -18,6 +18,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 
 namespace thermodem::dem {
 
@@ -41,42 +42,86 @@ struct FaceBondResult3 {
     Wrench3 on_a, on_b;   ///< about the grains' mass centres
 };
 
+/// The four points are evaluated side by side: each per-point quantity is an array of four
+/// (one lane per point), so the loops over q vectorise (the four points fill one AVX
+/// register). Every lane does the arithmetic of the equations above in their written order
+/// (dot products as (x x' + y y') + z z', as Eigen sums them), and the wrenches sum the points
+/// in the order of q: the bits are those of a point-by-point evaluation
+/// (FaceBond3.LanesGiveThePointByPointBits).
 template <class Law>
 FaceBondResult3 evaluate_face_bond(const FaceBondState3& s, const Vec3& centre_a,
                                    const Vec3& centre_b, const typename Law::Params& params) {
-    FaceBondResult3 r;
+    using Lanes = std::array<double, 4>;
+    const Vec3& n = s.normal;
+    const double inverse_l0 = s.inverse_length0;
+    Lanes px, py, pz, normal_strain, tx, ty, tz; // midpoints, ε_n, ε_t
     for (int q = 0; q < 4; ++q) {
-        const Vec3 gap = s.anchor_b[q] - s.anchor_a[q];
-        const double along = gap.dot(s.normal);
-        r.normal_strain[q] = (along - s.rest_gap) * s.inverse_length0;
-        r.tangential_strain[q] = (gap - along * s.normal) * s.inverse_length0;
-        r.point[q] = 0.5 * (s.anchor_a[q] + s.anchor_b[q]);
+        const Vec3 &a = s.anchor_a[q], &b = s.anchor_b[q];
+        const double gx = b.x() - a.x(), gy = b.y() - a.y(), gz = b.z() - a.z();
+        const double along = (gx * n.x() + gy * n.y()) + gz * n.z();
+        normal_strain[q] = (along - s.rest_gap) * inverse_l0;
+        tx[q] = (gx - along * n.x()) * inverse_l0;
+        ty[q] = (gy - along * n.y()) * inverse_l0;
+        tz[q] = (gz - along * n.z()) * inverse_l0;
+        px[q] = 0.5 * (a.x() + b.x());
+        py[q] = 0.5 * (a.y() + b.y());
+        pz[q] = 0.5 * (a.z() + b.z());
     }
     if constexpr (evaluated_at_face_centre<Law>) {
-        double en = 0.0;
-        Vec3 et = Vec3::Zero();
+        double en = 0.0, ex = 0.0, ey = 0.0, ez = 0.0;
         for (int q = 0; q < 4; ++q) {
-            en += 0.25 * r.normal_strain[q];
-            et += 0.25 * r.tangential_strain[q];
+            en += 0.25 * normal_strain[q];
+            ex += 0.25 * tx[q];
+            ey += 0.25 * ty[q];
+            ez += 0.25 * tz[q];
         }
-        r.normal_strain.fill(en);
-        r.tangential_strain.fill(et);
+        normal_strain.fill(en);
+        tx.fill(ex);
+        ty.fill(ey);
+        tz.fill(ez);
     }
+    Lanes fx, fy, fz, criterion, opening;
+    const double minus_weight = -s.weight;
     for (int q = 0; q < 4; ++q) {
-        const Vec3& et = r.tangential_strain[q];
-        const double et_norm = et.norm();
-        const BondTraction t = Law::evaluate(r.normal_strain[q], et_norm, params);
-        if (t.criterion > r.criterion) {
-            r.criterion = t.criterion;
-            r.tensile = t.opening >= 0.5 * t.criterion;
+        const double t_norm = std::sqrt((tx[q] * tx[q] + ty[q] * ty[q]) + tz[q] * tz[q]);
+        const BondTraction t = Law::evaluate(normal_strain[q], t_norm, params);
+        criterion[q] = t.criterion;
+        opening[q] = t.opening;
+        // the sliding direction ε_t/|ε_t| (zero without sliding), divided in every lane and
+        // then selected, so that the loop has no branch
+        const bool sliding = t_norm > 0.0;
+        const double sx = tx[q] / t_norm, sy = ty[q] / t_norm, sz = tz[q] / t_norm;
+        fx[q] = minus_weight * (t.normal * n.x() + t.tangential * (sliding ? sx : 0.0));
+        fy[q] = minus_weight * (t.normal * n.y() + t.tangential * (sliding ? sy : 0.0));
+        fz[q] = minus_weight * (t.normal * n.z() + t.tangential * (sliding ? sz : 0.0));
+    }
+    Lanes ax, ay, az, bx, by, bz; // torques about the centres: (p − c_a) × (−f), (p − c_b) × f
+    for (int q = 0; q < 4; ++q) {
+        const double dax = px[q] - centre_a.x(), day = py[q] - centre_a.y(),
+                     daz = pz[q] - centre_a.z();
+        const double dbx = px[q] - centre_b.x(), dby = py[q] - centre_b.y(),
+                     dbz = pz[q] - centre_b.z();
+        ax[q] = day * -fz[q] - daz * -fy[q];
+        ay[q] = daz * -fx[q] - dax * -fz[q];
+        az[q] = dax * -fy[q] - day * -fx[q];
+        bx[q] = dby * fz[q] - dbz * fy[q];
+        by[q] = dbz * fx[q] - dbx * fz[q];
+        bz[q] = dbx * fy[q] - dby * fx[q];
+    }
+    FaceBondResult3 r;
+    for (int q = 0; q < 4; ++q) {
+        if (criterion[q] > r.criterion) {
+            r.criterion = criterion[q];
+            r.tensile = opening[q] >= 0.5 * criterion[q];
         }
-        const Vec3 slide = et_norm > 0.0 ? Vec3(et / et_norm) : Vec3::Zero();
-        const Vec3 f = -s.weight * (t.normal * s.normal + t.tangential * slide);
-        r.force[q] = f;
-        r.on_b.force += f;
-        r.on_b.torque += (r.point[q] - centre_b).cross(f);
-        r.on_a.force -= f;
-        r.on_a.torque += (r.point[q] - centre_a).cross(-f);
+        r.point[q] = Vec3(px[q], py[q], pz[q]);
+        r.force[q] = Vec3(fx[q], fy[q], fz[q]);
+        r.normal_strain[q] = normal_strain[q];
+        r.tangential_strain[q] = Vec3(tx[q], ty[q], tz[q]);
+        r.on_b.force += r.force[q];
+        r.on_b.torque += Vec3(bx[q], by[q], bz[q]);
+        r.on_a.force -= r.force[q];
+        r.on_a.torque += Vec3(ax[q], ay[q], az[q]);
     }
     return r;
 }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "dem/face_bond3.hpp"
+#include "dem/laws/contact_lanes.hpp"
 #include "dem/laws/linear_spring_contact.hpp"
 #include "dem/platen3.hpp"
 #include "dem/polyhedron_contact.hpp"
@@ -162,29 +163,6 @@ inline FaceBondState3 face_bond_state(const Grains3& g, const Bonds3& b, int k) 
     return s;
 }
 
-/// The contact of candidate grains a and b across their intact bond k, sampled at the bond's
-/// four quadrature points (dem/face_bond3.hpp): at point q, with the anchors p_a,q on a's core
-/// and p_b,q on b's core and n the bond normal turned to point from b toward a, the two
-/// sphero-surfaces overlap by δ_q = r_a + r_b − (p_a,q − p_b,q)·n. Each point with δ_q > 0 is a
-/// feature pair (FeaturePair::bonded_face) at the midpoint of the two surfaces along n,
-/// appended in the order of q (the order of their keys). The bond's world-frame state is
-/// this step's (Bonds3::world: face_bond_kernel runs before the contacts).
-inline void bonded_face_features(const Grains3& g, const Bonds3& bonds, int k, int a, int b,
-                                 std::vector<FeatureContact>& out) {
-    const FaceBondState3& bond = bonds.world[k];
-    const bool same_order = bonds.grain_a[k] == a;
-    const Vec3 n = same_order ? Vec3(-bond.normal) : bond.normal;
-    const double reach = g.radius[a] + g.radius[b];
-    for (int q = 0; q < 4; ++q) {
-        const Vec3& on_a = same_order ? bond.anchor_a[q] : bond.anchor_b[q];
-        const Vec3& on_b = same_order ? bond.anchor_b[q] : bond.anchor_a[q];
-        const double overlap = reach - (on_a - on_b).dot(n);
-        if (overlap <= 0.0) continue;
-        const Vec3 point = 0.5 * (on_a + on_b) + 0.5 * (g.radius[b] - g.radius[a]) * n;
-        out.push_back({FeaturePair::bonded_face, q, q, point, n, overlap});
-    }
-}
-
 /// The reduced mass m_a m_b/(m_a + m_b) of grains a and b where the law reads it (0
 /// otherwise).
 template <class Law>
@@ -192,38 +170,139 @@ double effective_mass(const Grains3& g, int a, int b, const typename Law::Params
     return Law::uses_effective_mass(p) ? g.mass[a] * g.mass[b] / (g.mass[a] + g.mass[b]) : 0.0;
 }
 
-/// The contact of candidate grains a and b across their intact bond k: they touch at the
-/// bond's quadrature points only (bonded_face_features), each with its spring kept in
+namespace detail {
+/// The law's forces for four contacts side by side (dem/laws/contact_lanes.hpp): its own lane
+/// form where it has one, else lane by lane.
+template <class Law>
+VectorLanes4 evaluate_contact_lanes(const ContactLanes4& k, const typename Law::Params& p,
+                                    VectorLanes4& history) {
+    if constexpr (requires { Law::evaluate_lanes(k, p, history); }) {
+        return Law::evaluate_lanes(k, p, history);
+    } else {
+        VectorLanes4 force;
+        for (int q = 0; q < 4; ++q) {
+            Vec3 h = history.at(q);
+            const ContactKinematics<3> kin{k.normal, k.overlap[q], k.velocity.at(q),
+                                           k.effective_mass, k.dt};
+            force.set(q, Law::evaluate(kin, p, h).force);
+            history.set(q, h);
+        }
+        return force;
+    }
+}
+
+/// The cross products u × w of four vector pairs.
+inline VectorLanes4 cross_lanes(const VectorLanes4& u, const VectorLanes4& w) {
+    VectorLanes4 c;
+    for (int q = 0; q < 4; ++q) {
+        c.x[q] = u.y[q] * w.z[q] - u.z[q] * w.y[q];
+        c.y[q] = u.z[q] * w.x[q] - u.x[q] * w.z[q];
+        c.z[q] = u.x[q] * w.y[q] - u.y[q] * w.x[q];
+    }
+    return c;
+}
+
+/// x − c for four points x and one point c.
+inline VectorLanes4 minus_lanes(const VectorLanes4& x, const Vec3& c) {
+    VectorLanes4 d;
+    for (int q = 0; q < 4; ++q) {
+        d.x[q] = x.x[q] - c.x();
+        d.y[q] = x.y[q] - c.y();
+        d.z[q] = x.z[q] - c.z();
+    }
+    return d;
+}
+} // namespace detail
+
+/// The contact of candidate grains a and b across their intact bond k, sampled at the bond's
+/// four quadrature points (dem/face_bond3.hpp). At point q, with the anchors p_a,q on a's core
+/// and p_b,q on b's core and n the bond normal turned to point from b toward a, the two
+/// sphero-surfaces overlap by δ_q = r_a + r_b − (p_a,q − p_b,q)·n; the points with δ_q > 0
+/// touch, at the midpoint of the two surfaces along n. Each touching point's spring is kept in
 /// Bonds3::contact (a point that did not touch in the last step starts from zero, as a feature
-/// pair new to a list does); the forces from the law, weighted by w_k = δ_k/Σδ, make the
-/// wrenches on a and b.
+/// pair new to a list does); the law's forces, weighted by w_q = δ_q/Σδ (the sum over the
+/// touching points in the order of q), make the wrenches on a and b. The bond's world-frame
+/// state is this step's (Bonds3::world: face_bond_kernel runs before the contacts).
+///
+/// The four points are evaluated side by side (dem/laws/contact_lanes.hpp), each lane in the
+/// arithmetic order of a point-by-point evaluation (the law's lane form gives evaluate()'s
+/// bits), and the wrenches sum the touching points in the order of q: the bits of the feature
+/// pairs' path (weighted_feature_forces) for the same points.
 template <class Law>
 void bonded_pair_forces(const Grains3& g, Bonds3& bonds, int k, int a, int b,
-                        const typename Law::Params& p, double dt, FeatureScratch3& s, Wrench3& on_a,
-                        Wrench3& on_b) {
+                        const typename Law::Params& p, double dt, Wrench3& on_a, Wrench3& on_b) {
     BondedFaceContacts3& bc = bonds.contact;
     const std::uint8_t touched = bc.touching[k];
     bc.touching[k] = 0;
-    s.features.clear();
-    bonded_face_features(g, bonds, k, a, b, s.features);
-    if (s.features.empty()) return;
-    const auto relative = [&](const Vec3& x) {
-        return Vec3(g.point_velocity(a, x) - g.point_velocity(b, x));
-    };
-    const auto spring_of = [&](std::size_t f) {
-        const int q = s.features[f].feature_a;
-        return (touched >> q) & 1 ? bc.spring[k][q] : Vec3(Vec3::Zero());
-    };
-    const auto record = [&](std::size_t f, const Vec3& spring, const Vec3& force) {
-        const int q = s.features[f].feature_a;
-        bc.touching[k] |= static_cast<std::uint8_t>(1 << q);
-        bc.spring[k][q] = spring;
-        bc.point[k][q] = s.features[f].point;
-        bc.force[k][q] = force;
-    };
-    detail::weighted_feature_forces<Law>(s.features, s.weights, g.position[a], &g.position[b], p,
-                                         effective_mass<Law>(g, a, b, p), dt, relative, spring_of,
-                                         record, on_a, &on_b);
+    const FaceBondState3& bond = bonds.world[k];
+    const bool same_order = bonds.grain_a[k] == a;
+    ContactLanes4 lanes;
+    const Vec3 n = lanes.normal = same_order ? Vec3(-bond.normal) : bond.normal;
+    const double reach = g.radius[a] + g.radius[b], shift = 0.5 * (g.radius[b] - g.radius[a]);
+    VectorLanes4 point;
+    for (int q = 0; q < 4; ++q) {
+        const Vec3& pa = same_order ? bond.anchor_a[q] : bond.anchor_b[q];
+        const Vec3& pb = same_order ? bond.anchor_b[q] : bond.anchor_a[q];
+        const double dx = pa.x() - pb.x(), dy = pa.y() - pb.y(), dz = pa.z() - pb.z();
+        lanes.overlap[q] = reach - ((dx * n.x() + dy * n.y()) + dz * n.z());
+        point.x[q] = 0.5 * (pa.x() + pb.x()) + shift * n.x();
+        point.y[q] = 0.5 * (pa.y() + pb.y()) + shift * n.y();
+        point.z[q] = 0.5 * (pa.z() + pb.z()) + shift * n.z();
+    }
+    std::uint8_t touching = 0;
+    double total = 0.0; // Σδ over the touching points, in the order of q
+    for (int q = 0; q < 4; ++q) {
+        if (lanes.overlap[q] <= 0.0) continue;
+        touching |= static_cast<std::uint8_t>(1 << q);
+        total += lanes.overlap[q];
+    }
+    if (!touching) return;
+    // v_a + ω_a × (x − x_a) − (v_b + ω_b × (x − x_b)) at each point
+    const VectorLanes4 arm_a = detail::minus_lanes(point, g.position[a]);
+    const VectorLanes4 arm_b = detail::minus_lanes(point, g.position[b]);
+    VectorLanes4 omega_a, omega_b;
+    for (int q = 0; q < 4; ++q) {
+        omega_a.set(q, g.angular_velocity[a]);
+        omega_b.set(q, g.angular_velocity[b]);
+    }
+    const VectorLanes4 spin_a = detail::cross_lanes(omega_a, arm_a);
+    const VectorLanes4 spin_b = detail::cross_lanes(omega_b, arm_b);
+    const Vec3 &va = g.velocity[a], &vb = g.velocity[b];
+    for (int q = 0; q < 4; ++q) {
+        lanes.velocity.x[q] = (va.x() + spin_a.x[q]) - (vb.x() + spin_b.x[q]);
+        lanes.velocity.y[q] = (va.y() + spin_a.y[q]) - (vb.y() + spin_b.y[q]);
+        lanes.velocity.z[q] = (va.z() + spin_a.z[q]) - (vb.z() + spin_b.z[q]);
+    }
+    lanes.effective_mass = effective_mass<Law>(g, a, b, p);
+    lanes.dt = dt;
+    VectorLanes4 spring;
+    for (int q = 0; q < 4; ++q)
+        spring.set(q, (touched >> q) & 1 ? bc.spring[k][q] : Vec3(Vec3::Zero()));
+    const VectorLanes4 law_force = detail::evaluate_contact_lanes<Law>(lanes, p, spring);
+    VectorLanes4 force, minus_force;
+    for (int q = 0; q < 4; ++q) {
+        const double w = lanes.overlap[q] / total;
+        force.x[q] = w * law_force.x[q];
+        force.y[q] = w * law_force.y[q];
+        force.z[q] = w * law_force.z[q];
+        minus_force.x[q] = -force.x[q];
+        minus_force.y[q] = -force.y[q];
+        minus_force.z[q] = -force.z[q];
+    }
+    const VectorLanes4 torque_a = detail::cross_lanes(arm_a, force);
+    const VectorLanes4 torque_b = detail::cross_lanes(arm_b, minus_force);
+    bc.touching[k] = touching;
+    for (int q = 0; q < 4; ++q) {
+        if (!((touching >> q) & 1)) continue;
+        const Vec3 f = force.at(q);
+        on_a.force += f;
+        on_a.torque += torque_a.at(q);
+        on_b.force -= f;
+        on_b.torque += torque_b.at(q);
+        bc.spring[k][q] = spring.at(q);
+        bc.point[k][q] = point.at(q);
+        bc.force[k][q] = f;
+    }
 }
 
 /// Contacts of the candidate grain pairs. A pair with an intact bond (ContactCandidates3::bond)
@@ -246,7 +325,7 @@ void feature_contact_kernel(const Grains3& g, Bonds3& bonds, ContactCandidates3&
                 Wrench3 on_a, on_b;
                 const int bond = candidates.bond[c];
                 if (bond >= 0 && !bonds.broken[bond]) {
-                    bonded_pair_forces<Law>(g, bonds, bond, a, b, p, dt, s, on_a, on_b);
+                    bonded_pair_forces<Law>(g, bonds, bond, a, b, p, dt, on_a, on_b);
                 } else {
                     if (bond >= 0) bonds.contact.touching[bond] = 0;
                     const double reach = g.bound_radius[a] + g.bound_radius[b];

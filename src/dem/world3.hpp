@@ -25,7 +25,7 @@ namespace thermodem::dem {
 
 struct World3Config : EngineConfig {
     /// Two grains whose bond is intact touch across their bonded face only, at the bond's four
-    /// quadrature points (dem/kernels3.hpp, bonded_face_features); false: they are searched for
+    /// quadrature points (dem/kernels3.hpp, bonded_pair_forces); false: they are searched for
     /// touching feature pairs as every other pair is (as after the bond breaks).
     bool bonded_face_contact = true;
 };

@@ -2,9 +2,13 @@
 // bent against the face's closed-form stiffnesses; a rigid rotation of the pair strains nothing;
 // the bond breaks at its threshold.
 #include "dem/face_bond3.hpp"
+#include "dem/laws/tension_shear_bond.hpp"
 #include "geometry/face_quadrature.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
 
 using namespace thermodem;
 using namespace thermodem::dem;
@@ -63,6 +67,89 @@ Vec3 moment_about(const FaceBondResult3& r, const Vec3& c) {
     for (int q = 0; q < 4; ++q)
         m += (r.point[q] - c).cross(r.force[q]);
     return m;
+}
+
+/// The bond evaluated point by point, as the equations of dem/face_bond3.hpp read: the
+/// reference whose bits the lane form must give.
+template <class Law>
+FaceBondResult3 point_by_point(const FaceBondState3& s, const Vec3& centre_a, const Vec3& centre_b,
+                               const typename Law::Params& params) {
+    FaceBondResult3 r;
+    for (int q = 0; q < 4; ++q) {
+        const Vec3 gap = s.anchor_b[q] - s.anchor_a[q];
+        const double along = gap.dot(s.normal);
+        r.normal_strain[q] = (along - s.rest_gap) * s.inverse_length0;
+        r.tangential_strain[q] = (gap - along * s.normal) * s.inverse_length0;
+        r.point[q] = 0.5 * (s.anchor_a[q] + s.anchor_b[q]);
+    }
+    if constexpr (evaluated_at_face_centre<Law>) {
+        double en = 0.0;
+        Vec3 et = Vec3::Zero();
+        for (int q = 0; q < 4; ++q) {
+            en += 0.25 * r.normal_strain[q];
+            et += 0.25 * r.tangential_strain[q];
+        }
+        r.normal_strain.fill(en);
+        r.tangential_strain.fill(et);
+    }
+    for (int q = 0; q < 4; ++q) {
+        const Vec3& et = r.tangential_strain[q];
+        const double et_norm = et.norm();
+        const BondTraction t = Law::evaluate(r.normal_strain[q], et_norm, params);
+        if (t.criterion > r.criterion) {
+            r.criterion = t.criterion;
+            r.tensile = t.opening >= 0.5 * t.criterion;
+        }
+        const Vec3 slide = et_norm > 0.0 ? Vec3(et / et_norm) : Vec3::Zero();
+        const Vec3 f = -s.weight * (t.normal * s.normal + t.tangential * slide);
+        r.force[q] = f;
+        r.on_b.force += f;
+        r.on_b.torque += (r.point[q] - centre_b).cross(f);
+        r.on_a.force -= f;
+        r.on_a.torque += (r.point[q] - centre_a).cross(-f);
+    }
+    return r;
+}
+
+template <class T> bool same_bits(const T& x, const T& y) {
+    return std::memcmp(&x, &y, sizeof(T)) == 0;
+}
+
+bool same_bits(const FaceBondResult3& x, const FaceBondResult3& y) {
+    return same_bits(x.point, y.point) && same_bits(x.force, y.force) &&
+           same_bits(x.normal_strain, y.normal_strain) &&
+           same_bits(x.tangential_strain, y.tangential_strain) &&
+           same_bits(x.criterion, y.criterion) && x.tensile == y.tensile &&
+           same_bits(x.on_a.force, y.on_a.force) && same_bits(x.on_a.torque, y.on_a.torque) &&
+           same_bits(x.on_b.force, y.on_b.force) && same_bits(x.on_b.torque, y.on_b.torque);
+}
+
+/// Random bonds (strains up to 2%, a quarter of them with no sliding at all) evaluated by
+/// evaluate_face_bond and point by point; returns how many differ in any bit.
+template <class Law> int lane_mismatches(const typename Law::Params& params) {
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const auto random_vec = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+    int mismatches = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        const double L0 = 2e-4;
+        FaceBondState3 st;
+        const bool sliding = trial % 4 != 0;
+        st.normal = sliding ? Vec3(random_vec().normalized()) : Vec3::UnitZ();
+        for (int q = 0; q < 4; ++q) {
+            st.anchor_a[q] = 0.01 * random_vec();
+            const Vec3 strain = 0.02 * (sliding ? random_vec() : Vec3(0, 0, u(rng)));
+            st.anchor_b[q] = st.anchor_a[q] + L0 * (st.normal + strain);
+        }
+        st.rest_gap = L0;
+        st.inverse_length0 = 1.0 / L0;
+        st.weight = 2.5e-5;
+        const Vec3 ca = 0.01 * random_vec(), cb = 0.01 * random_vec();
+        if (!same_bits(evaluate_face_bond<Law>(st, ca, cb, params),
+                       point_by_point<Law>(st, ca, cb, params)))
+            ++mismatches;
+    }
+    return mismatches;
 }
 
 } // namespace
@@ -125,4 +212,13 @@ TEST(FaceBond3, BreaksAtTheStrainThreshold) {
     // sliding: |ε_t| = ε_th at 45° in the plane
     const double d = at_threshold / std::sqrt(2.0);
     EXPECT_NEAR(cubes.evaluate(Mat3::Identity(), Vec3::Zero(), Vec3(d, d, 0)).criterion, 1.0, 1e-9);
+}
+
+TEST(FaceBond3, LanesGiveThePointByPointBits) {
+    // The four points evaluated side by side (vectorised) give every bit of the plain loop,
+    // for each built-in law (this unit is compiled without fused multiply-add contraction, as
+    // the kernels' is).
+    EXPECT_EQ(lane_mismatches<StrainBond>({2e10, 1e10, 0.01}), 0);
+    EXPECT_EQ(lane_mismatches<TensionShearBond>({2e10, 1e10, 0.01, 0.02}), 0);
+    EXPECT_EQ(lane_mismatches<MechSysBond>({2e10, 1e10, 0.01}), 0);
 }

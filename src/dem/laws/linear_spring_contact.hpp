@@ -17,6 +17,7 @@
 #pragma once
 
 #include "common/vec.hpp"
+#include "dem/laws/contact_lanes.hpp"
 #include "dem/laws/law_parameters.hpp"
 #include "dem/platen.hpp"
 
@@ -106,6 +107,64 @@ struct LinearSpringContact {
             spring = -ft / p.tangential_stiffness;
         }
         return {fn * n + ft, fn};
+    }
+
+    /// evaluate() for four contacts with one normal, side by side (dem/laws/contact_lanes.hpp):
+    /// each lane does evaluate()'s arithmetic in its order (Eigen's dot products as
+    /// (x x' + y y') + z z'), its branches turned into selects, so each lane's force and
+    /// spring have the bits evaluate() gives (LinearSpringContact.LanesGiveTheScalarBits).
+    static VectorLanes4 evaluate_lanes(const ContactLanes4& k, const Params& p,
+                                       VectorLanes4& spring) {
+        const Vec3& n = k.normal;
+        const bool damped = p.damping_ratio > 0.0;
+        const double gamma_n =
+            damped ? 2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.normal_stiffness) : 0.0;
+        const double gamma_t =
+            damped ? 2.0 * p.damping_ratio * std::sqrt(k.effective_mass * p.tangential_stiffness)
+                   : 0.0;
+        const double kn = p.normal_stiffness, kt = p.tangential_stiffness, minus_kt = -kt,
+                     mu = p.friction, dt = k.dt;
+        const VectorLanes4 v = k.velocity, old = spring; // local copies: no aliasing of the
+        const Lanes4 overlap = k.overlap;                // stores below (they vectorise)
+        VectorLanes4 force, updated;
+        for (int q = 0; q < 4; ++q) {
+            const double vx = v.x[q], vy = v.y[q], vz = v.z[q];
+            const double vn = (vx * n.x() + vy * n.y()) + vz * n.z();
+            const double tx = vx - vn * n.x(), ty = vy - vn * n.y(), tz = vz - vn * n.z();
+            const double fn = std::max(0.0, kn * overlap[q] - gamma_n * vn);
+            double sx = old.x[q], sy = old.y[q], sz = old.z[q];
+            const double len2 = (sx * sx + sy * sy) + sz * sz;
+            const double along = (sx * n.x() + sy * n.y()) + sz * n.z();
+            sx = sx - along * n.x();
+            sy = sy - along * n.y();
+            sz = sz - along * n.z();
+            const double len_t2 = (sx * sx + sy * sy) + sz * sz;
+            const double keep = std::sqrt(len2 / len_t2);
+            const bool rotated = len_t2 > 0.0;
+            sx = (rotated ? sx * keep : sx) + tx * dt;
+            sy = (rotated ? sy * keep : sy) + ty * dt;
+            sz = (rotated ? sz * keep : sz) + tz * dt;
+            double fx = minus_kt * sx - gamma_t * tx, fy = minus_kt * sy - gamma_t * ty,
+                   fz = minus_kt * sz - gamma_t * tz;
+            const double limit = mu * fn;
+            const double ft_norm2 = (fx * fx + fy * fy) + fz * fz;
+            const double ft_norm = std::sqrt(ft_norm2);
+            const double to_limit = limit / ft_norm; // divided in every lane, then selected
+            const double scale = ft_norm > 0.0 ? to_limit : 0.0;
+            const bool slip = ft_norm2 > limit * limit; // slip: |F_t| = μ F_n
+            fx = slip ? fx * scale : fx;
+            fy = slip ? fy * scale : fy;
+            fz = slip ? fz * scale : fz;
+            const double slip_x = -fx / kt, slip_y = -fy / kt, slip_z = -fz / kt;
+            updated.x[q] = slip ? slip_x : sx;
+            updated.y[q] = slip ? slip_y : sy;
+            updated.z[q] = slip ? slip_z : sz;
+            force.x[q] = fn * n.x() + fx;
+            force.y[q] = fn * n.y() + fy;
+            force.z[q] = fn * n.z() + fz;
+        }
+        spring = updated;
+        return force;
     }
 };
 
