@@ -24,7 +24,9 @@
 namespace thermodem::dem {
 
 /// One thread's working lists for the feature kernels (kept between steps for their capacity).
-struct FeatureScratch3 {
+/// Each on cache lines of its own: the threads' list headers (the vectors' end pointers, which
+/// every push_back writes) must not share a line.
+struct alignas(64) FeatureScratch3 {
     FeatureContacts3 out;
     std::vector<FeatureContact> features;
     std::vector<double> weights;
