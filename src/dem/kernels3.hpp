@@ -173,16 +173,20 @@ double effective_mass(const Grains3& g, int a, int b, const typename Law::Params
 }
 
 namespace detail {
-/// The law's forces for four contacts side by side (dem/laws/contact_lanes.hpp): its own lane
-/// form where it has one, else lane by lane.
+/// The law's forces for four contacts side by side (dem/laws/contact_lanes.hpp), of which the
+/// lanes with bit q of `touching` set are used: the law's own lane form where it has one (all
+/// four lanes evaluated, the others discarded by the caller), else Law::evaluate for each
+/// touching lane only (a law may assume δ > 0; the other lanes' force is zero, their history
+/// left as it was).
 template <class Law>
 VectorLanes4 evaluate_contact_lanes(const ContactLanes4& k, const typename Law::Params& p,
-                                    VectorLanes4& history) {
+                                    VectorLanes4& history, std::uint8_t touching) {
     if constexpr (requires { Law::evaluate_lanes(k, p, history); }) {
         return Law::evaluate_lanes(k, p, history);
     } else {
-        VectorLanes4 force;
+        VectorLanes4 force{};
         for (int q = 0; q < 4; ++q) {
+            if (!((touching >> q) & 1)) continue;
             Vec3 h = history.at(q);
             const ContactKinematics<3> kin{k.normal, k.overlap[q], k.velocity.at(q),
                                            k.effective_mass, k.dt};
@@ -220,11 +224,12 @@ inline VectorLanes4 minus_lanes(const VectorLanes4& x, const Vec3& c) {
 /// four quadrature points (dem/face_bond3.hpp). At point q, with the anchors p_a,q on a's core
 /// and p_b,q on b's core and n the bond normal turned to point from b toward a, the two
 /// sphero-surfaces overlap by δ_q = r_a + r_b − (p_a,q − p_b,q)·n; the points with δ_q > 0
-/// touch, at the midpoint of the two surfaces along n. Each touching point's spring is kept in
-/// Bonds3::contact (a point that did not touch in the last step starts from zero, as a feature
-/// pair new to a list does); the law's forces, weighted by w_q = δ_q/Σδ (the sum over the
-/// touching points in the order of q), make the wrenches on a and b. The bond's world-frame
-/// state is this step's (Bonds3::world: face_bond_kernel runs before the contacts).
+/// (not δ_q <= 0: a NaN is kept, for the guards to find) touch, at the midpoint of the two surfaces
+/// along n. Each touching point's spring is kept in Bonds3::contact (a point that did not touch in
+/// the last step starts from zero, as a feature pair new to a list does); the law's forces,
+/// weighted by w_q = δ_q/Σδ (the sum over the touching points in the order of q), make the wrenches
+/// on a and b. The bond's world-frame state is this step's (Bonds3::world: face_bond_kernel runs
+/// before the contacts).
 ///
 /// The four points are evaluated side by side (dem/laws/contact_lanes.hpp), each lane in the
 /// arithmetic order of a point-by-point evaluation (the law's lane form gives evaluate()'s
@@ -280,7 +285,7 @@ void bonded_pair_forces(const Grains3& g, Bonds3& bonds, int k, int a, int b,
     VectorLanes4 spring;
     for (int q = 0; q < 4; ++q)
         spring.set(q, (touched >> q) & 1 ? bc.spring[k][q] : Vec3(Vec3::Zero()));
-    const VectorLanes4 law_force = detail::evaluate_contact_lanes<Law>(lanes, p, spring);
+    const VectorLanes4 law_force = detail::evaluate_contact_lanes<Law>(lanes, p, spring, touching);
     VectorLanes4 force, minus_force;
     for (int q = 0; q < 4; ++q) {
         const double w = lanes.overlap[q] / total;

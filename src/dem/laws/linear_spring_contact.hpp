@@ -112,7 +112,7 @@ struct LinearSpringContact {
     /// evaluate() for four contacts with one normal, side by side (dem/laws/contact_lanes.hpp):
     /// each lane does evaluate()'s arithmetic in its order (Eigen's dot products as
     /// (x x' + y y') + z z'), its branches turned into selects, so each lane's force and
-    /// spring have the bits evaluate() gives (LinearSpringContact.LanesGiveTheScalarBits).
+    /// spring have the bits evaluate() gives (ContactLanes.LinearSpringLanesGiveTheScalarBits).
     static VectorLanes4 evaluate_lanes(const ContactLanes4& k, const Params& p,
                                        VectorLanes4& spring) {
         const Vec3& n = k.normal;
