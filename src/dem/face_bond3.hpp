@@ -12,6 +12,7 @@
 // evaluated at the face centre (MechSysBond) takes the mean strains at every point.
 #pragma once
 
+#include "dem/laws/contact_lanes.hpp"
 #include "dem/laws/mechsys_bond.hpp"
 #include "dem/laws/strain_bond.hpp"
 #include "dem/wrench.hpp"
@@ -51,10 +52,11 @@ struct FaceBondResult3 {
 template <class Law>
 FaceBondResult3 evaluate_face_bond(const FaceBondState3& s, const Vec3& centre_a,
                                    const Vec3& centre_b, const typename Law::Params& params) {
-    using Lanes = std::array<double, 4>;
+    using Lanes = Lanes4;
     const Vec3& n = s.normal;
     const double inverse_l0 = s.inverse_length0;
-    Lanes px, py, pz, normal_strain, tx, ty, tz; // midpoints, ε_n, ε_t
+    VectorLanes4 point;              // the anchors' midpoints
+    Lanes normal_strain, tx, ty, tz; // ε_n, ε_t
     for (int q = 0; q < 4; ++q) {
         const Vec3 &a = s.anchor_a[q], &b = s.anchor_b[q];
         const double gx = b.x() - a.x(), gy = b.y() - a.y(), gz = b.z() - a.z();
@@ -63,9 +65,9 @@ FaceBondResult3 evaluate_face_bond(const FaceBondState3& s, const Vec3& centre_a
         tx[q] = (gx - along * n.x()) * inverse_l0;
         ty[q] = (gy - along * n.y()) * inverse_l0;
         tz[q] = (gz - along * n.z()) * inverse_l0;
-        px[q] = 0.5 * (a.x() + b.x());
-        py[q] = 0.5 * (a.y() + b.y());
-        pz[q] = 0.5 * (a.z() + b.z());
+        point.x[q] = 0.5 * (a.x() + b.x());
+        point.y[q] = 0.5 * (a.y() + b.y());
+        point.z[q] = 0.5 * (a.z() + b.z());
     }
     if constexpr (evaluated_at_face_centre<Law>) {
         double en = 0.0, ex = 0.0, ey = 0.0, ez = 0.0;
@@ -80,7 +82,8 @@ FaceBondResult3 evaluate_face_bond(const FaceBondState3& s, const Vec3& centre_a
         ty.fill(ey);
         tz.fill(ez);
     }
-    Lanes fx, fy, fz, criterion, opening;
+    VectorLanes4 force; // on b
+    Lanes criterion, opening;
     const double minus_weight = -s.weight;
     for (int q = 0; q < 4; ++q) {
         const double t_norm = std::sqrt((tx[q] * tx[q] + ty[q] * ty[q]) + tz[q] * tz[q]);
@@ -91,37 +94,27 @@ FaceBondResult3 evaluate_face_bond(const FaceBondState3& s, const Vec3& centre_a
         // then selected, so that the loop has no branch
         const bool sliding = t_norm > 0.0;
         const double sx = tx[q] / t_norm, sy = ty[q] / t_norm, sz = tz[q] / t_norm;
-        fx[q] = minus_weight * (t.normal * n.x() + t.tangential * (sliding ? sx : 0.0));
-        fy[q] = minus_weight * (t.normal * n.y() + t.tangential * (sliding ? sy : 0.0));
-        fz[q] = minus_weight * (t.normal * n.z() + t.tangential * (sliding ? sz : 0.0));
+        force.x[q] = minus_weight * (t.normal * n.x() + t.tangential * (sliding ? sx : 0.0));
+        force.y[q] = minus_weight * (t.normal * n.y() + t.tangential * (sliding ? sy : 0.0));
+        force.z[q] = minus_weight * (t.normal * n.z() + t.tangential * (sliding ? sz : 0.0));
     }
-    Lanes ax, ay, az, bx, by, bz; // torques about the centres: (p − c_a) × (−f), (p − c_b) × f
-    for (int q = 0; q < 4; ++q) {
-        const double dax = px[q] - centre_a.x(), day = py[q] - centre_a.y(),
-                     daz = pz[q] - centre_a.z();
-        const double dbx = px[q] - centre_b.x(), dby = py[q] - centre_b.y(),
-                     dbz = pz[q] - centre_b.z();
-        ax[q] = day * -fz[q] - daz * -fy[q];
-        ay[q] = daz * -fx[q] - dax * -fz[q];
-        az[q] = dax * -fy[q] - day * -fx[q];
-        bx[q] = dby * fz[q] - dbz * fy[q];
-        by[q] = dbz * fx[q] - dbx * fz[q];
-        bz[q] = dbx * fy[q] - dby * fx[q];
-    }
+    // torques about the centres: (p − c_a) × (−f) on a, (p − c_b) × f on b
+    const VectorLanes4 torque_a = cross_lanes(minus_lanes(point, centre_a), negated_lanes(force));
+    const VectorLanes4 torque_b = cross_lanes(minus_lanes(point, centre_b), force);
     FaceBondResult3 r;
     for (int q = 0; q < 4; ++q) {
         if (criterion[q] > r.criterion) {
             r.criterion = criterion[q];
             r.tensile = opening[q] >= 0.5 * criterion[q];
         }
-        r.point[q] = Vec3(px[q], py[q], pz[q]);
-        r.force[q] = Vec3(fx[q], fy[q], fz[q]);
+        r.point[q] = point.at(q);
+        r.force[q] = force.at(q);
         r.normal_strain[q] = normal_strain[q];
         r.tangential_strain[q] = Vec3(tx[q], ty[q], tz[q]);
         r.on_b.force += r.force[q];
-        r.on_b.torque += Vec3(bx[q], by[q], bz[q]);
+        r.on_b.torque += torque_b.at(q);
         r.on_a.force -= r.force[q];
-        r.on_a.torque += Vec3(ax[q], ay[q], az[q]);
+        r.on_a.torque += torque_a.at(q);
     }
     return r;
 }

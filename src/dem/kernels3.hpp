@@ -197,27 +197,6 @@ VectorLanes4 evaluate_contact_lanes(const ContactLanes4& k, const typename Law::
     }
 }
 
-/// The cross products u × w of four vector pairs.
-inline VectorLanes4 cross_lanes(const VectorLanes4& u, const VectorLanes4& w) {
-    VectorLanes4 c;
-    for (int q = 0; q < 4; ++q) {
-        c.x[q] = u.y[q] * w.z[q] - u.z[q] * w.y[q];
-        c.y[q] = u.z[q] * w.x[q] - u.x[q] * w.z[q];
-        c.z[q] = u.x[q] * w.y[q] - u.y[q] * w.x[q];
-    }
-    return c;
-}
-
-/// x − c for four points x and one point c.
-inline VectorLanes4 minus_lanes(const VectorLanes4& x, const Vec3& c) {
-    VectorLanes4 d;
-    for (int q = 0; q < 4; ++q) {
-        d.x[q] = x.x[q] - c.x();
-        d.y[q] = x.y[q] - c.y();
-        d.z[q] = x.z[q] - c.z();
-    }
-    return d;
-}
 } // namespace detail
 
 /// The contact of candidate grains a and b across their intact bond k, sampled at the bond's
@@ -265,15 +244,10 @@ void bonded_pair_forces(const Grains3& g, Bonds3& bonds, int k, int a, int b,
     }
     if (!touching) return;
     // v_a + ω_a × (x − x_a) − (v_b + ω_b × (x − x_b)) at each point
-    const VectorLanes4 arm_a = detail::minus_lanes(point, g.position[a]);
-    const VectorLanes4 arm_b = detail::minus_lanes(point, g.position[b]);
-    VectorLanes4 omega_a, omega_b;
-    for (int q = 0; q < 4; ++q) {
-        omega_a.set(q, g.angular_velocity[a]);
-        omega_b.set(q, g.angular_velocity[b]);
-    }
-    const VectorLanes4 spin_a = detail::cross_lanes(omega_a, arm_a);
-    const VectorLanes4 spin_b = detail::cross_lanes(omega_b, arm_b);
+    const VectorLanes4 arm_a = minus_lanes(point, g.position[a]);
+    const VectorLanes4 arm_b = minus_lanes(point, g.position[b]);
+    const VectorLanes4 spin_a = cross_lanes(broadcast_lanes(g.angular_velocity[a]), arm_a);
+    const VectorLanes4 spin_b = cross_lanes(broadcast_lanes(g.angular_velocity[b]), arm_b);
     const Vec3 &va = g.velocity[a], &vb = g.velocity[b];
     for (int q = 0; q < 4; ++q) {
         lanes.velocity.x[q] = (va.x() + spin_a.x[q]) - (vb.x() + spin_b.x[q]);
@@ -286,18 +260,15 @@ void bonded_pair_forces(const Grains3& g, Bonds3& bonds, int k, int a, int b,
     for (int q = 0; q < 4; ++q)
         spring.set(q, (touched >> q) & 1 ? bc.spring[k][q] : Vec3(Vec3::Zero()));
     const VectorLanes4 law_force = detail::evaluate_contact_lanes<Law>(lanes, p, spring, touching);
-    VectorLanes4 force, minus_force;
+    VectorLanes4 force;
     for (int q = 0; q < 4; ++q) {
         const double w = lanes.overlap[q] / total;
         force.x[q] = w * law_force.x[q];
         force.y[q] = w * law_force.y[q];
         force.z[q] = w * law_force.z[q];
-        minus_force.x[q] = -force.x[q];
-        minus_force.y[q] = -force.y[q];
-        minus_force.z[q] = -force.z[q];
     }
-    const VectorLanes4 torque_a = detail::cross_lanes(arm_a, force);
-    const VectorLanes4 torque_b = detail::cross_lanes(arm_b, minus_force);
+    const VectorLanes4 torque_a = cross_lanes(arm_a, force);
+    const VectorLanes4 torque_b = cross_lanes(arm_b, negated_lanes(force));
     bc.touching[k] = touching;
     for (int q = 0; q < 4; ++q) {
         if (!((touching >> q) & 1)) continue;

@@ -27,6 +27,47 @@ struct VectorLanes4 {
     }
 };
 
+/// u × w lane by lane, in Eigen's order: (u_y w_z − u_z w_y, u_z w_x − u_x w_z, u_x w_y − u_y w_x).
+inline VectorLanes4 cross_lanes(const VectorLanes4& u, const VectorLanes4& w) {
+    VectorLanes4 c;
+    for (int q = 0; q < 4; ++q) {
+        c.x[q] = u.y[q] * w.z[q] - u.z[q] * w.y[q];
+        c.y[q] = u.z[q] * w.x[q] - u.x[q] * w.z[q];
+        c.z[q] = u.x[q] * w.y[q] - u.y[q] * w.x[q];
+    }
+    return c;
+}
+
+/// x − c for four points x and one point c.
+inline VectorLanes4 minus_lanes(const VectorLanes4& x, const Vec3& c) {
+    VectorLanes4 d;
+    for (int q = 0; q < 4; ++q) {
+        d.x[q] = x.x[q] - c.x();
+        d.y[q] = x.y[q] - c.y();
+        d.z[q] = x.z[q] - c.z();
+    }
+    return d;
+}
+
+/// −x lane by lane.
+inline VectorLanes4 negated_lanes(const VectorLanes4& x) {
+    VectorLanes4 m;
+    for (int q = 0; q < 4; ++q) {
+        m.x[q] = -x.x[q];
+        m.y[q] = -x.y[q];
+        m.z[q] = -x.z[q];
+    }
+    return m;
+}
+
+/// The same vector in the four lanes.
+inline VectorLanes4 broadcast_lanes(const Vec3& v) {
+    VectorLanes4 b;
+    for (int q = 0; q < 4; ++q)
+        b.set(q, v);
+    return b;
+}
+
 /// The kinematics of four contacts with one normal (ContactKinematics<3> lane by lane).
 struct ContactLanes4 {
     Vec3 normal;                 ///< unit, shared
